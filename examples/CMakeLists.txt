@@ -1,0 +1,5 @@
+foreach(dir custom_amdp async_rollout mujoco train)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,22 @@
+/// @file space_concepts.hpp
+/// @brief Concepts for signaled state spaces (Def. 1).
+#pragma once
+
+#include <concepts>
+
+namespace lans {
+
+/// @brief A state space split into n channels with compile-time dimensions and offsets.
+///
+/// Satisfied by `lans::signaled_space<Dims...>` and by any user type exposing the same constants.
+template <class S>
+concept SignaledSpace = requires {
+  { S::n_channels } -> std::convertible_to<int>;
+  { S::dim } -> std::convertible_to<int>;
+  { S::channel_dim(0) } -> std::convertible_to<int>;
+  { S::offset(0) } -> std::convertible_to<int>;
+  requires S::n_channels > 0;
+  requires S::dim > 0;
+};
+
+}  // namespace lans

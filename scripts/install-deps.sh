@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Installs everything lans needs on Debian 12 (bookworm) from Debian's archive.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends \
+  build-essential cmake git ca-certificates \
+  libeigen3-dev doctest-dev libbenchmark-dev libcli11-dev \
+  libmujoco-dev doxygen

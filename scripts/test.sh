@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds and runs the whole test suite: an optimised build, then an
+# AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
+# build's learning runs and are not memory-safety checks of other code).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLANS_BUILD_BENCHMARKS=ON
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANS_SANITIZE=ON \
+  -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs"

@@ -1,0 +1,20 @@
+# Compiles SOURCE with -fsyntax-only. MODE=OK must succeed; MODE=KO must fail with output matching
+# REGEX. Invoked by lans_add_compile_test().
+set(inc_flags)
+foreach(d IN LISTS INCLUDES)
+  list(APPEND inc_flags "-I${d}")
+endforeach()
+execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only ${inc_flags} ${SOURCE}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(MODE STREQUAL "OK")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "expected ${SOURCE} to compile, it did not:\n${err}")
+  endif()
+else()
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "expected ${SOURCE} to fail to compile, it compiled")
+  endif()
+  if(REGEX AND NOT err MATCHES "${REGEX}")
+    message(FATAL_ERROR "${SOURCE} failed, but not with a diagnostic matching '${REGEX}':\n${err}")
+  endif()
+endif()
