@@ -14,6 +14,8 @@ option(LANS_BUILD_BENCHMARKS "Build the lans benchmarks (Google Benchmark)" ${LA
 option(LANS_BUILD_MUJOCO "Build the asynchronous MuJoCo tasks (needs libmujoco-dev)" ${LANS_IS_TOP_LEVEL})
 option(LANS_SANITIZE "Build tests/examples with AddressSanitizer and UBSan" OFF)
 option(LANS_INSTALL "Generate the install target" ${LANS_IS_TOP_LEVEL})
+option(LANS_NATIVE "Compile the project's own binaries with -march=native (benchmark speed; not portable)" OFF)
+option(LANS_OPENMP "Build the project's own binaries with OpenMP (Eigen's GEMM then uses every core)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -55,6 +57,13 @@ endif()
 if(LANS_IS_TOP_LEVEL)
   add_library(lans_dev_flags INTERFACE)
   target_compile_options(lans_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
+  if(LANS_NATIVE)
+    target_compile_options(lans_dev_flags INTERFACE -march=native)
+  endif()
+  if(LANS_OPENMP)
+    find_package(OpenMP REQUIRED)
+    target_link_libraries(lans_dev_flags INTERFACE OpenMP::OpenMP_CXX)
+  endif()
   if(LANS_SANITIZE)
     target_compile_options(lans_dev_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=all)
