@@ -16,7 +16,7 @@ namespace lans {
 /// The standard library's distributions are implementation-defined, so lans draws through the
 /// functions below instead; with them the same seed gives the same numbers on every platform.
 class rng {
-public:
+ public:
   using result_type = std::uint64_t;
   using state_type = std::array<std::uint64_t, 4>;
 
@@ -51,7 +51,7 @@ public:
 
   friend bool operator==(const rng&, const rng&) = default;
 
-private:
+ private:
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   static constexpr std::uint64_t splitmix64(std::uint64_t& x) noexcept {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
@@ -69,8 +69,9 @@ namespace random {
 /// @brief Uniform double in [0, 1) from the top 53 bits of one draw.
 template <std::uniform_random_bit_generator G>
 [[nodiscard]] double uniform01(G& g) {
-  static_assert(G::max() == std::numeric_limits<std::uint64_t>::max() && G::min() == 0,
-                "lans::random needs a generator producing full 64-bit words (e.g. lans::rng, std::mt19937_64)");
+  static_assert(
+      G::max() == std::numeric_limits<std::uint64_t>::max() && G::min() == 0,
+      "lans::random needs a generator producing full 64-bit words (e.g. lans::rng, std::mt19937_64)");
   return static_cast<double>(g() >> 11) * 0x1.0p-53;
 }
 
@@ -83,7 +84,8 @@ template <std::uniform_random_bit_generator G>
 /// @brief Uniform value in [lo, hi).
 template <class T, std::uniform_random_bit_generator G>
 [[nodiscard]] T uniform(G& g, T lo, T hi) {
-  return static_cast<T>(static_cast<double>(lo) + (static_cast<double>(hi) - static_cast<double>(lo)) * uniform01(g));
+  return static_cast<T>(static_cast<double>(lo) +
+                        (static_cast<double>(hi) - static_cast<double>(lo)) * uniform01(g));
 }
 
 /// @brief True with probability p.

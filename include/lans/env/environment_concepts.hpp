@@ -23,26 +23,26 @@ namespace lans {
 /// `truncated`. Satisfied by `lans::point_mass`, the MuJoCo tasks in `examples/mujoco`, and any
 /// user type with these members.
 template <class E>
-concept Environment =
-    requires {
-      typename E::scalar_type;
-      typename E::space_type;
-      typename E::state_type;
-      typename E::action_type;
-      { E::action_dim } -> std::convertible_to<int>;
-      requires std::floating_point<typename E::scalar_type>;
-      requires SignaledSpace<typename E::space_type>;
-      requires E::action_dim > 0;
-      requires std::same_as<typename E::state_type,
-                            Eigen::Matrix<typename E::scalar_type, E::space_type::dim, 1>>;
-      requires std::same_as<typename E::action_type,
-                            Eigen::Matrix<typename E::scalar_type, E::action_dim, 1>>;
-    } && requires(E& e, const E& ce, rng& g, const typename E::action_type& a) {
-      { e.reset(g) } -> std::same_as<typename E::state_type>;
-      { e.step(a) } -> std::same_as<step_result<typename E::scalar_type, E::space_type::dim>>;
-      { ce.action_low() } -> std::convertible_to<typename E::action_type>;
-      { ce.action_high() } -> std::convertible_to<typename E::action_type>;
-    };
+concept Environment = requires {
+  typename E::scalar_type;
+  typename E::space_type;
+  typename E::state_type;
+  typename E::action_type;
+  { E::action_dim } -> std::convertible_to<int>;
+  requires std::floating_point<typename E::scalar_type>;
+  requires SignaledSpace<typename E::space_type>;
+  requires E::action_dim >
+  0;
+  requires std::same_as<typename E::state_type,
+                        Eigen::Matrix<typename E::scalar_type, E::space_type::dim, 1>>;
+  requires std::same_as<typename E::action_type, Eigen::Matrix<typename E::scalar_type, E::action_dim, 1>>;
+}
+&&requires(E& e, const E& ce, rng& g, const typename E::action_type& a) {
+  { e.reset(g) } -> std::same_as<typename E::state_type>;
+  { e.step(a) } -> std::same_as<step_result<typename E::scalar_type, E::space_type::dim>>;
+  { ce.action_low() } -> std::convertible_to<typename E::action_type>;
+  { ce.action_high() } -> std::convertible_to<typename E::action_type>;
+};
 
 /// @brief Scalar type of an environment.
 template <Environment E>

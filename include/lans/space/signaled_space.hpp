@@ -15,7 +15,8 @@ namespace lans {
 /// coordinates [offset(i), offset(i) + channel_dim(i)).
 template <int... Dims>
 struct signaled_space {
-  static_assert(sizeof...(Dims) > 0, "lans::signaled_space: a signaled state space needs at least one channel");
+  static_assert(sizeof...(Dims) > 0,
+                "lans::signaled_space: a signaled state space needs at least one channel");
   static_assert(((Dims > 0) && ...), "lans::signaled_space: every channel dimension must be positive");
 
   /// @brief Number of channels n.

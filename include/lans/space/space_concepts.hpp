@@ -15,8 +15,10 @@ concept SignaledSpace = requires {
   { S::dim } -> std::convertible_to<int>;
   { S::channel_dim(0) } -> std::convertible_to<int>;
   { S::offset(0) } -> std::convertible_to<int>;
-  requires S::n_channels > 0;
-  requires S::dim > 0;
+  requires S::n_channels >
+  0;
+  requires S::dim >
+  0;
 };
 
 }  // namespace lans

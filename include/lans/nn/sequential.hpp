@@ -1,0 +1,164 @@
+/// @file sequential.hpp
+/// @brief Compile-time composition of column layers, and the MLP type generated from a spec.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <tuple>
+#include <utility>
+
+#include "lans/core/error.hpp"
+#include "lans/nn/dense.hpp"
+#include "lans/nn/relu.hpp"
+
+namespace lans::nn {
+
+/// @brief Layers applied one after another; the layer list is a template argument, so calls are static.
+///
+/// Parameters of layer i live at `p + offset(i)` of one flat buffer. Activations live in a
+/// `workspace` owned by the caller, so a network can keep one for training and another for acting.
+template <NnScalar T, ColumnLayer... Layers>
+class sequential {
+  static_assert(sizeof...(Layers) > 0, "lans::nn::sequential needs at least one layer");
+  static_assert((std::same_as<typename Layers::scalar, T> && ...),
+                "lans::nn::sequential: every layer must use the sequential's scalar type");
+
+public:
+  using scalar = T;
+  /// @brief Number of layers.
+  static constexpr std::size_t size = sizeof...(Layers);
+
+  /// @brief Per-layer outputs (forward) and output gradients (backward).
+  struct workspace {
+    std::array<matrix<T>, size> act;   ///< act[i]: output of layer i
+    std::array<matrix<T>, size> grad;  ///< grad[i]: dL/d act[i] (last one unused)
+  };
+
+  /// @brief An empty composition (placeholder).
+  sequential() = default;
+
+  /// @brief Composes the given layers; consecutive dimensions must match.
+  explicit sequential(Layers... layers) : layers_(std::move(layers)...) {
+    offsets_[0] = 0;
+    set_offsets(std::make_index_sequence<size>{});
+  }
+
+  /// @brief The i-th layer.
+  template <std::size_t I>
+  [[nodiscard]] const auto& layer() const noexcept {
+    return std::get<I>(layers_);
+  }
+  /// @brief Offset of layer i's parameters in the flat buffer.
+  [[nodiscard]] index offset(std::size_t i) const noexcept { return offsets_[i]; }
+  /// @brief Input features of the first layer.
+  [[nodiscard]] index in_dim() const noexcept { return std::get<0>(layers_).in_dim(); }
+  /// @brief Output features of the last layer.
+  [[nodiscard]] index out_dim() const noexcept { return std::get<size - 1>(layers_).out_dim(); }
+  /// @brief Total parameters of all layers.
+  [[nodiscard]] index param_count() const noexcept { return offsets_[size]; }
+
+  /// @brief Initialises every layer in order from one generator.
+  void init(T* p, lans::rng& g) const {
+    std::apply([&](const auto&... l) { std::size_t i = 0; (l.init(p + offsets_[i++], g), ...); }, layers_);
+  }
+
+  /// @brief Sizes the workspace for `cols` columns; allocates only when the shape changes.
+  void reserve(workspace& ws, index cols) const { reserve_impl(ws, cols, std::make_index_sequence<size>{}); }
+
+  /// @brief Runs every layer on x; returns the last output (a reference into ws).
+  const matrix<T>& forward(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws) const {
+    reserve(ws, x.cols());
+    forward_impl<0>(p, x, ws);
+    return ws.act[size - 1];
+  }
+
+  /// @brief Backpropagates dy (dL/d output) through the layers of the last forward with the same x.
+  ///
+  /// Writes dL/dx into dx; when g is not null accumulates parameter gradients into g (same layout as p).
+  void backward(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                workspace& ws, Eigen::Ref<matrix<T>> dx) const {
+    backward_impl<size - 1>(p, g, x, dy, ws, dx);
+  }
+
+private:
+  template <std::size_t... I>
+  void set_offsets(std::index_sequence<I...>) {
+    ((offsets_[I + 1] = offsets_[I] + std::get<I>(layers_).param_count()), ...);
+    (check_link<I>(), ...);
+  }
+  template <std::size_t I>
+  void check_link() const {
+    if constexpr (I + 1 < size) {
+      if (std::get<I>(layers_).out_dim() != std::get<I + 1>(layers_).in_dim()) {
+        throw_invalid("lans::nn::sequential", "layer " + std::to_string(I + 1) + " in_dim",
+                      std::get<I + 1>(layers_).in_dim(),
+                      "must equal the previous layer's out_dim " +
+                          std::to_string(std::get<I>(layers_).out_dim()));
+      }
+    }
+  }
+  template <std::size_t... I>
+  void reserve_impl(workspace& ws, index cols, std::index_sequence<I...>) const {
+    ((ws.act[I].resize(std::get<I>(layers_).out_dim(), cols)), ...);
+    ((I + 1 < size ? ws.grad[I].resize(std::get<I>(layers_).out_dim(), cols) : void()), ...);
+  }
+  template <std::size_t I>
+  void forward_impl(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws) const {
+    if constexpr (I == 0) {
+      std::get<0>(layers_).forward(p + offsets_[0], x, ws.act[0]);
+    } else {
+      std::get<I>(layers_).forward(p + offsets_[I], ws.act[I - 1], ws.act[I]);
+    }
+    if constexpr (I + 1 < size) forward_impl<I + 1>(p, x, ws);
+  }
+  template <std::size_t I>
+  void backward_impl(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                     workspace& ws, Eigen::Ref<matrix<T>> dx) const {
+    const auto& l = std::get<I>(layers_);
+    T* gi = g == nullptr ? nullptr : g + offsets_[I];
+    const Eigen::Ref<const matrix<T>> dyi = I + 1 == size ? dy : Eigen::Ref<const matrix<T>>(ws.grad[I]);
+    if constexpr (I == 0) {
+      l.backward(p + offsets_[0], gi, x, ws.act[0], dyi, dx);
+    } else {
+      l.backward(p + offsets_[I], gi, ws.act[I - 1], ws.act[I], dyi, ws.grad[I - 1]);
+      backward_impl<I - 1>(p, g, x, dy, ws, dx);
+    }
+  }
+
+  std::tuple<Layers...> layers_;
+  std::array<index, size + 1> offsets_{};
+};
+
+namespace detail {
+template <class T, int K, class... Ls>
+struct make_mlp {
+  using type = typename make_mlp<T, K - 1, Ls..., dense<T>, relu<T>>::type;
+};
+template <class T, class... Ls>
+struct make_mlp<T, 0, Ls...> {
+  using type = sequential<T, Ls..., dense<T>>;
+};
+}  // namespace detail
+
+/// @brief The type `dense, relu` repeated `hidden_layers` times, then a final `dense` (no activation).
+template <NnScalar T, int hidden_layers>
+using mlp_t = typename detail::make_mlp<T, hidden_layers>::type;
+
+/// @brief Builds an mlp_t: in -> hidden (ReLU) x hidden_layers -> out.
+template <NnScalar T, int hidden_layers>
+[[nodiscard]] mlp_t<T, hidden_layers> make_mlp(index in, index hidden, index out) {
+  static_assert(hidden_layers >= 0, "lans::nn::make_mlp: hidden_layers must be >= 0");
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    constexpr std::size_t n = 2 * static_cast<std::size_t>(hidden_layers) + 1;
+    auto make = [&]<std::size_t J>(std::integral_constant<std::size_t, J>) {
+      if constexpr (J % 2 == 1) {
+        return relu<T>(hidden);
+      } else {
+        return dense<T>(J == 0 ? in : hidden, J + 1 == n ? out : hidden);
+      }
+    };
+    return mlp_t<T, hidden_layers>(make(std::integral_constant<std::size_t, I>{})...);
+  }(std::make_index_sequence<2 * static_cast<std::size_t>(hidden_layers) + 1>{});
+}
+
+}  // namespace lans::nn

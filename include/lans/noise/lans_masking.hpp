@@ -1,0 +1,52 @@
+/// @file lans_masking.hpp
+/// @brief LANS noise simulation (Eq. 6): mask each sub-trajectory down to a random ω_b ∈ [c·ω̃, ω̃].
+#pragma once
+
+#include <string_view>
+
+#include "lans/amdp/imputation.hpp"
+#include "lans/amdp/sequence_batch.hpp"
+#include "lans/core/error.hpp"
+#include "lans/core/random.hpp"
+
+namespace lans {
+
+/// @brief Eq. 6 with NOTES item 5: per sub-trajectory draw ω_b ~ U[c·ω̃, ω̃] and mask each received
+/// reading with probability (ω̃ − ω_b)/ω̃; then recompute δ and the hold-last values.
+///
+/// Since ω_b/ω̃ ~ U[c, 1], ω̃ itself is not needed: the keep probability c_b is drawn from U[c, 1].
+/// Masking a renewal process is thinning, so sub-trajectory b is a sample of A[ω_b] (NOTES item 6).
+/// c = 1 changes nothing; smaller c simulates heavier loss. Already-null readings stay null.
+class lans_masking {
+ public:
+  static constexpr std::string_view name = "lans";  ///< method name
+
+  /// @brief c ∈ (0, 1], the lower end of the simulated noise range as a fraction of ω̃ (paper: 0.5).
+  explicit lans_masking(double c = 0.5) : c_(c) {
+    require_in_open_closed("lans::lans_masking", "c", c, 0.0, 1.0);
+  }
+
+  /// @brief Masks `batch` in place (Eq. 6) and recomputes its imputation.
+  template <class Scalar, class Space>
+  void apply(sequence_batch<Scalar, Space>& batch, rng& g) const {
+    if (c_ == 1.0) return;
+    for (int b = 0; b < batch.batch; ++b) {
+      const double keep = random::uniform<double>(g, c_, 1.0);
+      for (int t = 0; t < batch.length; ++t) {
+        const Eigen::Index col = batch.column(t, b);
+        for (int i = 0; i < Space::n_channels; ++i) {
+          if (batch.received(i, col) && !random::bernoulli(g, keep)) batch.received(i, col) = false;
+        }
+      }
+    }
+    recompute_imputation(batch);
+  }
+
+  /// @brief c.
+  [[nodiscard]] double c() const noexcept { return c_; }
+
+ private:
+  double c_;
+};
+
+}  // namespace lans

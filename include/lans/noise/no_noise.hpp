@@ -1,0 +1,20 @@
+/// @file no_noise.hpp
+/// @brief GRU+SAC baseline: the batch is used as recorded.
+#pragma once
+
+#include <string_view>
+
+#include "lans/amdp/sequence_batch.hpp"
+#include "lans/core/random.hpp"
+
+namespace lans {
+
+/// @brief The identity noise policy.
+struct no_noise {
+  static constexpr std::string_view name = "gru_sac";  ///< method name
+  /// @brief Leaves `batch` unchanged.
+  template <class Scalar, class Space>
+  void apply(sequence_batch<Scalar, Space>& /*batch*/, rng& /*g*/) const noexcept {}
+};
+
+}  // namespace lans
