@@ -11,7 +11,7 @@ namespace lans::nn {
 /// into the blocks of one buffer instead (no copy); this type is the stand-alone form of the same map.
 template <NnScalar T>
 class concat {
-public:
+ public:
   using scalar = T;
 
   /// @brief A placeholder with no features.
@@ -37,12 +37,13 @@ public:
   }
 
   /// @brief Splits dy into the gradients of the two inputs.
-  void backward(const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> da, Eigen::Ref<matrix<T>> db) const {
+  void backward(const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> da,
+                Eigen::Ref<matrix<T>> db) const {
     da = dy.topRows(a_);
     db = dy.bottomRows(b_);
   }
 
-private:
+ private:
   index a_ = 0;
   index b_ = 0;
 };

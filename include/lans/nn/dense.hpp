@@ -13,7 +13,7 @@ namespace lans::nn {
 /// @brief Linear layer with out x in weights W (column-major) followed by the bias b in the flat parameters.
 template <NnScalar T>
 class dense {
-public:
+ public:
   using scalar = T;
 
   /// @brief A 0 x 0 placeholder, so that containers of layers can be default-constructed.
@@ -50,14 +50,16 @@ public:
   }
 
   /// @brief dx = W^T dy; when g is not null also g += (dW, db) = (dy x^T, row sums of dy).
-  void backward(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& /*y*/,
-                const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> dx) const {
+  void backward(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x,
+                const Eigen::Ref<const matrix<T>>& /*y*/, const Eigen::Ref<const matrix<T>>& dy,
+                Eigen::Ref<matrix<T>> dx) const {
     if (g != nullptr) backward_params(g, x, dy);
     backward_input(p, dy, dx);
   }
 
   /// @brief Accumulates only the parameter gradients: g += (dy x^T, row sums of dy).
-  void backward_params(T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy) const {
+  void backward_params(T* g, const Eigen::Ref<const matrix<T>>& x,
+                       const Eigen::Ref<const matrix<T>>& dy) const {
     Eigen::Map<matrix<T>> gw(g, out_, in_);
     Eigen::Map<vector<T>> gb(g + out_ * in_, out_);
     gw.noalias() += dy * x.transpose();
@@ -74,7 +76,7 @@ public:
     dx.noalias() += weight(p).transpose() * dy;
   }
 
-private:
+ private:
   index in_ = 0;
   index out_ = 0;
 };

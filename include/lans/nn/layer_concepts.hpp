@@ -14,7 +14,8 @@ namespace lans::nn {
 template <class T>
 concept NnScalar = std::same_as<T, float> || std::same_as<T, double>;
 
-/// @brief A stateless layer applied to every column independently, with its parameters in a caller's flat buffer.
+/// @brief A stateless layer applied to every column independently, with its parameters in a caller's flat
+/// buffer.
 ///
 /// Satisfied by dense and relu. `forward(p, x, y)` writes y from x; `backward(p, g, x, y, dy, dx)`
 /// writes dL/dx into dx and, when g is not null, accumulates dL/dparams into g.

@@ -10,7 +10,7 @@ namespace lans::nn {
 /// @brief ReLU over `dim` features. Works in place (x and y may be the same matrix).
 template <NnScalar T>
 class relu {
-public:
+ public:
   using scalar = T;
 
   /// @brief A 0-feature placeholder.
@@ -41,7 +41,7 @@ public:
     dx = (y.array() > T(0)).select(dy, T(0));
   }
 
-private:
+ private:
   index dim_ = 0;
 };
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -23,7 +24,7 @@ class sequential {
   static_assert((std::same_as<typename Layers::scalar, T> && ...),
                 "lans::nn::sequential: every layer must use the sequential's scalar type");
 
-public:
+ public:
   using scalar = T;
   /// @brief Number of layers.
   static constexpr std::size_t size = sizeof...(Layers);
@@ -59,7 +60,12 @@ public:
 
   /// @brief Initialises every layer in order from one generator.
   void init(T* p, lans::rng& g) const {
-    std::apply([&](const auto&... l) { std::size_t i = 0; (l.init(p + offsets_[i++], g), ...); }, layers_);
+    std::apply(
+        [&](const auto&... l) {
+          std::size_t i = 0;
+          (l.init(p + offsets_[i++], g), ...);
+        },
+        layers_);
   }
 
   /// @brief Sizes the workspace for `cols` columns; allocates only when the shape changes.
@@ -80,7 +86,7 @@ public:
     backward_impl<size - 1>(p, g, x, dy, ws, dx);
   }
 
-private:
+ private:
   template <std::size_t... I>
   void set_offsets(std::index_sequence<I...>) {
     ((offsets_[I + 1] = offsets_[I] + std::get<I>(layers_).param_count()), ...);
@@ -90,10 +96,10 @@ private:
   void check_link() const {
     if constexpr (I + 1 < size) {
       if (std::get<I>(layers_).out_dim() != std::get<I + 1>(layers_).in_dim()) {
-        throw_invalid("lans::nn::sequential", "layer " + std::to_string(I + 1) + " in_dim",
-                      std::get<I + 1>(layers_).in_dim(),
-                      "must equal the previous layer's out_dim " +
-                          std::to_string(std::get<I>(layers_).out_dim()));
+        throw_invalid(
+            "lans::nn::sequential", "layer " + std::to_string(I + 1) + " in_dim",
+            std::get<I + 1>(layers_).in_dim(),
+            "must equal the previous layer's out_dim " + std::to_string(std::get<I>(layers_).out_dim()));
       }
     }
   }
@@ -112,8 +118,8 @@ private:
     if constexpr (I + 1 < size) forward_impl<I + 1>(p, x, ws);
   }
   template <std::size_t I>
-  void backward_impl(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
-                     workspace& ws, Eigen::Ref<matrix<T>> dx) const {
+  void backward_impl(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x,
+                     const Eigen::Ref<const matrix<T>>& dy, workspace& ws, Eigen::Ref<matrix<T>> dx) const {
     const auto& l = std::get<I>(layers_);
     T* gi = g == nullptr ? nullptr : g + offsets_[I];
     const Eigen::Ref<const matrix<T>> dyi = I + 1 == size ? dy : Eigen::Ref<const matrix<T>>(ws.grad[I]);
@@ -158,7 +164,8 @@ template <NnScalar T, int hidden_layers>
       }
     };
     return mlp_t<T, hidden_layers>(make(std::integral_constant<std::size_t, I>{})...);
-  }(std::make_index_sequence<2 * static_cast<std::size_t>(hidden_layers) + 1>{});
+  }
+  (std::make_index_sequence<2 * static_cast<std::size_t>(hidden_layers) + 1>{});
 }
 
 }  // namespace lans::nn

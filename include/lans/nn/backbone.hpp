@@ -1,0 +1,228 @@
+/// @file backbone.hpp
+/// @brief The paper's recurrent network (App. B): two embeddings, a GRU, and an MLP on [GRU; embedding].
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "lans/core/error.hpp"
+#include "lans/core/random.hpp"
+#include "lans/nn/dense.hpp"
+#include "lans/nn/grad_mode.hpp"
+#include "lans/nn/gru.hpp"
+#include "lans/nn/network_concepts.hpp"
+#include "lans/nn/relu.hpp"
+#include "lans/nn/sequential.hpp"
+
+namespace lans::nn {
+
+/// @brief Default sizes from App. B: embedding 32, GRU 128 (one layer), MLP 256, 256 with ReLU.
+///
+/// Override by inheritance: `struct small : lans::nn::backbone_spec { static constexpr int gru_hidden = 64;
+/// };`
+struct backbone_spec {
+  static constexpr int embed = 32;        ///< width of both input embeddings
+  static constexpr int gru_hidden = 128;  ///< GRU units
+  static constexpr int mlp_hidden = 256;  ///< width of each hidden MLP layer
+  static constexpr int mlp_layers = 2;    ///< hidden MLP layers (each Linear + ReLU)
+};
+
+/// @brief x -> ReLU(Linear(x)) -> GRU -> g;  x -> ReLU(Linear'(x)) -> e;  [g; e] -> MLP -> y (Sec. 3.2, App.
+/// B).
+///
+/// Flat parameter layout: [embedding 1 | GRU | embedding 2 | MLP layers]. Inputs are sequence
+/// batches in the time-major layout of types.hpp. forward() records a tape inside the object, so
+/// backward() must follow the forward() whose gradient it computes; acting uses a separate
+/// step_state and never touches the tape.
+template <NnScalar T, BackboneSpec Spec = backbone_spec>
+class backbone {
+  static_assert(Spec::embed > 0, "lans::nn::backbone: Spec::embed must be positive");
+  static_assert(Spec::gru_hidden > 0, "lans::nn::backbone: Spec::gru_hidden must be positive");
+  static_assert(Spec::mlp_hidden > 0, "lans::nn::backbone: Spec::mlp_hidden must be positive");
+  static_assert(Spec::mlp_layers >= 0, "lans::nn::backbone: Spec::mlp_layers must be non-negative");
+
+ public:
+  using scalar = T;
+  using spec = Spec;
+  using mlp_type = mlp_t<T, Spec::mlp_layers>;
+  static constexpr index embed = Spec::embed;          ///< embedding width
+  static constexpr index hidden = Spec::gru_hidden;    ///< GRU units
+  static constexpr index concat_dim = hidden + embed;  ///< rows of [g; e]
+
+  /// @brief Buffers and hidden state of the single-step (acting) form for a fixed batch.
+  struct step_state {
+    matrix<T> h;  ///< GRU state, hidden x batch; zero after construction and reset()
+    matrix<T> e1, c;
+    typename gru<T>::step_buffers gbuf;
+    typename mlp_type::workspace mlp_ws;
+    /// @brief Zeroes the hidden state (start of an episode).
+    void reset() { h.setZero(); }
+  };
+
+  /// @brief A network from `in` input to `out` output features, initialised from `seed` (see init()).
+  backbone(index in, index out, std::uint64_t seed = 0)
+      : emb1_(in, embed),
+        gru_(embed, hidden),
+        emb2_(in, embed),
+        mlp_(make_mlp<T, Spec::mlp_layers>(concat_dim, Spec::mlp_hidden, out)) {
+    off_gru_ = emb1_.param_count();
+    off_emb2_ = off_gru_ + gru_.param_count();
+    off_mlp_ = off_emb2_ + emb2_.param_count();
+    params_.resize(off_mlp_ + mlp_.param_count());
+    grads_.setZero(params_.size());
+    init(seed);
+  }
+
+  /// @brief Input features.
+  [[nodiscard]] index in_dim() const noexcept { return emb1_.in_dim(); }
+  /// @brief Output features.
+  [[nodiscard]] index out_dim() const noexcept { return mlp_.out_dim(); }
+  /// @brief Total parameters.
+  [[nodiscard]] index param_count() const noexcept { return params_.size(); }
+  /// @brief Flat parameters.
+  [[nodiscard]] vector<T>& params() noexcept { return params_; }
+  /// @brief Flat parameters.
+  [[nodiscard]] const vector<T>& params() const noexcept { return params_; }
+  /// @brief Flat gradients (same layout); backward() accumulates into them.
+  [[nodiscard]] vector<T>& grads() noexcept { return grads_; }
+  /// @brief Flat gradients (same layout).
+  [[nodiscard]] const vector<T>& grads() const noexcept { return grads_; }
+  /// @brief Sets the gradients to zero.
+  void zero_grad() { grads_.setZero(); }
+  /// @brief {in, out, embed, gru_hidden, mlp_hidden, mlp_layers, param_count}: what save/load compare.
+  [[nodiscard]] std::vector<std::int64_t> shape() const {
+    return {in_dim(), out_dim(), embed, hidden, Spec::mlp_hidden, Spec::mlp_layers, param_count()};
+  }
+
+  /// @brief Offsets of the parts in the flat layout: 0 embedding 1, 1 GRU, 2 embedding 2, 3 MLP.
+  [[nodiscard]] index offset(int part) const noexcept {
+    const index o[4] = {0, off_gru_, off_emb2_, off_mlp_};
+    return o[part];
+  }
+  /// @brief The first embedding.
+  [[nodiscard]] const dense<T>& embedding1() const noexcept { return emb1_; }
+  /// @brief The GRU.
+  [[nodiscard]] const gru<T>& recurrent() const noexcept { return gru_; }
+  /// @brief The second embedding.
+  [[nodiscard]] const dense<T>& embedding2() const noexcept { return emb2_; }
+  /// @brief The MLP head.
+  [[nodiscard]] const mlp_type& head() const noexcept { return mlp_; }
+
+  /// @brief Re-initialises all parameters from `seed`: each layer by PyTorch's default scheme
+  /// (uniform in +-1/sqrt(fan_in), GRU +-1/sqrt(H)), drawn from lans::rng(seed) in layout order.
+  void init(std::uint64_t seed) {
+    lans::rng g(seed);
+    T* p = params_.data();
+    emb1_.init(p, g);
+    gru_.init(p + off_gru_, g);
+    emb2_.init(p + off_emb2_, g);
+    mlp_.init(p + off_mlp_, g);
+  }
+
+  /// @brief Forward over a sequence batch; keeps the tape for backward().
+  /// @param x inputs, in x L*B, time-major (column t*B + b)
+  /// @param batch B
+  /// @param mask null (all steps valid) or 1 x L*B mask; padded steps carry the GRU state
+  /// @param h0 null (zero state) or hidden x B initial state
+  /// @return the outputs, out x L*B (valid until the next forward())
+  const matrix<T>& forward(const Eigen::Ref<const matrix<T>>& x, index batch,
+                           const row_mask<T>* mask = nullptr, const matrix<T>* h0 = nullptr) {
+    if (x.rows() != in_dim()) {
+      throw_invalid("lans::nn::backbone::forward", "x.rows()", x.rows(),
+                    "must equal in_dim " + std::to_string(in_dim()));
+    }
+    const index n = x.cols();
+    const T* p = params_.data();
+    x_ = x;
+    e1_.resize(embed, n);
+    c_.resize(concat_dim, n);
+    emb1_.forward(p, x_, e1_);
+    e1_ = e1_.cwiseMax(T(0));
+    gru_.forward(p + off_gru_, e1_, batch, mask, h0, gru_tape_, c_.topRows(hidden));
+    emb2_.forward(p + off_emb2_, x_, c_.bottomRows(embed));
+    c_.bottomRows(embed) = c_.bottomRows(embed).cwiseMax(T(0));
+    return mlp_.forward(p + off_mlp_, c_, mlp_ws_);
+  }
+
+  /// @brief Backward of the last forward() given dy = dL/dy (out x L*B).
+  ///
+  /// With grad_mode::params (or both) parameter gradients are added to grads(); with input (or both)
+  /// input_grad() holds dL/dx afterwards.
+  void backward(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::params) {
+    if (dy.rows() != out_dim() || dy.cols() != x_.cols()) {
+      throw_invalid("lans::nn::backbone::backward", "dy.cols()", dy.cols(),
+                    "must match the last forward's output");
+    }
+    const T* p = params_.data();
+    T* g = wants_params(mode) ? grads_.data() : nullptr;
+    const index n = x_.cols();
+    dc_.resize(concat_dim, n);
+    de1_.resize(embed, n);
+    de2_.resize(embed, n);
+    mlp_.backward(p + off_mlp_, g == nullptr ? nullptr : g + off_mlp_, c_, dy, mlp_ws_, dc_);
+    de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
+    gru_.backward(p + off_gru_, g == nullptr ? nullptr : g + off_gru_, e1_, c_.topRows(hidden),
+                  dc_.topRows(hidden), gru_tape_, de1_);
+    de1_ = (e1_.array() > T(0)).select(de1_, T(0));
+    if (g != nullptr) {
+      emb1_.backward_params(g, x_, de1_);
+      emb2_.backward_params(g + off_emb2_, x_, de2_);
+    }
+    if (wants_input(mode)) {
+      dx_.resize(in_dim(), n);
+      emb1_.backward_input(p, de1_, dx_);
+      emb2_.backward_input_add(p + off_emb2_, de2_, dx_);
+    }
+  }
+
+  /// @brief dL/dx of the last backward() that included grad_mode::input (in x L*B).
+  [[nodiscard]] const matrix<T>& input_grad() const noexcept { return dx_; }
+  /// @brief dL/dh0 of the last backward() (hidden x B).
+  [[nodiscard]] const matrix<T>& h0_grad() const noexcept { return gru_tape_.dh; }
+  /// @brief The outputs of the last forward().
+  [[nodiscard]] const matrix<T>& output() const noexcept { return mlp_ws_.act[mlp_type::size - 1]; }
+  /// @brief GRU outputs h_t of the last forward(), hidden x L*B; the last B columns are the final state.
+  [[nodiscard]] auto gru_output() const { return c_.topRows(hidden); }
+
+  /// @brief A step_state for `batch` parallel streams, hidden state zero; allocate it once, before acting.
+  [[nodiscard]] step_state make_step_state(index batch = 1) const {
+    if (batch <= 0) throw_invalid("lans::nn::backbone::make_step_state", "batch", batch, "must be positive");
+    step_state s;
+    s.h.setZero(hidden, batch);
+    s.e1.resize(embed, batch);
+    s.c.resize(concat_dim, batch);
+    s.gbuf.resize(hidden, batch);
+    mlp_.reserve(s.mlp_ws, batch);
+    return s;
+  }
+
+  /// @brief One time step for acting: advances s.h and returns the outputs (out x B, a reference into s).
+  ///
+  /// Performs no heap allocation when x is a plain matrix (or a contiguous block) of in x B.
+  const matrix<T>& step(const Eigen::Ref<const matrix<T>>& x, step_state& s) const {
+    const T* p = params_.data();
+    emb1_.forward(p, x, s.e1);
+    s.e1 = s.e1.cwiseMax(T(0));
+    gru_.step(p + off_gru_, s.e1, s.h, s.gbuf);
+    s.c.topRows(hidden) = s.h;
+    emb2_.forward(p + off_emb2_, x, s.c.bottomRows(embed));
+    s.c.bottomRows(embed) = s.c.bottomRows(embed).cwiseMax(T(0));
+    return mlp_.forward(p + off_mlp_, s.c, s.mlp_ws);
+  }
+
+ private:
+  dense<T> emb1_;
+  gru<T> gru_;
+  dense<T> emb2_;
+  mlp_type mlp_;
+  index off_gru_ = 0, off_emb2_ = 0, off_mlp_ = 0;
+  vector<T> params_, grads_;
+  // Tape of the last forward().
+  matrix<T> x_, e1_, c_;
+  typename gru<T>::tape gru_tape_;
+  typename mlp_type::workspace mlp_ws_;
+  // Backward scratch.
+  matrix<T> dc_, de1_, de2_, dx_;
+};
+
+}  // namespace lans::nn

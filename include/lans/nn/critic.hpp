@@ -1,0 +1,99 @@
+/// @file critic.hpp
+/// @brief SAC critic Q(o, a): the recurrent backbone on concat(observation, action) -> scalar.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "lans/core/error.hpp"
+#include "lans/nn/backbone.hpp"
+
+namespace lans::nn {
+
+/// @brief Critic sizes; the same backbone as the actor (App. B), weights not shared.
+struct critic_spec : backbone_spec {};
+
+/// @brief Q_phi(o_t, a_t, h_t): the backbone with input rows [obs; action] and one output row.
+template <NnScalar T, BackboneSpec Spec = critic_spec>
+class critic {
+ public:
+  using scalar = T;
+  using spec = Spec;
+  using backbone_type = backbone<T, Spec>;
+
+  /// @brief A critic for obs_dim observations and act_dim actions, parameters from `seed`.
+  critic(index obs_dim, index act_dim, std::uint64_t seed = 0)
+      : net_(checked(obs_dim, "obs_dim") + checked(act_dim, "act_dim"), 1, seed),
+        obs_(obs_dim),
+        act_(act_dim) {}
+
+  /// @brief Observation features.
+  [[nodiscard]] index obs_dim() const noexcept { return obs_; }
+  /// @brief Action dimensions.
+  [[nodiscard]] index act_dim() const noexcept { return act_; }
+  /// @brief The underlying backbone.
+  [[nodiscard]] backbone_type& net() noexcept { return net_; }
+  /// @brief The underlying backbone.
+  [[nodiscard]] const backbone_type& net() const noexcept { return net_; }
+  /// @brief Total parameters.
+  [[nodiscard]] index param_count() const noexcept { return net_.param_count(); }
+  /// @brief Flat parameters.
+  [[nodiscard]] vector<T>& params() noexcept { return net_.params(); }
+  /// @brief Flat parameters.
+  [[nodiscard]] const vector<T>& params() const noexcept { return net_.params(); }
+  /// @brief Flat gradients.
+  [[nodiscard]] vector<T>& grads() noexcept { return net_.grads(); }
+  /// @brief Flat gradients.
+  [[nodiscard]] const vector<T>& grads() const noexcept { return net_.grads(); }
+  /// @brief Sets the gradients to zero.
+  void zero_grad() { net_.zero_grad(); }
+  /// @brief The backbone's shape signature.
+  [[nodiscard]] std::vector<std::int64_t> shape() const { return net_.shape(); }
+
+  /// @brief Q over a sequence batch; returns 1 x L*B values (valid until the next forward).
+  /// @param obs observations, obs_dim x L*B, time-major
+  /// @param act actions, act_dim x L*B
+  /// @param batch B
+  /// @param mask null or 1 x L*B validity mask
+  /// @param h0 null or hidden x B initial state
+  const row_vector<T>& forward(const Eigen::Ref<const matrix<T>>& obs, const Eigen::Ref<const matrix<T>>& act,
+                               index batch, const row_mask<T>* mask = nullptr,
+                               const matrix<T>* h0 = nullptr) {
+    if (obs.rows() != obs_ || act.rows() != act_ || act.cols() != obs.cols()) {
+      throw_invalid("lans::nn::critic::forward", "act.cols()", act.cols(),
+                    "must equal obs.cols() with obs_dim x N observations and act_dim x N actions");
+    }
+    x_.resize(obs_ + act_, obs.cols());
+    x_.topRows(obs_) = obs;
+    x_.bottomRows(act_) = act;
+    q_ = net_.forward(x_, batch, mask, h0);
+    return q_;
+  }
+
+  /// @brief Backward of the last forward from dL/dQ (1 x L*B).
+  /// @param dq gradient with respect to the Q values
+  /// @param mode params (critic update), input (frozen critic in the actor loss: only action_grad()) or both
+  void backward(const Eigen::Ref<const row_vector<T>>& dq, grad_mode mode = grad_mode::params) {
+    net_.backward(Eigen::Map<const matrix<T>>(dq.data(), 1, dq.cols()), mode);
+  }
+
+  /// @brief dL/d action of the last backward with grad_mode::input or both (act_dim x L*B).
+  [[nodiscard]] auto action_grad() const { return net_.input_grad().bottomRows(act_); }
+  /// @brief dL/d obs of the last backward with grad_mode::input or both (obs_dim x L*B).
+  [[nodiscard]] auto obs_grad() const { return net_.input_grad().topRows(obs_); }
+  /// @brief The Q values of the last forward.
+  [[nodiscard]] const row_vector<T>& q() const noexcept { return q_; }
+
+ private:
+  static index checked(index v, const char* name) {
+    if (v <= 0) throw_invalid("lans::nn::critic", name, v, "must be positive");
+    return v;
+  }
+
+  backbone_type net_;
+  index obs_, act_;
+  matrix<T> x_;
+  row_vector<T> q_;
+};
+
+}  // namespace lans::nn

@@ -1,0 +1,257 @@
+/// @file gru.hpp
+/// @brief One-layer GRU over a time-major sequence batch, with BPTT, validity masks and a single-step form.
+#pragma once
+
+#include <cmath>
+
+#include "lans/core/error.hpp"
+#include "lans/core/random.hpp"
+#include "lans/nn/layer_concepts.hpp"
+
+namespace lans::nn {
+
+/// @brief Gated recurrent unit with PyTorch's gate convention (order r, z, n):
+///
+///     r = sigma(W_ir x + b_ir + W_hr h + b_hr)
+///     z = sigma(W_iz x + b_iz + W_hz h + b_hz)
+///     n = tanh(W_in x + b_in + r * (W_hn h + b_hn))
+///     h' = (1 - z) * n + z * h
+///
+/// Flat parameter layout: W_ih (3H x in, rows r|z|n), W_hh (3H x H), b_ih (3H), b_hh (3H); all
+/// column-major, so PyTorch's `weight_ih_l0` etc. copy over unchanged. On a padded step (mask 0) the
+/// state is carried, h_t = h_{t-1}, and no gate sees a gradient, so padding after the end of an episode
+/// does not change the valid steps' gradients.
+template <NnScalar T>
+class gru {
+ public:
+  using scalar = T;
+
+  /// @brief What the forward pass keeps for the backward pass (owned by the caller, reused across calls).
+  struct tape {
+    matrix<T> gx;       ///< W_ih x + b_ih, 3H x N
+    matrix<T> gates;    ///< r, z, n after their nonlinearities, 3H x N
+    matrix<T> ghn;      ///< W_hn h + b_hn, H x N (needed for dL/dr)
+    matrix<T> h0;       ///< initial state, H x B
+    matrix<T> gh;       ///< per-step scratch, 3H x B
+    matrix<T> dgx;      ///< dL/d(W_ih x + b_ih), 3H x N
+    matrix<T> dgh;      ///< dL/d(W_hh h + b_hh), 3H x N
+    matrix<T> dh;       ///< running dL/dh, H x B; after backward it holds dL/dh0
+    matrix<T> dh_next;  ///< scratch, H x B
+    row_mask<T> mask;   ///< copy of the mask (empty: all valid)
+    index batch = 0;
+  };
+
+  /// @brief Buffers of the single-step form; a preallocated instance makes step() allocation-free.
+  struct step_buffers {
+    matrix<T> gx, gh, gates, ghn, h_new;
+    /// @brief Sizes the buffers for a batch of `batch` columns.
+    void resize(index hidden, index batch) {
+      gx.resize(3 * hidden, batch);
+      gh.resize(3 * hidden, batch);
+      gates.resize(3 * hidden, batch);
+      ghn.resize(hidden, batch);
+      h_new.resize(hidden, batch);
+    }
+  };
+
+  /// @brief A placeholder with no units.
+  gru() = default;
+  /// @brief A GRU from `in` input features to `hidden` units; both positive.
+  gru(index in, index hidden) : in_(in), h_(hidden) {
+    if (in <= 0) throw_invalid("lans::nn::gru", "in", in, "must be positive");
+    if (hidden <= 0) throw_invalid("lans::nn::gru", "hidden", hidden, "must be positive");
+  }
+
+  /// @brief Input features.
+  [[nodiscard]] index in_dim() const noexcept { return in_; }
+  /// @brief Hidden units (also the output features).
+  [[nodiscard]] index hidden_dim() const noexcept { return h_; }
+  /// @brief Output features (= hidden units).
+  [[nodiscard]] index out_dim() const noexcept { return h_; }
+  /// @brief 3H*in + 3H*H + 6H.
+  [[nodiscard]] index param_count() const noexcept { return 3 * h_ * in_ + 3 * h_ * h_ + 6 * h_; }
+
+  /// @brief W_ih inside the flat parameters.
+  [[nodiscard]] Eigen::Map<const matrix<T>> w_ih(const T* p) const { return {p, 3 * h_, in_}; }
+  /// @brief W_hh inside the flat parameters.
+  [[nodiscard]] Eigen::Map<const matrix<T>> w_hh(const T* p) const { return {p + 3 * h_ * in_, 3 * h_, h_}; }
+  /// @brief b_ih inside the flat parameters.
+  [[nodiscard]] Eigen::Map<const vector<T>> b_ih(const T* p) const {
+    return {p + 3 * h_ * (in_ + h_), 3 * h_};
+  }
+  /// @brief b_hh inside the flat parameters.
+  [[nodiscard]] Eigen::Map<const vector<T>> b_hh(const T* p) const {
+    return {p + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_};
+  }
+
+  /// @brief PyTorch's scheme: every parameter uniform in [-1/sqrt(H), 1/sqrt(H)), drawn in layout order.
+  void init(T* p, lans::rng& g) const {
+    const double k = 1.0 / std::sqrt(static_cast<double>(h_));
+    for (index i = 0; i < param_count(); ++i) p[i] = lans::random::uniform<T>(g, T(-k), T(k));
+  }
+
+  /// @brief Runs the GRU over x (in x L*B, time-major) and writes every h_t into out (H x L*B).
+  /// @param p flat parameters
+  /// @param x inputs, column t*B + b
+  /// @param batch B, the number of sequences; x.cols() must be a multiple of it
+  /// @param mask null (all valid) or 1 x L*B validity mask
+  /// @param h0 null (zero state) or H x B initial state
+  /// @param tp tape for backward()
+  /// @param out H x L*B outputs; may be a block of a larger buffer (the backbone's concat)
+  void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
+               const matrix<T>* h0, tape& tp, Eigen::Ref<matrix<T>> out) const {
+    const index n = x.cols();
+    check_shapes(x, batch, mask, h0, out.rows(), out.cols());
+    tp.batch = batch;
+    tp.gx.resize(3 * h_, n);
+    tp.gates.resize(3 * h_, n);
+    tp.ghn.resize(h_, n);
+    tp.gh.resize(3 * h_, batch);
+    tp.h0.resize(h_, batch);
+    if (h0 != nullptr) {
+      tp.h0 = *h0;
+    } else {
+      tp.h0.setZero();
+    }
+    if (mask != nullptr) {
+      tp.mask = *mask;
+    } else {
+      tp.mask.resize(0);
+    }
+    // The input projection of all L*B columns is one large GEMM; only W_hh h stays inside the loop.
+    tp.gx.noalias() = w_ih(p) * x;
+    tp.gx.colwise() += b_ih(p);
+    const index steps = n / batch;
+    for (index t = 0; t < steps; ++t) {
+      const index c0 = t * batch;
+      auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
+                          : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - batch, batch));
+      tp.gh.noalias() = w_hh(p) * hprev;
+      tp.gh.colwise() += b_hh(p);
+      cell(tp.gx.middleCols(c0, batch), tp.gh, hprev, tp.gates.middleCols(c0, batch),
+           tp.ghn.middleCols(c0, batch), out.middleCols(c0, batch));
+      if (tp.mask.size() != 0) carry_masked(tp.mask.segment(c0, batch), hprev, out.middleCols(c0, batch));
+    }
+  }
+
+  /// @brief BPTT through the last forward() with the same p, x and out.
+  /// @param p flat parameters
+  /// @param g null (input gradient only, e.g. a frozen critic) or the flat gradient to accumulate into
+  /// @param x the inputs given to forward()
+  /// @param out the outputs written by forward()
+  /// @param dout dL/d out (H x L*B), the gradient from the layers above
+  /// @param tp the tape of the forward pass; afterwards tp.dh holds dL/dh0
+  /// @param dx receives dL/dx (in x L*B)
+  void backward(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x,
+                const Eigen::Ref<const matrix<T>>& out, const Eigen::Ref<const matrix<T>>& dout, tape& tp,
+                Eigen::Ref<matrix<T>> dx) const {
+    const index n = x.cols();
+    const index b = tp.batch;
+    const index steps = n / b;
+    tp.dgx.resize(3 * h_, n);
+    tp.dgh.resize(3 * h_, n);
+    tp.dh.setZero(h_, b);
+    tp.dh_next.resize(h_, b);
+    const auto whh = w_hh(p);
+    for (index t = steps - 1; t >= 0; --t) {
+      const index c0 = t * b;
+      auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
+                          : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - b, b));
+      tp.dh += dout.middleCols(c0, b);
+      const auto gates = tp.gates.middleCols(c0, b);
+      const auto r = gates.topRows(h_).array();
+      const auto z = gates.middleRows(h_, h_).array();
+      const auto nn = gates.bottomRows(h_).array();
+      const auto dh = tp.dh.array();
+      auto dgx = tp.dgx.middleCols(c0, b);
+      auto dgh = tp.dgh.middleCols(c0, b);
+      // da_n: gradient at the pre-activation of n; W_in x sees it directly, W_hn h through r.
+      dgx.bottomRows(h_).array() = dh * (T(1) - z) * (T(1) - nn * nn);
+      dgh.bottomRows(h_).array() = dgx.bottomRows(h_).array() * r;
+      dgh.topRows(h_).array() =
+          dgx.bottomRows(h_).array() * tp.ghn.middleCols(c0, b).array() * r * (T(1) - r);
+      dgh.middleRows(h_, h_).array() = dh * (hprev.array() - nn) * z * (T(1) - z);
+      dgx.topRows(2 * h_) = dgh.topRows(2 * h_);
+      tp.dh_next.array() = dh * z;
+      tp.dh_next.noalias() += whh.transpose() * dgh;
+      if (tp.mask.size() != 0) {
+        for (index j = 0; j < b; ++j) {
+          if (tp.mask(c0 + j) == T(0)) {
+            dgx.col(j).setZero();
+            dgh.col(j).setZero();
+            tp.dh_next.col(j) = tp.dh.col(j);
+          }
+        }
+      }
+      tp.dh.swap(tp.dh_next);
+    }
+    if (g != nullptr) {
+      Eigen::Map<matrix<T>> gwih(g, 3 * h_, in_);
+      Eigen::Map<matrix<T>> gwhh(g + 3 * h_ * in_, 3 * h_, h_);
+      Eigen::Map<vector<T>> gbih(g + 3 * h_ * (in_ + h_), 3 * h_);
+      Eigen::Map<vector<T>> gbhh(g + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_);
+      gwih.noalias() += tp.dgx * x.transpose();
+      gbih.noalias() += tp.dgx.rowwise().sum();
+      // h_{t-1} of step t is out's step t-1 (and h0 for t = 0): one GEMM over all later steps.
+      if (n > b) gwhh.noalias() += tp.dgh.rightCols(n - b) * out.leftCols(n - b).transpose();
+      gwhh.noalias() += tp.dgh.leftCols(b) * tp.h0.transpose();
+      gbhh.noalias() += tp.dgh.rowwise().sum();
+    }
+    dx.noalias() = w_ih(p).transpose() * tp.dgx;
+  }
+
+  /// @brief One time step for acting: h (H x B) is replaced by the next state; x is in x B.
+  void step(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> h,
+            step_buffers& buf) const {
+    buf.gx.noalias() = w_ih(p) * x;
+    buf.gx.colwise() += b_ih(p);
+    buf.gh.noalias() = w_hh(p) * h;
+    buf.gh.colwise() += b_hh(p);
+    cell(buf.gx, buf.gh, h, buf.gates, buf.ghn, buf.h_new);
+    h = buf.h_new;
+  }
+
+ private:
+  // One expression per gate so that step() and forward() round identically.
+  template <class Gx, class Gh, class Hp, class Gates, class Ghn, class Out>
+  void cell(const Gx& gx, const Gh& gh, const Hp& hprev, Gates&& gates, Ghn&& ghn, Out&& out) const {
+    gates.topRows(2 * h_).array() = (gx.topRows(2 * h_) + gh.topRows(2 * h_)).array().logistic();
+    ghn = gh.bottomRows(h_);
+    gates.bottomRows(h_).array() =
+        (gx.bottomRows(h_).array() + gates.topRows(h_).array() * gh.bottomRows(h_).array()).tanh();
+    out.array() = gates.bottomRows(h_).array() +
+                  gates.middleRows(h_, h_).array() * (hprev.array() - gates.bottomRows(h_).array());
+  }
+
+  template <class M, class Hp, class Out>
+  static void carry_masked(const M& m, const Hp& hprev, Out&& out) {
+    for (index j = 0; j < m.size(); ++j) {
+      if (m(j) == T(0)) out.col(j) = hprev.col(j);
+    }
+  }
+
+  void check_shapes(const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
+                    const matrix<T>* h0, index out_rows, index out_cols) const {
+    constexpr const char* where = "lans::nn::gru::forward";
+    if (x.rows() != in_)
+      throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_));
+    if (batch <= 0) throw_invalid(where, "batch", batch, "must be positive");
+    if (x.cols() % batch != 0 || x.cols() == 0) {
+      throw_invalid(where, "x.cols()", x.cols(),
+                    "must be a positive multiple of batch " + std::to_string(batch));
+    }
+    if (mask != nullptr && mask->size() != x.cols()) {
+      throw_invalid(where, "mask.size()", mask->size(), "must equal x.cols() " + std::to_string(x.cols()));
+    }
+    if (h0 != nullptr && (h0->rows() != h_ || h0->cols() != batch)) {
+      throw_invalid(where, "h0.rows()", h0->rows(), "and h0.cols() must be hidden x batch");
+    }
+    if (out_rows != h_ || out_cols != x.cols())
+      throw_invalid(where, "out.rows()", out_rows, "must be hidden x x.cols()");
+  }
+
+  index in_ = 0;
+  index h_ = 0;
+};
+
+}  // namespace lans::nn

@@ -1,0 +1,36 @@
+/// @file parallel.hpp
+/// @brief Runs two independent tasks on two threads when OpenMP is enabled, else one after the other.
+#pragma once
+
+#include <utility>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace lans::nn {
+
+/// @brief Calls f() and g() concurrently under OpenMP (e.g. the passes of the twin critics), serially
+/// otherwise.
+///
+/// Inside the parallel region Eigen's products run single-threaded, so the two tasks do not
+/// oversubscribe the cores. The callers must not share writable state.
+template <class F, class G>
+void parallel_invoke(F&& f, G&& g) {
+#ifdef _OPENMP
+  if (omp_get_max_threads() > 1 && !omp_in_parallel()) {
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      { std::forward<F>(f)(); }
+#pragma omp section
+      { std::forward<G>(g)(); }
+    }
+    return;
+  }
+#endif
+  std::forward<F>(f)();
+  std::forward<G>(g)();
+}
+
+}  // namespace lans::nn
