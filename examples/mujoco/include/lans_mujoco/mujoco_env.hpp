@@ -108,6 +108,13 @@ class mujoco_env {
     return r;
   }
 
+  /// @brief The current flat state (what the last reset or step returned).
+  [[nodiscard]] state_type state() const {
+    state_type s;
+    task().observe(s);
+    return s;
+  }
+
   /// @brief Lower action bounds (the actuators' ctrlrange).
   [[nodiscard]] action_type action_low() const { return low_; }
   /// @brief Upper action bounds (the actuators' ctrlrange).

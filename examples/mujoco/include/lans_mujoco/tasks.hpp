@@ -1,0 +1,127 @@
+/// @file tasks.hpp
+/// @brief The asynchronous MuJoCo suite by name (`async-halfcheetah`, …) and per-channel renewal setup.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
+#include "lans/amdp/async_env.hpp"
+#include "lans/renewal/any_process.hpp"
+#include "lans/renewal/discrete_gamma.hpp"
+#include "lans/renewal/from_string.hpp"
+#include "lans_mujoco/ant.hpp"
+#include "lans_mujoco/half_cheetah.hpp"
+#include "lans_mujoco/hopper.hpp"
+#include "lans_mujoco/reacher.hpp"
+#include "lans_mujoco/walker2d.hpp"
+
+namespace lans_mujoco {
+
+/// @brief The suite's names, in the paper's order; `async-ant-nocontact` is Ant's 27-dim option.
+inline constexpr std::array<std::string_view, 6> task_names{"async-halfcheetah", "async-hopper",
+                                                            "async-walker2d",    "async-ant",
+                                                            "async-reacher",     "async-ant-nocontact"};
+
+/// @brief `task_names` joined by ", " (for error messages and `--help`).
+[[nodiscard]] inline std::string task_list() {
+  std::string s;
+  for (std::string_view n : task_names) s.append(s.empty() ? "" : ", ").append(n);
+  return s;
+}
+
+/// @brief Calls `f(std::type_identity<Task>{})` for the raw task named `name`; throws
+/// `std::invalid_argument` naming the bad name and listing the valid ones.
+///
+/// The training program wraps the type itself, e.g. `make_async<typename decltype(t)::type>(spec)`.
+template <class F>
+decltype(auto) with_task(std::string_view name, F&& f) {
+  if (name == "async-halfcheetah") return std::forward<F>(f)(std::type_identity<half_cheetah>{});
+  if (name == "async-hopper") return std::forward<F>(f)(std::type_identity<hopper>{});
+  if (name == "async-walker2d") return std::forward<F>(f)(std::type_identity<walker2d>{});
+  if (name == "async-ant") return std::forward<F>(f)(std::type_identity<ant>{});
+  if (name == "async-reacher") return std::forward<F>(f)(std::type_identity<reacher>{});
+  if (name == "async-ant-nocontact") return std::forward<F>(f)(std::type_identity<ant_no_contact>{});
+  throw std::invalid_argument("lans_mujoco::with_task: unknown task \"" + std::string(name) +
+                              "\"; valid tasks: " + task_list());
+}
+
+/// @brief The paper's default channel process (Sec. 5.1): capped discretised Gamma(1,1), cap 4, λ = 0.39170.
+[[nodiscard]] inline lans::renewal::discrete_gamma default_renewal() {
+  return lans::renewal::discrete_gamma::paper();
+}
+
+/// @brief A task wrapped asynchronously with the same compile-time renewal type on every channel.
+template <class Task, class Renewal = lans::renewal::discrete_gamma>
+using async_task = lans::async_env<Task, Renewal>;
+
+/// @brief A task wrapped with processes chosen by name at run time (see `channel_renewals`).
+template <class Task>
+using dynamic_async_task = lans::async_env<Task, lans::renewal::any_process>;
+
+/// @brief The paper's setting: every channel read by `default_renewal()`.
+template <class Task>
+[[nodiscard]] async_task<Task> make_paper_async(Task env = Task{}, lans::async_options options = {}) {
+  return async_task<Task>(std::move(env), default_renewal(), options);
+}
+
+/// @brief Index of the channel called `name` in `Task::channel_names`; throws listing the valid names.
+template <class Task>
+[[nodiscard]] int channel_index(std::string_view name) {
+  for (std::size_t i = 0; i < Task::channel_names.size(); ++i) {
+    if (Task::channel_names[i] == name) return static_cast<int>(i);
+  }
+  std::string valid;
+  for (std::string_view n : Task::channel_names) valid.append(valid.empty() ? "" : ", ").append(n);
+  throw std::invalid_argument("lans_mujoco::channel_index: task " + std::string(Task::name) +
+                              " has no channel \"" + std::string(name) + "\"; its channels are: " + valid);
+}
+
+/// @brief Per-channel processes from a run-time spec: `;`-separated entries, each either a process
+/// (the default for every channel, e.g. `gamma(1,1,4)`) or `channel=process` (e.g. `rootz=always`).
+///
+/// Later entries override earlier ones; an empty spec is the paper's default. Process syntax is
+/// `lans::renewal::from_string`'s. Throws `std::invalid_argument` naming a bad channel or process.
+template <class Task>
+[[nodiscard]] std::array<lans::renewal::any_process, static_cast<std::size_t>(Task::space_type::n_channels)>
+channel_renewals(std::string_view spec) {
+  constexpr std::size_t n = static_cast<std::size_t>(Task::space_type::n_channels);
+  auto trim = [](std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+  };
+  const lans::renewal::any_process paper(default_renewal(), "gamma(1,1,4)");
+  auto out = [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<lans::renewal::any_process, n>{((void)I, paper)...};
+  }
+  (std::make_index_sequence<n>{});
+  while (!spec.empty()) {
+    const std::size_t semi = spec.find(';');
+    const std::string_view entry = trim(spec.substr(0, semi));
+    spec = semi == std::string_view::npos ? std::string_view{} : spec.substr(semi + 1);
+    if (entry.empty()) continue;
+    const std::size_t eq = entry.find('=');
+    if (eq == std::string_view::npos) {
+      const auto p = lans::renewal::from_string(entry);
+      for (auto& r : out) r = p;
+    } else {
+      const int i = channel_index<Task>(trim(entry.substr(0, eq)));
+      out[static_cast<std::size_t>(i)] = lans::renewal::from_string(trim(entry.substr(eq + 1)));
+    }
+  }
+  return out;
+}
+
+/// @brief A task wrapped with per-channel processes parsed from `spec` (see `channel_renewals`).
+template <class Task>
+[[nodiscard]] dynamic_async_task<Task> make_async(std::string_view spec, Task env = Task{},
+                                                  lans::async_options options = {}) {
+  return dynamic_async_task<Task>(std::move(env), channel_renewals<Task>(spec), options);
+}
+
+}  // namespace lans_mujoco
