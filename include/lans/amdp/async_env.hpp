@@ -76,12 +76,16 @@ class async_env {
 
   /// @brief Wraps `env`; a single process is copied to every channel, a `per_channel` list is used as is.
   async_env(Env env, Renewals renewals, async_options options = {})
-      : env_(std::move(env)), renewals_(expand(std::move(renewals))), options_(validated(options)) {}
+      : env_(std::move(env)), renewals_(expand(std::move(renewals))), options_(validated(options)) {
+    clear_observation();
+  }
 
   /// @brief Wraps `env` with one process of the same type but its own parameters per channel.
   async_env(Env env, std::array<Renewals, static_cast<std::size_t>(n_channels)> renewals,
             async_options options = {}) requires RenewalProcess<Renewals>
-      : env_(std::move(env)), renewals_(std::move(renewals)), options_(validated(options)) {}
+      : env_(std::move(env)), renewals_(std::move(renewals)), options_(validated(options)) {
+    clear_observation();
+  }
 
   /// @brief Resets the MDP from `g` and starts every channel (see `episode_start`); returns o_0.
   const observation_type& reset(rng& g) {
@@ -131,9 +135,7 @@ class async_env {
         read(i, r.state);
         countdown_[idx(i)] = proc.sample_interval(renewal_rng_);
       } else {
-        obs_.received[i] = false;
-        obs_.delta[i] += 1;
-        channel(obs_.values, i).setZero();
+        set_null(i);
       }
     });
     return step_type{obs_, r.reward, r.terminated, r.truncated};
@@ -214,22 +216,37 @@ class async_env {
     }
   }
 
+  // Before the first reset the observation is "nothing read yet".
+  void clear_observation() {
+    obs_.values.setZero();
+    obs_.imputed.setZero();
+    obs_.actions.setZero();
+    obs_.received.setConstant(false);
+    obs_.delta.setZero();
+  }
+
   static async_options validated(async_options o) {
     require_positive("lans::async_env", "delta_scale", o.delta_scale);
     return o;
   }
 
-  template <class Derived>
-  static auto channel(Eigen::MatrixBase<Derived>& x, int i) {
-    return x.segment(space_type::offset(i), space_type::channel_dim(i));
-  }
-
+  // Element loops rather than run-time-sized segments: channels are a few coordinates, and GCC 12
+  // otherwise warns about Eigen's (never taken) packet path on small fixed vectors.
   void read(int i, const state_type& s) {
     obs_.received[i] = true;
     obs_.delta[i] = 0;
-    const auto seg = s.segment(space_type::offset(i), space_type::channel_dim(i));
-    channel(obs_.values, i) = seg;
-    channel(obs_.imputed, i) = seg;
+    const int off = space_type::offset(i), dim = space_type::channel_dim(i);
+    for (int j = off; j < off + dim; ++j) {
+      obs_.values[j] = s[j];
+      obs_.imputed[j] = s[j];
+    }
+  }
+
+  void set_null(int i) {
+    obs_.received[i] = false;
+    obs_.delta[i] += 1;
+    const int off = space_type::offset(i), dim = space_type::channel_dim(i);
+    for (int j = off; j < off + dim; ++j) obs_.values[j] = scalar_type(0);
   }
 
   static void check_state(const state_type& s, const char* when) {

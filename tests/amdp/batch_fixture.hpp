@@ -1,0 +1,100 @@
+// Records rollouts of an async_env and cuts them into a sequence_batch with correct prefixes, the way
+// a sequence replay does, so noise-policy tests run on real AMDP data.
+#pragma once
+
+#include <vector>
+
+#include "lans/amdp/async_env.hpp"
+#include "lans/amdp/sequence_batch.hpp"
+#include "lans/core/random.hpp"
+
+namespace lans_test {
+
+template <class A>
+struct recorded_episode {
+  std::vector<typename A::observation_type> obs;  // o_0 … o_T
+};
+
+// One episode under uniformly random actions.
+template <class A>
+recorded_episode<A> record_episode(A& amdp, lans::rng& g) {
+  recorded_episode<A> ep;
+  ep.obs.push_back(amdp.reset(g));
+  const auto lo = amdp.env().action_low(), hi = amdp.env().action_high();
+  for (bool done = false; !done;) {
+    typename A::action_type a;
+    for (int j = 0; j < A::action_dim; ++j) a[j] = lans::random::uniform(g, lo[j], hi[j]);
+    const auto r = amdp.step(a);
+    ep.obs.push_back(r.observation);
+    done = r.terminated || r.truncated;
+  }
+  return ep;
+}
+
+// B windows of length L at random starts (window start 0 gets the ⊥ prefix with δ = 0).
+template <class A>
+lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_batch(const recorded_episode<A>& ep,
+                                                                              int B, int L, lans::rng& g) {
+  lans::sequence_batch<typename A::scalar_type, typename A::space_type> batch;
+  batch.resize(B, L);
+  const int T = static_cast<int>(ep.obs.size());
+  for (int b = 0; b < B; ++b) {
+    const int start = static_cast<int>(lans::random::uniform_index(g, static_cast<std::uint64_t>(T - L + 1)));
+    if (start == 0) {
+      batch.prefix_imputed.col(b).setZero();
+      batch.prefix_delta.col(b).setZero();
+    } else {
+      batch.prefix_imputed.col(b) = ep.obs[static_cast<std::size_t>(start - 1)].imputed;
+      batch.prefix_delta.col(b) = ep.obs[static_cast<std::size_t>(start - 1)].delta;
+    }
+    for (int t = 0; t < L; ++t) {
+      const auto& o = ep.obs[static_cast<std::size_t>(start + t)];
+      const auto c = batch.column(t, b);
+      batch.values.col(c) = o.values;
+      batch.received.col(c) = o.received;
+      batch.delta.col(c) = o.delta;
+      batch.imputed.col(c) = o.imputed;
+    }
+  }
+  return batch;
+}
+
+// Hold-last by definition: search backwards for the last received reading, into the prefix. Returns
+// the column of that reading (-1: the prefix) and sets `delta`.
+template <class Batch>
+Eigen::Index brute_force_source(const Batch& batch, int t, int b, int i, int& delta) {
+  for (int u = t; u >= 0; --u) {
+    const auto c = batch.column(u, b);
+    if (batch.received(i, c)) {
+      delta = t - u;
+      return c;
+    }
+  }
+  delta = batch.prefix_delta(i, b) + t + 1;
+  return -1;
+}
+
+// Checks imputed values and δ of `masked` against the definition, with readings from `recorded`.
+template <class Batch>
+void check_against_brute_force(const Batch& recorded, const Batch& masked) {
+  using Space = typename Batch::space_type;
+  Batch probe = recorded;
+  probe.received = masked.received;
+  for (int b = 0; b < masked.batch; ++b)
+    for (int t = 0; t < masked.length; ++t)
+      for (int i = 0; i < Space::n_channels; ++i) {
+        int d = 0;
+        const auto src = brute_force_source(probe, t, b, i, d);
+        const auto c = masked.column(t, b);
+        const int off = Space::offset(i), dim = Space::channel_dim(i);
+        CHECK(masked.delta(i, c) == d);
+        if (src < 0) {
+          CHECK(masked.imputed.col(c).segment(off, dim) == recorded.prefix_imputed.col(b).segment(off, dim));
+        } else {
+          CHECK(masked.imputed.col(c).segment(off, dim) == recorded.values.col(src).segment(off, dim));
+        }
+        if (!masked.received(i, c)) CHECK(masked.values.col(c).segment(off, dim).isZero());
+      }
+}
+
+}  // namespace lans_test

@@ -1,0 +1,96 @@
+#include "lans/nn/backbone.hpp"
+
+#include <doctest/doctest.h>
+
+#include "fd_check.hpp"
+
+using namespace lans::nn;
+using lans_test::tiny_spec;
+
+struct narrow_spec : backbone_spec {
+  static constexpr int gru_hidden = 64;
+};
+
+static_assert(BackboneSpec<backbone_spec> && BackboneSpec<narrow_spec> && BackboneSpec<tiny_spec>);
+static_assert(!BackboneSpec<int>);
+static_assert(Network<backbone<float>> && Network<backbone<double, tiny_spec>>);
+static_assert(!Network<dense<float>>);
+static_assert(backbone<float, narrow_spec>::hidden == 64 && backbone<float, narrow_spec>::embed == 32);
+
+TEST_CASE("backbone has the paper's sizes by default") {
+  backbone<float> net(40, 12);
+  const Eigen::Index expect = (40 * 32 + 32) + 3 * 128 * (32 + 128 + 2) + (40 * 32 + 32) + (160 * 256 + 256) +
+                       (256 * 256 + 256) + (256 * 12 + 12);
+  CHECK(net.param_count() == expect);
+  CHECK(net.shape() == std::vector<std::int64_t>{40, 12, 32, 128, 256, 2, expect});
+}
+
+TEST_CASE_TEMPLATE("backbone init is a function of the seed", T, float, double) {
+  backbone<T, tiny_spec> a(3, 2, 42), b(3, 2, 42), c(3, 2, 43);
+  CHECK(a.params() == b.params());
+  CHECK(a.params() != c.params());
+  c.init(42);
+  CHECK(a.params() == c.params());
+}
+
+TEST_CASE("backbone gradients match finite differences over padded sequences with h0") {
+  const Eigen::Index in = 3, out = 4, L = 4, B = 3;
+  backbone<double, tiny_spec> net(in, out, 8);
+  net.params() *= 2.0;
+  matrix<double> x = matrix<double>::Random(in, L * B), w = matrix<double>::Random(out, L * B);
+  matrix<double> h0 = matrix<double>::Random(tiny_spec::gru_hidden, B);
+  const row_mask<double> mask = lans_test::test_mask(L, B);
+  net.forward(x, B, &mask, &h0);
+  net.zero_grad();
+  net.backward(w, grad_mode::both);
+  const vector<double> g = net.grads();
+  const matrix<double> dx = net.input_grad();
+  auto loss = [&] { return (net.forward(x, B, &mask, &h0).array() * w.array()).sum(); };
+  CHECK(lans_test::fd_max_rel_err(net.params(), g, loss) < 1e-6);
+  Eigen::Map<vector<double>> xf(x.data(), x.size());
+  Eigen::Map<const vector<double>> dxf(dx.data(), dx.size());
+  CHECK(lans_test::fd_max_rel_err(xf, dxf, loss) < 1e-6);
+
+  SUBCASE("grad_mode::input leaves the parameter gradients untouched") {
+    net.forward(x, B, &mask, &h0);
+    net.zero_grad();
+    net.backward(w, grad_mode::input);
+    CHECK(net.grads().isZero());
+    CHECK((net.input_grad() - dx).cwiseAbs().maxCoeff() < 1e-12);
+  }
+  SUBCASE("grad_mode::params gives the same parameter gradients; gradients accumulate") {
+    net.forward(x, B, &mask, &h0);
+    net.zero_grad();
+    net.backward(w, grad_mode::params);
+    CHECK((net.grads() - g).cwiseAbs().maxCoeff() < 1e-12);
+    net.backward(w, grad_mode::params);
+    CHECK((net.grads() - 2 * g).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}
+
+TEST_CASE_TEMPLATE("backbone single steps with carried state equal the sequence forward", T, float, double) {
+  const Eigen::Index in = 40, out = 12, L = 16;
+  for (Eigen::Index B : {1, 4}) {
+    backbone<T> net(in, out, 5);
+    matrix<T> x = matrix<T>::Random(in, L * B);
+    const matrix<T> y = net.forward(x, B);
+    auto s = net.make_step_state(B);
+    T worst = 0;
+    for (Eigen::Index t = 0; t < L; ++t) {
+      const matrix<T>& ys = net.step(x.middleCols(t * B, B), s);
+      worst = std::max(worst, (ys - y.middleCols(t * B, B)).cwiseAbs().maxCoeff());
+    }
+    CAPTURE(B);
+    CHECK(worst <= T(1e-6));
+    CHECK((s.h - net.gru_output().rightCols(B)).cwiseAbs().maxCoeff() <= T(1e-6));
+    s.reset();
+    CHECK(s.h.isZero());
+  }
+}
+
+TEST_CASE("backbone rejects inputs of the wrong width") {
+  backbone<float, tiny_spec> net(3, 2);
+  matrix<float> x(4, 6);
+  CHECK_THROWS_WITH_AS(net.forward(x, 2), doctest::Contains("x.rows() = 4"), std::invalid_argument);
+  CHECK_THROWS_AS(net.make_step_state(0), std::invalid_argument);
+}

@@ -1,0 +1,7 @@
+foreach(t noise_family lans_masking dae_masking gaussian_noise no_noise noise_concepts)
+  lans_add_test(test_noise_${t} SOURCES test_${t}.cpp)
+endforeach()
+target_include_directories(test_noise_lans_masking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../amdp)
+target_include_directories(test_noise_dae_masking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../amdp)
+target_include_directories(test_noise_gaussian_noise PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../amdp)
+target_include_directories(test_noise_no_noise PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../amdp)

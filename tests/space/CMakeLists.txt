@@ -1,0 +1,2 @@
+lans_add_test(test_space_signaled_space SOURCES test_signaled_space.cpp)
+lans_add_test(test_space_space_concepts SOURCES test_space_concepts.cpp)
