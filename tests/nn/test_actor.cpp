@@ -2,8 +2,8 @@
 // into an exception (also in release builds) so that the acting test sees them too.
 #include <stdexcept>
 #define EIGEN_RUNTIME_NO_MALLOC
-#define eigen_assert(x) \
-  do {                  \
+#define eigen_assert(x)                                    \
+  do {                                                     \
     if (!(x)) throw std::logic_error("eigen_assert: " #x); \
   } while (false)
 

@@ -20,7 +20,7 @@ static_assert(backbone<float, narrow_spec>::hidden == 64 && backbone<float, narr
 TEST_CASE("backbone has the paper's sizes by default") {
   backbone<float> net(40, 12);
   const Eigen::Index expect = (40 * 32 + 32) + 3 * 128 * (32 + 128 + 2) + (40 * 32 + 32) + (160 * 256 + 256) +
-                       (256 * 256 + 256) + (256 * 12 + 12);
+                              (256 * 256 + 256) + (256 * 12 + 12);
   CHECK(net.param_count() == expect);
   CHECK(net.shape() == std::vector<std::int64_t>{40, 12, 32, 128, 256, 2, expect});
 }

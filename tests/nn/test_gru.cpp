@@ -27,7 +27,8 @@ TEST_CASE_TEMPLATE("gru step follows PyTorch's r, z, n equations", T, float, dou
     auto sig = [](T v) { return T(1) / (T(1) + std::exp(-v)); };
     const T r = sig(wi.row(k).dot(x.col(0)) + bi(k) + wh.row(k).dot(h_in.col(0)) + bh(k));
     const T z = sig(wi.row(3 + k).dot(x.col(0)) + bi(3 + k) + wh.row(3 + k).dot(h_in.col(0)) + bh(3 + k));
-    const T n = std::tanh(wi.row(6 + k).dot(x.col(0)) + bi(6 + k) + r * (wh.row(6 + k).dot(h_in.col(0)) + bh(6 + k)));
+    const T n =
+        std::tanh(wi.row(6 + k).dot(x.col(0)) + bi(6 + k) + r * (wh.row(6 + k).dot(h_in.col(0)) + bh(6 + k)));
     CHECK(h(k, 0) == doctest::Approx((1 - z) * n + z * h_in(k, 0)).epsilon(1e-5));
   }
 }
@@ -90,13 +91,13 @@ TEST_CASE("gru rejects bad shapes, naming the value") {
   vector<float> p = vector<float>::Zero(cell.param_count());
   matrix<float> x(3, 10), out(4, 10);
   gru<float>::tape tp;
-  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 3, nullptr, nullptr, tp, out), doctest::Contains("x.cols() = 10"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 3, nullptr, nullptr, tp, out),
+                       doctest::Contains("x.cols() = 10"), std::invalid_argument);
   matrix<float> x2(2, 10);
-  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x2, 5, nullptr, nullptr, tp, out), doctest::Contains("x.rows() = 2"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x2, 5, nullptr, nullptr, tp, out),
+                       doctest::Contains("x.rows() = 2"), std::invalid_argument);
   row_mask<float> m(7);
-  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, &m, nullptr, tp, out), doctest::Contains("mask.size() = 7"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, &m, nullptr, tp, out),
+                       doctest::Contains("mask.size() = 7"), std::invalid_argument);
   CHECK_THROWS_AS(gru<float>(0, 4), std::invalid_argument);
 }

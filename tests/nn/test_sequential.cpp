@@ -8,8 +8,9 @@
 
 using namespace lans::nn;
 
-static_assert(std::is_same_v<mlp_t<float, 2>, sequential<float, dense<float>, relu<float>, dense<float>, relu<float>,
-                                                          dense<float>>>);
+static_assert(
+    std::is_same_v<mlp_t<float, 2>,
+                   sequential<float, dense<float>, relu<float>, dense<float>, relu<float>, dense<float>>>);
 static_assert(std::is_same_v<mlp_t<double, 0>, sequential<double, dense<double>>>);
 static_assert(mlp_t<float, 1>::size == 3);
 
@@ -24,8 +25,9 @@ TEST_CASE("make_mlp builds the spec's layers with linked sizes") {
 }
 
 TEST_CASE("sequential rejects mismatched layer sizes") {
-  CHECK_THROWS_WITH_AS((sequential<float, dense<float>, dense<float>>(dense<float>(2, 3), dense<float>(4, 1))),
-                       doctest::Contains("layer 1 in_dim = 4"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(
+      (sequential<float, dense<float>, dense<float>>(dense<float>(2, 3), dense<float>(4, 1))),
+      doctest::Contains("layer 1 in_dim = 4"), std::invalid_argument);
 }
 
 TEST_CASE("sequential gradients match finite differences") {
