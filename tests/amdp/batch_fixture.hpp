@@ -34,7 +34,7 @@ recorded_episode<A> record_episode(A& amdp, lans::rng& g) {
 // B windows of length L at random starts (window start 0 gets the ⊥ prefix with δ = 0).
 template <class A>
 lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_batch(const recorded_episode<A>& ep,
-                                                                              int B, int L, lans::rng& g) {
+                                                                                int B, int L, lans::rng& g) {
   lans::sequence_batch<typename A::scalar_type, typename A::space_type> batch;
   batch.resize(B, L);
   const int T = static_cast<int>(ep.obs.size());

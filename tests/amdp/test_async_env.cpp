@@ -6,9 +6,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "../renewal/renewal_checks.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/renewal.hpp"
-#include "../renewal/renewal_checks.hpp"
 
 using lans::renewal::discrete_gamma;
 
@@ -113,11 +113,14 @@ TEST_CASE("async_env: stationary start gives P(reading at t) = λ from t = 0") {
   std::array<int, 4> hits{};
   for (int e = 0; e < episodes; ++e) {
     hits[0] += amdp.reset(g).received[0];
-    for (int t = 1; t <= 3; ++t) hits[static_cast<std::size_t>(t)] += amdp.step(Eigen::Matrix<double, 1, 1>(0.0)).observation.received[0];
+    for (int t = 1; t <= 3; ++t)
+      hits[static_cast<std::size_t>(t)] +=
+          amdp.step(Eigen::Matrix<double, 1, 1>(0.0)).observation.received[0];
   }
   const double lambda = discrete_gamma::paper().rate();
   const double sd = std::sqrt(lambda * (1 - lambda) / episodes);
-  for (int t = 0; t < 4; ++t) CHECK(std::abs(double(hits[static_cast<std::size_t>(t)]) / episodes - lambda) < 5 * sd);
+  for (int t = 0; t < 4; ++t)
+    CHECK(std::abs(double(hits[static_cast<std::size_t>(t)]) / episodes - lambda) < 5 * sd);
 }
 
 TEST_CASE("async_env: per-channel parameters of one type") {
@@ -154,7 +157,8 @@ TEST_CASE("async_env: non-finite states and actions are errors naming the coordi
   ok.reset(g);
   CHECK_THROWS_WITH_AS(ok.step(Eigen::Matrix<double, 1, 1>(std::numeric_limits<double>::infinity())),
                        doctest::Contains("action[0] = inf"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS((lans::async_env<lans::point_mass<double>>(lans::point_mass<double>{}, discrete_gamma::paper(),
-                                                                   {lans::episode_start::all_read, -1.0})),
-                       doctest::Contains("delta_scale = -1"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(
+      (lans::async_env<lans::point_mass<double>>(lans::point_mass<double>{}, discrete_gamma::paper(),
+                                                 {lans::episode_start::all_read, -1.0})),
+      doctest::Contains("delta_scale = -1"), std::invalid_argument);
 }

@@ -6,7 +6,8 @@
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/bernoulli.hpp"
 
-TEST_CASE_TEMPLATE("recompute_imputation: equals the hold-last definition after arbitrary masking", T, float, double) {
+TEST_CASE_TEMPLATE("recompute_imputation: equals the hold-last definition after arbitrary masking", T, float,
+                   double) {
   using env_t = lans::point_mass<T>;
   lans::async_env<env_t, lans::renewal::bernoulli> amdp(env_t(400), lans::renewal::bernoulli(0.5));
   lans::rng g(3);

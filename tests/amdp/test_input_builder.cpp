@@ -41,8 +41,8 @@ TEST_CASE_TEMPLATE("build_network_input: same layout as async_env::write_network
   CHECK(x.template head<3>() == amdp.observation().imputed);
 
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> wrong(amdp_t::input_dim + 1, 30);
-  CHECK_THROWS_WITH_AS(lans::build_network_input(batch, hist, 0.25, wrong), doctest::Contains("out.rows() = 8"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::build_network_input(batch, hist, 0.25, wrong),
+                       doctest::Contains("out.rows() = 8"), std::invalid_argument);
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> short_hist(2, 29);
   CHECK_THROWS_WITH_AS(lans::build_network_input(batch, short_hist, 0.25, out),
                        doctest::Contains("action_history.cols() = 29"), std::invalid_argument);

@@ -48,9 +48,8 @@ TEST_CASE("point_mass: a goal-seeking controller beats random actions") {
     }
     return total / episodes;
   };
-  const double random_return = run([&](const auto&) {
-    return Eigen::Matrix<double, 1, 1>(lans::random::uniform<double>(g, -1.0, 1.0));
-  });
+  const double random_return = run(
+      [&](const auto&) { return Eigen::Matrix<double, 1, 1>(lans::random::uniform<double>(g, -1.0, 1.0)); });
   const double pd_return = run([](const auto& s) {
     return Eigen::Matrix<double, 1, 1>(std::clamp(2.0 * (s[2] - s[0]) - 1.5 * s[1], -1.0, 1.0));
   });

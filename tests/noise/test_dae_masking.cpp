@@ -32,5 +32,6 @@ TEST_CASE_TEMPLATE("dae_masking: zeroes a fraction ν of value coordinates, time
   const double n = double(batch.imputed.size());
   // Entries that were already 0 cannot be seen as masked; the recording has none (continuous states).
   CHECK(std::abs(zeroed / n - 0.5) < 5 * std::sqrt(0.25 / n));
-  CHECK_THROWS_WITH_AS(lans::dae_masking(1.5), "lans::dae_masking: nu = 1.5 must lie in [0, 1]", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::dae_masking(1.5), "lans::dae_masking: nu = 1.5 must lie in [0, 1]",
+                       std::invalid_argument);
 }

@@ -65,7 +65,8 @@ TEST_CASE("lans_masking: c = 1 reproduces the target, bad c is rejected") {
   CHECK((batch.received == recorded.received).all());
   CHECK(batch.imputed == recorded.imputed);
   CHECK((batch.delta == recorded.delta).all());
-  CHECK_THROWS_WITH_AS(lans::lans_masking(0.0), "lans::lans_masking: c = 0 must lie in (0, 1]", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::lans_masking(0.0), "lans::lans_masking: c = 0 must lie in (0, 1]",
+                       std::invalid_argument);
   CHECK_THROWS_AS(lans::lans_masking(1.5), std::invalid_argument);
 }
 

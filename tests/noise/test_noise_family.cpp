@@ -6,9 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "../renewal/renewal_checks.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/renewal.hpp"
-#include "../renewal/renewal_checks.hpp"
 
 using lans::renewal::discrete_gamma;
 
@@ -27,7 +27,8 @@ TEST_CASE("at_omega: A[ω] has exactly ω, by thinning every channel with c = ω
   noisy.reset(g);
   long hits = 0;
   const int steps = 200000;
-  for (int t = 0; t < steps; ++t) hits += noisy.step(Eigen::Matrix<double, 1, 1>(0.0)).observation.received.count();
+  for (int t = 0; t < steps; ++t)
+    hits += noisy.step(Eigen::Matrix<double, 1, 1>(0.0)).observation.received.count();
   const auto& proc = noisy.renewals()[0];
   const double mu = proc.mean_interval();
   const double sd = std::sqrt(lans_test::interval_variance(proc) / (mu * mu * mu * steps)) / std::sqrt(2.0);
@@ -47,12 +48,14 @@ TEST_CASE("at_omega: heterogeneous channels keep their own types") {
 TEST_CASE("at_omega: ω outside (0, ω̃] is an error naming ω") {
   using env_t = lans::point_mass<double>;
   lans::async_env<env_t> target(env_t(), discrete_gamma::paper());
-  CHECK_THROWS_WITH_AS(lans::at_omega(target, 0.5), doctest::Contains("omega = 0.5 exceeds the target's omega"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::at_omega(target, 0.5),
+                       doctest::Contains("omega = 0.5 exceeds the target's omega"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(lans::at_omega(target, 1.5), "lans::at_omega: omega = 1.5 must lie in [0, 1]",
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(lans::at_omega(target, -0.1), doctest::Contains("omega = -0.1"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(lans::at_omega(target, 0.0), doctest::Contains("must be positive"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::at_omega(target, -0.1), doctest::Contains("omega = -0.1"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::at_omega(target, 0.0), doctest::Contains("must be positive"),
+                       std::invalid_argument);
 }
 
 namespace {

@@ -24,6 +24,6 @@ TEST_CASE("bernoulli: bad rates name the value") {
     CAPTURE(bad);
     CHECK_THROWS_WITH_AS(lans::renewal::bernoulli{bad}, doctest::Contains("rate = "), std::invalid_argument);
   }
-  CHECK_THROWS_WITH_AS(lans::renewal::bernoulli{1.5}, "lans::renewal::bernoulli: rate = 1.5 must lie in (0, 1]",
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(lans::renewal::bernoulli{1.5},
+                       "lans::renewal::bernoulli: rate = 1.5 must lie in (0, 1]", std::invalid_argument);
 }

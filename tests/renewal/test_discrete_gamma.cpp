@@ -28,7 +28,8 @@ TEST_CASE("discrete_gamma: incomplete gamma against closed forms") {
   // Shape 2: P(2, x) = 1 − e^{−x}(1 + x).
   const discrete_gamma r(2.0, 0.5, 6);
   auto F = [](double x) { return 1.0 - std::exp(-x) * (1.0 + x); };
-  for (int m = 1; m < 6; ++m) CHECK(r.pmf(m + 1) == doctest::Approx(F(m / 0.5) - F((m - 1) / 0.5)).epsilon(1e-12));
+  for (int m = 1; m < 6; ++m)
+    CHECK(r.pmf(m + 1) == doctest::Approx(F(m / 0.5) - F((m - 1) / 0.5)).epsilon(1e-12));
   // Large arguments go through the continued fraction.
   const discrete_gamma wide(2.0, 1.0, 20);
   CHECK(wide.pmf(11) == doctest::Approx(F(10.0) - F(9.0)).epsilon(1e-11));
@@ -41,7 +42,8 @@ TEST_CASE("discrete_gamma: both truncation modes pass the Prop. 1 battery") {
 }
 
 TEST_CASE("discrete_gamma: bad parameters") {
-  CHECK_THROWS_WITH_AS(discrete_gamma(0.0, 1.0, 4), "lans::renewal::discrete_gamma: shape = 0 must be positive and finite",
+  CHECK_THROWS_WITH_AS(discrete_gamma(0.0, 1.0, 4),
+                       "lans::renewal::discrete_gamma: shape = 0 must be positive and finite",
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(discrete_gamma(-1.0, 1.0, 4), doctest::Contains("shape = -1"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(discrete_gamma(1.0, 0.0, 4), doctest::Contains("scale = 0"), std::invalid_argument);

@@ -22,11 +22,16 @@ TEST_CASE("from_string: every built-in by name") {
 TEST_CASE("from_string: bad text names the text") {
   CHECK_THROWS_WITH_AS(from_string("poisson(2)"), doctest::Contains("unknown process \"poisson\""),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(from_string("bernoulli(0.5"), doctest::Contains("expected ')'"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(from_string("bernoulli(x)"), doctest::Contains("expected a number"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(from_string("periodic(2.5)"), doctest::Contains("must be an integer"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(from_string("gamma(1,1)"), doctest::Contains("three arguments"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(from_string("always always"), doctest::Contains("unexpected text"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(from_string("bernoulli(0.5"), doctest::Contains("expected ')'"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(from_string("bernoulli(x)"), doctest::Contains("expected a number"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(from_string("periodic(2.5)"), doctest::Contains("must be an integer"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(from_string("gamma(1,1)"), doctest::Contains("three arguments"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(from_string("always always"), doctest::Contains("unexpected text"),
+                       std::invalid_argument);
   // Parameter errors come from the process itself, naming the value.
   CHECK_THROWS_WITH_AS(from_string("bernoulli(2)"), doctest::Contains("rate = 2"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(from_string(""), doctest::Contains("expected a process name"), std::invalid_argument);

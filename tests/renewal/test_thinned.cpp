@@ -49,6 +49,7 @@ TEST_CASE("thinned: c = 1 is the identity") {
 
 TEST_CASE("thinned: keep probability outside (0, 1]") {
   CHECK_THROWS_WITH_AS(thinned<bernoulli>(bernoulli(0.5), 0.0),
-                       "lans::renewal::thinned: keep probability c = 0 must lie in (0, 1]", std::invalid_argument);
+                       "lans::renewal::thinned: keep probability c = 0 must lie in (0, 1]",
+                       std::invalid_argument);
   CHECK_THROWS_AS(thinned<bernoulli>(bernoulli(0.5), 1.2), std::invalid_argument);
 }
