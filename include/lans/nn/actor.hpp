@@ -19,14 +19,37 @@ struct actor_spec : backbone_spec {
   static constexpr double log_std_max = 2.0;    ///< upper clamp of log sigma
 };
 
+namespace detail {
+// A backbone-only spec (without log-std bounds) gets actor_spec's bounds.
+template <class S>
+constexpr double spec_log_std_min() {
+  if constexpr (requires { S::log_std_min; }) {
+    return S::log_std_min;
+  } else {
+    return actor_spec::log_std_min;
+  }
+}
+template <class S>
+constexpr double spec_log_std_max() {
+  if constexpr (requires { S::log_std_max; }) {
+    return S::log_std_max;
+  } else {
+    return actor_spec::log_std_max;
+  }
+}
+}  // namespace detail
+
 /// @brief pi(a | o_{<=t}): backbone(obs) -> (mu, log sigma) -> a = tanh(mu + sigma * eps), eps ~ N(0, I).
 ///
 /// The backbone's output rows are [mu (act_dim); raw log sigma (act_dim)]; log sigma is clamped to
 /// [log_std_min, log_std_max]. The log-probability includes the tanh correction in the stable form
 /// log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)). Noise is drawn column by column (column t*B + b,
 /// then action rows) with lans::random::normal, so the same generator state gives the same actions.
-template <NnScalar T, class Spec = actor_spec>
+template <NnScalar T, BackboneSpec Spec = actor_spec>
 class actor {
+  static_assert(detail::spec_log_std_min<Spec>() < detail::spec_log_std_max<Spec>(),
+                "lans::nn::actor: Spec::log_std_min must be below Spec::log_std_max");
+
  public:
   using scalar = T;
   using spec = Spec;
@@ -46,7 +69,8 @@ class actor {
   /// @brief An actor for obs_dim observations and act_dim actions, parameters from `seed`, Spec's log-std
   /// bounds.
   actor(index obs_dim, index act_dim, std::uint64_t seed = 0)
-      : actor(obs_dim, act_dim, seed, static_cast<T>(Spec::log_std_min), static_cast<T>(Spec::log_std_max)) {}
+      : actor(obs_dim, act_dim, seed, static_cast<T>(detail::spec_log_std_min<Spec>()),
+              static_cast<T>(detail::spec_log_std_max<Spec>())) {}
 
   /// @brief As above with explicit log-std bounds; log_std_min < log_std_max.
   actor(index obs_dim, index act_dim, std::uint64_t seed, T log_std_min, T log_std_max)
