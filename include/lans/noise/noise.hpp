@@ -7,4 +7,5 @@
 #include "lans/noise/lans_masking.hpp"
 #include "lans/noise/no_noise.hpp"
 #include "lans/noise/noise_concepts.hpp"
+#include "lans/noise/any_noise.hpp"
 #include "lans/noise/noise_family.hpp"

@@ -1,0 +1,179 @@
+/// @file agent.hpp
+/// @brief Recurrent SAC (Haarnoja et al. 2018; Sec. 3.2): GRU actor, twin GRU critics and their targets.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <ostream>
+
+#include <Eigen/Core>
+
+#include "lans/core/random.hpp"
+#include "lans/nn/nn.hpp"
+#include "lans/sac/sac_spec.hpp"
+
+namespace lans::sac {
+
+/// @brief Losses and temperature of one gradient step.
+struct update_stats {
+  double critic_loss = 0;  ///< mean over valid steps of (Q1 − y)² + (Q2 − y)², halved
+  double actor_loss = 0;   ///< mean over valid steps of α log π − min Q
+  double alpha = 0;        ///< α used in this step
+  double entropy = 0;      ///< − mean log π over valid steps
+};
+
+/// @brief The networks and optimisers of recurrent SAC, and its gradient step on a prepared batch.
+///
+/// Inputs are network-input sequences (in_dim × L_w·B, time-major) whose column t+B·… holds o_{t}; the
+/// loss covers the columns whose `mask` is 1, each a transition t → t+1 to the next column of the same
+/// window. Actions live in [−1, 1] (tanh space). Twin critics and their Polyak targets, automatic
+/// entropy tuning towards −|A|, Adam everywhere; bootstrapping through truncation but not termination
+/// (`terminated` = 1 stops it).
+template <class Spec = default_spec>
+class agent {
+ public:
+  using actor_type = nn::actor<float, typename Spec::actor_spec>;     ///< π_θ
+  using critic_type = nn::critic<float, typename Spec::critic_spec>;  ///< Q_φ
+
+  /// @brief Networks for in_dim inputs and act_dim actions, initialised from `seed`.
+  agent(int in_dim, int act_dim, std::uint64_t seed, const train_config& cfg)
+      : cfg_(cfg),
+        actor_(in_dim, act_dim, seed),
+        q1_(in_dim, act_dim, seed + 1),
+        q2_(in_dim, act_dim, seed + 2),
+        q1_target_(q1_),
+        q2_target_(q2_),
+        actor_opt_(actor_, adam_cfg(cfg)),
+        q1_opt_(q1_, adam_cfg(cfg)),
+        q2_opt_(q2_, adam_cfg(cfg)),
+        alpha_opt_(1, nn::adam_config{cfg.lr, 0.9, 0.999, 1e-8, 0.0}),
+        log_alpha_(nn::vector<float>::Constant(1, static_cast<float>(std::log(cfg.initial_alpha)))),
+        d_log_alpha_(nn::vector<float>::Zero(1)),
+        target_entropy_(-static_cast<double>(act_dim)) {}
+
+  /// @brief One SAC gradient step (critics, then actor through the updated critics, then α, then targets).
+  update_stats update(const nn::matrix<float>& obs, const nn::matrix<float>& actions,
+                      const Eigen::Array<float, 1, Eigen::Dynamic>& rewards,
+                      const Eigen::Array<float, 1, Eigen::Dynamic>& terminated,
+                      const Eigen::Array<float, 1, Eigen::Dynamic>& mask, int batch, rng& g) {
+    const Eigen::Index n = obs.cols();
+    const double valid = std::max(1.0, static_cast<double>(mask.sum()));
+    const float alpha = std::exp(log_alpha_[0]);
+    const auto gamma = static_cast<float>(cfg_.gamma), rs = static_cast<float>(cfg_.reward_scale);
+
+    // 1. Sample ã_t, log π(ã_t) at every step of the window (the tape is kept for the actor update).
+    actor_.forward(obs, batch, g);
+    const nn::matrix<float> a_pi = actor_.action();
+    const nn::row_vector<float> logp = actor_.log_prob();
+
+    // 2. Targets y_t = rs r_t + γ (1 − d_t)(min Q'(o_{t+1}, ã_{t+1}) − α log π(ã_{t+1})), next = column + B.
+    nn::row_vector<float> qt1, qt2;
+    nn::parallel_invoke([&] { qt1 = q1_target_.forward(obs, a_pi, batch); },
+                        [&] { qt2 = q2_target_.forward(obs, a_pi, batch); });
+    y_.setZero(n);
+    for (Eigen::Index c = 0; c + batch < n; ++c) {
+      if (mask(c) == 0.f) continue;
+      const Eigen::Index nx = c + batch;
+      const float soft = std::min(qt1(nx), qt2(nx)) - alpha * logp(nx);
+      y_(c) = rs * rewards(c) + gamma * (1.f - terminated(c)) * soft;
+    }
+
+    // 3. Critic regression on the replayed actions, averaged over valid steps only.
+    double l1 = 0, l2 = 0;
+    auto critic_step = [&](critic_type& q, nn::adam<float>& opt, double& loss) {
+      const nn::row_vector<float>& qv = q.forward(obs, actions, batch);
+      nn::row_vector<float> dq = (qv.array() - y_.array()) * mask;
+      loss = static_cast<double>(dq.squaredNorm()) / valid;
+      dq *= static_cast<float>(2.0 / valid);
+      q.zero_grad();
+      q.backward(dq, nn::grad_mode::params);
+      opt.step(q);
+    };
+    nn::parallel_invoke([&] { critic_step(q1_, q1_opt_, l1); }, [&] { critic_step(q2_, q2_opt_, l2); });
+
+    // 4. Actor: mean(α log π − min(Q1, Q2)) through the frozen, updated critics (input gradients only).
+    nn::row_vector<float> qa1, qa2;
+    nn::parallel_invoke([&] { qa1 = q1_.forward(obs, a_pi, batch); },
+                        [&] { qa2 = q2_.forward(obs, a_pi, batch); });
+    nn::row_vector<float> d1 = nn::row_vector<float>::Zero(n), d2 = nn::row_vector<float>::Zero(n);
+    double actor_loss = 0, logp_sum = 0;
+    for (Eigen::Index c = 0; c < n; ++c) {
+      if (mask(c) == 0.f) continue;
+      const bool first = qa1(c) <= qa2(c);
+      actor_loss += alpha * logp(c) - (first ? qa1(c) : qa2(c));
+      logp_sum += logp(c);
+      (first ? d1 : d2)(c) = static_cast<float>(-1.0 / valid);
+    }
+    nn::parallel_invoke([&] { q1_.backward(d1, nn::grad_mode::input); },
+                        [&] { q2_.backward(d2, nn::grad_mode::input); });
+    const nn::matrix<float> d_action = q1_.action_grad() + q2_.action_grad();
+    const nn::row_vector<float> d_logp = (mask * static_cast<float>(alpha / valid)).matrix();
+    actor_.zero_grad();
+    actor_.backward(d_action, d_logp);
+    actor_opt_.step(actor_);
+
+    // 5. Temperature: L(log α) = −log α · mean(log π + target entropy).
+    d_log_alpha_[0] = static_cast<float>(-(logp_sum / valid + target_entropy_));
+    alpha_opt_.step(log_alpha_, d_log_alpha_);
+
+    // 6. Targets.
+    nn::polyak_update(q1_target_, q1_, static_cast<float>(cfg_.tau));
+    nn::polyak_update(q2_target_, q2_, static_cast<float>(cfg_.tau));
+
+    return {0.5 * (l1 + l2), actor_loss / valid, alpha, -logp_sum / valid};
+  }
+
+  /// @brief The actor.
+  [[nodiscard]] const actor_type& actor() const noexcept { return actor_; }
+  /// @brief The first critic.
+  [[nodiscard]] const critic_type& critic1() const noexcept { return q1_; }
+  /// @brief Current α.
+  [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
+
+  /// @brief Writes every network, optimiser and α (for checkpoints).
+  void save(std::ostream& os) const {
+    nn::save(os, actor_, actor_opt_);
+    nn::save(os, q1_, q1_opt_);
+    nn::save(os, q2_, q2_opt_);
+    nn::save(os, q1_target_);
+    nn::save(os, q2_target_);
+    os.write(reinterpret_cast<const char*>(log_alpha_.data()), sizeof(float));
+    const std::uint64_t t = alpha_opt_.steps();
+    os.write(reinterpret_cast<const char*>(&t), sizeof t);
+    os.write(reinterpret_cast<const char*>(alpha_opt_.m().data()), sizeof(float));
+    os.write(reinterpret_cast<const char*>(alpha_opt_.v().data()), sizeof(float));
+  }
+  /// @brief Restores what save() wrote; throws on a mismatch or a short read.
+  void load(std::istream& is) {
+    nn::load(is, actor_, actor_opt_);
+    nn::load(is, q1_, q1_opt_);
+    nn::load(is, q2_, q2_opt_);
+    nn::load(is, q1_target_);
+    nn::load(is, q2_target_);
+    std::uint64_t t = 0;
+    float m = 0, v = 0, la = 0;
+    is.read(reinterpret_cast<char*>(&la), sizeof la);
+    is.read(reinterpret_cast<char*>(&t), sizeof t);
+    is.read(reinterpret_cast<char*>(&m), sizeof m);
+    is.read(reinterpret_cast<char*>(&v), sizeof v);
+    if (!is) throw std::runtime_error("lans::sac::agent::load: truncated temperature state");
+    log_alpha_[0] = la;
+    alpha_opt_.set_steps(t);
+    alpha_opt_.m()[0] = m;
+    alpha_opt_.v()[0] = v;
+  }
+
+ private:
+  static nn::adam_config adam_cfg(const train_config& c) { return {c.lr, 0.9, 0.999, 1e-8, c.max_grad_norm}; }
+
+  train_config cfg_;
+  actor_type actor_;
+  critic_type q1_, q2_, q1_target_, q2_target_;
+  nn::adam<float> actor_opt_, q1_opt_, q2_opt_, alpha_opt_;
+  nn::vector<float> log_alpha_, d_log_alpha_;
+  double target_entropy_;
+  nn::row_vector<float> y_;
+};
+
+}  // namespace lans::sac

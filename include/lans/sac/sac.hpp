@@ -1,0 +1,8 @@
+/// @file sac.hpp
+/// @brief Recurrent SAC and Algorithm 1: spec, replay, agent, trainer.
+#pragma once
+
+#include "lans/sac/agent.hpp"
+#include "lans/sac/replay.hpp"
+#include "lans/sac/sac_spec.hpp"
+#include "lans/sac/trainer.hpp"
