@@ -3,6 +3,7 @@ if(LANS_BUILD_MUJOCO)
   include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco.cmake)
   lans_add_test(test_mujoco_tasks SOURCES test_mujoco_tasks.cpp LIBS lans_mujoco)
   lans_add_test(test_mujoco_registry SOURCES test_mujoco_registry.cpp LIBS lans_mujoco)
+  lans_add_test(test_mujoco_custom_task SOURCES test_mujoco_custom_task.cpp LIBS lans_mujoco)
   # Long rollouts (a few seconds each in Release): kept out of the sanitized pass.
   lans_add_test(test_mujoco_random_returns SOURCES test_mujoco_random_returns.cpp LIBS lans_mujoco LABELS slow
                 TIMEOUT 600)
