@@ -1,0 +1,8 @@
+find_package(CLI11 REQUIRED)
+add_executable(lans-train lans_train.cpp)
+target_link_libraries(lans-train PRIVATE lans::lans lans_dev_flags CLI11::CLI11)
+if(LANS_BUILD_MUJOCO)
+  include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco.cmake)
+  target_link_libraries(lans-train PRIVATE lans_mujoco)
+  target_compile_definitions(lans-train PRIVATE LANS_TRAIN_WITH_MUJOCO)
+endif()

@@ -1,0 +1,318 @@
+// lans-train: trains LANS or a baseline (Algorithm 1) on an asynchronous environment, writing a run
+// directory with the resolved config, a metrics CSV and checkpoints; a killed run resumes exactly.
+//
+//   lans-train --env point-mass --method lans --seed 1 --out runs/pm-lans
+//   lans-train --env async-halfcheetah --method gru_sac --set lans_c=0.1 --config my.cfg --out runs/hc
+#include <CLI/CLI.hpp>
+
+#include <lans/lans.hpp>
+#include <lans/sac/sac.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_dir.hpp"
+
+#ifdef LANS_TRAIN_WITH_MUJOCO
+#include <lans_mujoco/tasks.hpp>
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Sizes for the point mass: the paper's networks (App. B) learn it too, but these learn it in seconds.
+struct quick_spec : lans::sac::default_spec {
+  struct actor_spec : lans::nn::actor_spec {
+    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
+  };
+  struct critic_spec : lans::nn::critic_spec {
+    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
+  };
+  static constexpr int batch = 16, seq_len = 32, rollouts = 60, max_rollout_frames = 100, random_rollouts = 4,
+                       grad_steps_per_rollout = 50, eval_every = 250, eval_episodes = 10;
+};
+
+struct options {
+  std::string env = "point-mass";
+  std::string method = "lans";
+  std::uint64_t seed = 1;
+  std::string out;
+  std::optional<int> rollouts, grad_steps;
+  std::vector<std::string> sets;
+  std::string config_file;
+  int checkpoint_every = 1;
+  std::string renewal = "gamma";
+  bool quiet = false;
+};
+
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+// Precedence: spec defaults < config file < --set < explicit flags.
+template <class Spec>
+lans::sac::train_config resolve_config(options& o) {
+  auto cfg = lans::sac::train_config::from_spec<Spec>();
+  auto apply = [&](const std::string& key, const std::string& value, const std::string& where) {
+    try {
+      if (key == "env")
+        o.env = value;
+      else if (key == "method")
+        o.method = value;
+      else if (key == "renewal")
+        o.renewal = value;
+      else if (key == "seed")
+        o.seed = std::stoull(value);
+      else
+        cfg.set(key, value);
+    } catch (const std::exception& e) {
+      throw usage_error(where + ": " + e.what());
+    }
+  };
+  if (!o.config_file.empty()) {
+    std::ifstream is(o.config_file);
+    if (!is) throw usage_error("config file \"" + o.config_file + "\" cannot be read");
+    std::string line;
+    for (int n = 1; std::getline(is, line); ++n) {
+      line = trim(line.substr(0, line.find('#')));
+      if (line.empty()) continue;
+      const auto eq = line.find('=');
+      if (eq == std::string::npos)
+        throw usage_error("config file " + o.config_file + ":" + std::to_string(n) +
+                          ": expected key = value, got \"" + line + "\"");
+      apply(trim(line.substr(0, eq)), trim(line.substr(eq + 1)), o.config_file + ":" + std::to_string(n));
+    }
+  }
+  for (const auto& s : o.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw usage_error("--set " + s + ": expected key=value");
+    apply(trim(s.substr(0, eq)), trim(s.substr(eq + 1)), "--set " + s);
+  }
+  if (o.rollouts) apply("rollouts", std::to_string(*o.rollouts), "--rollouts");
+  if (o.grad_steps) apply("grad_steps_per_rollout", std::to_string(*o.grad_steps), "--grad-steps");
+  if (o.checkpoint_every < 1)
+    throw usage_error("--checkpoint-every = " + std::to_string(o.checkpoint_every) + " must be at least 1");
+  return cfg;
+}
+
+std::string resolved_text(const options& o, const lans::sac::train_config& cfg) {
+  std::ostringstream os;
+  os << "env = " << o.env << "\nmethod = " << o.method << "\nseed = " << o.seed << "\nrenewal = " << o.renewal
+     << "\n"
+     << cfg.to_string();
+  return os.str();
+}
+
+const char* csv_header =
+    "env_frames,learning_frames,grad_steps,rollouts,eval_return_mean,eval_return_std,critic_loss,actor_loss,"
+    "alpha,"
+    "wall_time_s\n";
+
+std::string csv_row(const lans::sac::eval_record& e) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n",
+                static_cast<long long>(e.env_frames), static_cast<long long>(e.learning_frames),
+                static_cast<long long>(e.grad_steps), static_cast<long long>(e.rollouts), e.return_mean,
+                e.return_std, e.critic_loss, e.actor_loss, e.alpha, e.wall_time);
+  return buf;
+}
+
+class progress {
+ public:
+  progress(bool quiet, std::int64_t total) : tty_(!quiet && isatty(2)), quiet_(quiet), total_(total) {}
+  void update(std::int64_t done, double last_return) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = (done - first_) / std::max(el, 1e-9);
+    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int fill = total_ > 0 ? static_cast<int>(width * done / total_) : width;
+      std::fprintf(stderr, "\r[%s%s] %lld/%lld rollouts  %.2f/s  ETA %4.0fs  last eval %.2f ",
+                   std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(),
+                   static_cast<long long>(done), static_cast<long long>(total_), rate, eta, last_return);
+      if (done >= total_) std::fprintf(stderr, "\n");
+    }
+  }
+  void log(const lans::sac::eval_record& e) {
+    if (tty_ || quiet_) return;
+    std::fprintf(stderr, "rollout %lld/%lld  grad steps %lld  eval return %.2f ± %.2f  alpha %.3f  %.1fs\n",
+                 static_cast<long long>(e.rollouts), static_cast<long long>(total_),
+                 static_cast<long long>(e.grad_steps), e.return_mean, e.return_std, e.alpha, e.wall_time);
+  }
+  void start_from(std::int64_t done) { first_ = done; }
+
+ private:
+  bool tty_, quiet_;
+  std::int64_t total_, first_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+void print_summary(const fs::path& csv) {
+  std::istringstream in(lans_train::read_file(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::pair<long long, double>> curve;
+  std::vector<double> sds;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (f.size() < 6) continue;
+    curve.emplace_back(std::stoll(f[2]), std::stod(f[4]));
+    sds.push_back(std::stod(f[5]));
+  }
+  if (curve.empty()) return;
+  std::printf("\nlearning curve (evaluation return, deterministic policy, no reward scaling):\n");
+  std::printf("  %10s  %12s\n", "grad steps", "return");
+  const std::size_t stride = std::max<std::size_t>(1, curve.size() / 12);
+  for (std::size_t i = 0; i < curve.size(); i += stride)
+    std::printf("  %10lld  %8.2f ± %.2f\n", curve[i].first, curve[i].second, sds[i]);
+  if ((curve.size() - 1) % stride != 0)
+    std::printf("  %10lld  %8.2f ± %.2f\n", curve.back().first, curve.back().second, sds.back());
+  const auto best =
+      std::max_element(curve.begin(), curve.end(), [](auto& a, auto& b) { return a.second < b.second; });
+  std::printf("untrained %.2f -> final %.2f (best %.2f at %lld gradient steps)\n", curve.front().second,
+              curve.back().second, best->second, best->first);
+}
+
+template <class Spec, class Task>
+int train(options o, Task task) {
+  const auto cfg = resolve_config<Spec>(o);
+  const auto noise = lans::make_noise(o.method, cfg.lans_c, cfg.dae_nu, cfg.gauss_sigma);
+  const auto renewal = lans::renewal::from_string(o.renewal);
+  using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
+  amdp_t amdp(std::move(task), renewal);
+  const fs::path dir = o.out;
+  const std::string resolved = resolved_text(o, cfg);
+  const fs::path ckpt = dir / "checkpoint.bin", csv = dir / "metrics.csv", conf = dir / "config.txt";
+  const bool resume = fs::exists(ckpt);
+  if (resume) {
+    const std::string stored = fs::exists(conf) ? lans_train::read_file(conf) : std::string();
+    if (stored != resolved)
+      throw usage_error("run directory " + dir.string() +
+                        " holds a run with another configuration; use a new --out (stored:\n" + stored + ")");
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw usage_error("run directory " + dir.string() +
+                      " is not empty and holds no checkpoint; refusing to overwrite it");
+  }
+
+  lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, cfg, o.seed);
+  std::int64_t rows = 0;
+  if (resume) {
+    const std::string payload = lans_train::unframe_checkpoint(ckpt);
+    std::istringstream is(payload);
+    is.read(reinterpret_cast<char*>(&rows), sizeof rows);
+    tr.load(is);
+    lans_train::truncate_csv(csv, rows);
+    std::fprintf(stderr, "resuming %s at rollout %lld (%lld gradient steps)\n", dir.string().c_str(),
+                 static_cast<long long>(tr.rollouts()), static_cast<long long>(tr.grad_steps()));
+  } else {
+    fs::create_directories(dir);
+    lans_train::write_atomically(conf, resolved);
+    lans_train::write_atomically(csv, csv_header);
+  }
+  std::printf("lans-train: env %s, method %s (%s), seed %llu, omega %.5f, %d rollouts x %d gradient steps\n",
+              o.env.c_str(), o.method.c_str(), std::string(tr.noise().method()).c_str(),
+              static_cast<unsigned long long>(o.seed), amdp.omega(), cfg.rollouts,
+              cfg.grad_steps_per_rollout);
+  std::fflush(stdout);
+
+  auto checkpoint = [&] {
+    std::ostringstream os;
+    os.write(reinterpret_cast<const char*>(&rows), sizeof rows);
+    tr.save(os);
+    lans_train::write_atomically(ckpt, lans_train::frame_checkpoint(os.str()));
+  };
+  progress bar(o.quiet, cfg.rollouts);
+  bar.start_from(tr.rollouts());
+  double last = std::nan("");
+  while (!tr.done()) {
+    const auto evals = tr.run_rollout();
+    if (!evals.empty()) {
+      std::ofstream os(csv, std::ios::app);
+      for (const auto& e : evals) {
+        os << csv_row(e);
+        bar.log(e);
+        last = e.return_mean;
+        ++rows;
+      }
+    }
+    if (tr.rollouts() % o.checkpoint_every == 0 || tr.done()) checkpoint();
+    bar.update(tr.rollouts(), last);
+  }
+  print_summary(csv);
+  std::printf("run directory: %s (config.txt, metrics.csv, checkpoint.bin)\n", dir.string().c_str());
+  return 0;
+}
+
+template <class F>
+int with_env(const options& o, F&& f) {
+  if (o.env == "point-mass") return f(std::type_identity<quick_spec>{}, lans::point_mass<double>(100));
+#ifdef LANS_TRAIN_WITH_MUJOCO
+  return lans_mujoco::with_task(o.env, [&](auto t) {
+    using task = typename decltype(t)::type;
+    return f(std::type_identity<lans::sac::default_spec>{}, task{});
+  });
+#else
+  throw usage_error("env = \"" + o.env + "\" is unknown; known: point-mass (built without MuJoCo)");
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lans-train: LANS and its baselines (Algorithm 1) on asynchronous environments"};
+  options o;
+  app.add_option(
+      "--env", o.env,
+      "environment: point-mass, async-halfcheetah, async-hopper, async-walker2d, async-ant, async-reacher");
+  app.add_option("--method", o.method, "lans | gru_sac | dae | gauss");
+  app.add_option("--seed", o.seed, "seed of every random stream");
+  app.add_option("--out", o.out, "run directory (created; an existing one with a checkpoint is resumed)")
+      ->required();
+  app.add_option("--rollouts", o.rollouts, "number of rollouts R");
+  app.add_option("--grad-steps", o.grad_steps, "gradient steps per rollout K");
+  app.add_option("--set", o.sets, "override a hyperparameter, key=value (repeatable), e.g. --set lans_c=0.1");
+  app.add_option("--config", o.config_file, "file of key = value lines (# comments)");
+  app.add_option("--checkpoint-every", o.checkpoint_every, "rollouts between checkpoints");
+  app.add_option("--renewal", o.renewal,
+                 "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
+  app.add_flag("--quiet", o.quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return with_env(
+        o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
+  } catch (const usage_error& e) {
+    std::fprintf(stderr, "lans-train: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "lans-train: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lans-train: error: %s\n", e.what());
+    return 3;
+  }
+}
