@@ -11,6 +11,7 @@
 #include "lans/nn/grad_mode.hpp"
 #include "lans/nn/gru.hpp"
 #include "lans/nn/network_concepts.hpp"
+#include "lans/nn/parallel.hpp"
 #include "lans/nn/relu.hpp"
 #include "lans/nn/sequential.hpp"
 
@@ -159,19 +160,28 @@ class backbone {
     dc_.resize(concat_dim, n);
     de1_.resize(embed, n);
     de2_.resize(embed, n);
-    mlp_.backward(p + off_mlp_, g == nullptr ? nullptr : g + off_mlp_, c_, dy, mlp_ws_, dc_);
-    de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
-    gru_.backward(p + off_gru_, g == nullptr ? nullptr : g + off_gru_, e1_, c_.topRows(hidden),
-                  dc_.topRows(hidden), gru_tape_, de1_);
-    de1_ = (e1_.array() > T(0)).select(de1_, T(0));
+    mlp_.backward_input(p + off_mlp_, c_, dy, mlp_ws_, dc_);
+    auto below = [&] {
+      de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
+      gru_.backward(p + off_gru_, g == nullptr ? nullptr : g + off_gru_, e1_, c_.topRows(hidden),
+                    dc_.topRows(hidden), gru_tape_, de1_);
+      de1_ = (e1_.array() > T(0)).select(de1_, T(0));
+      if (g != nullptr) {
+        emb1_.backward_params(g, x_, de1_);
+        emb2_.backward_params(g + off_emb2_, x_, de2_);
+      }
+      if (wants_input(mode)) {
+        dx_.resize(in_dim(), n);
+        emb1_.backward_input(p, de1_, dx_);
+        emb2_.backward_input_add(p + off_emb2_, de2_, dx_);
+      }
+    };
     if (g != nullptr) {
-      emb1_.backward_params(g, x_, de1_);
-      emb2_.backward_params(g + off_emb2_, x_, de2_);
-    }
-    if (wants_input(mode)) {
-      dx_.resize(in_dim(), n);
-      emb1_.backward_input(p, de1_, dx_);
-      emb2_.backward_input_add(p + off_emb2_, de2_, dx_);
+      // The MLP's dW products do not feed the layers below: with OpenMP they run on the second core
+      // while the GRU's BPTT runs on the first (inside an outer parallel region both run in turn).
+      parallel_invoke([&] { mlp_.backward_params(g + off_mlp_, c_, dy, mlp_ws_); }, below);
+    } else {
+      below();
     }
   }
 

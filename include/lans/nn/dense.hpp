@@ -45,8 +45,9 @@ class dense {
 
   /// @brief y = W x + b for every column of x.
   void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> y) const {
-    y.noalias() = weight(p) * x;
-    y.colwise() += bias(p);
+    // Bias first, then accumulate: Eigen's `=` product would first zero y, one more pass over memory.
+    y.colwise() = bias(p);
+    y.noalias() += weight(p) * x;
   }
 
   /// @brief dx = W^T dy; when g is not null also g += (dW, db) = (dy x^T, row sums of dy).

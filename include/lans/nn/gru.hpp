@@ -119,15 +119,15 @@ class gru {
       tp.mask.resize(0);
     }
     // The input projection of all L*B columns is one large GEMM; only W_hh h stays inside the loop.
-    tp.gx.noalias() = w_ih(p) * x;
-    tp.gx.colwise() += b_ih(p);
+    tp.gx.colwise() = b_ih(p);
+    tp.gx.noalias() += w_ih(p) * x;
     const index steps = n / batch;
     for (index t = 0; t < steps; ++t) {
       const index c0 = t * batch;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - batch, batch));
-      tp.gh.noalias() = w_hh(p) * hprev;
-      tp.gh.colwise() += b_hh(p);
+      tp.gh.colwise() = b_hh(p);
+      tp.gh.noalias() += w_hh(p) * hprev;
       cell(tp.gx.middleCols(c0, batch), tp.gh, hprev, tp.gates.middleCols(c0, batch),
            tp.ghn.middleCols(c0, batch), out.middleCols(c0, batch));
       if (tp.mask.size() != 0) carry_masked(tp.mask.segment(c0, batch), hprev, out.middleCols(c0, batch));
@@ -203,10 +203,10 @@ class gru {
   /// @brief One time step for acting: h (H x B) is replaced by the next state; x is in x B.
   void step(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> h,
             step_buffers& buf) const {
-    buf.gx.noalias() = w_ih(p) * x;
-    buf.gx.colwise() += b_ih(p);
-    buf.gh.noalias() = w_hh(p) * h;
-    buf.gh.colwise() += b_hh(p);
+    buf.gx.colwise() = b_ih(p);
+    buf.gx.noalias() += w_ih(p) * x;
+    buf.gh.colwise() = b_hh(p);
+    buf.gh.noalias() += w_hh(p) * h;
     cell(buf.gx, buf.gh, h, buf.gates, buf.ghn, buf.h_new);
     h = buf.h_new;
   }

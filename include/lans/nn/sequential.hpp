@@ -86,6 +86,21 @@ class sequential {
     backward_impl<size - 1>(p, g, x, dy, ws, dx);
   }
 
+  /// @brief The input-gradient chain alone: fills ws.grad and dx, no parameter gradient.
+  ///
+  /// With backward_params() afterwards this equals backward(); the split lets the dW products run
+  /// concurrently with the layers below (the backbone overlaps them with the GRU's BPTT).
+  void backward_input(const T* p, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                      workspace& ws, Eigen::Ref<matrix<T>> dx) const {
+    backward_impl<size - 1>(p, nullptr, x, dy, ws, dx);
+  }
+
+  /// @brief Accumulates the parameter gradients into g from the ws.grad left by backward_input().
+  void backward_params(T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                       workspace& ws) const {
+    params_impl(g, x, dy, ws, std::make_index_sequence<size>{});
+  }
+
  private:
   template <std::size_t... I>
   void set_offsets(std::index_sequence<I...>) {
@@ -128,6 +143,28 @@ class sequential {
     } else {
       l.backward(p + offsets_[I], gi, ws.act[I - 1], ws.act[I], dyi, ws.grad[I - 1]);
       backward_impl<I - 1>(p, g, x, dy, ws, dx);
+    }
+  }
+
+  template <std::size_t... I>
+  void params_impl(T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                   workspace& ws, std::index_sequence<I...>) const {
+    (param_grad<I>(g, x, dy, ws), ...);
+  }
+  template <std::size_t I>
+  void param_grad(T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
+                  workspace& ws) const {
+    const auto& l = std::get<I>(layers_);
+    if (l.param_count() == 0) return;
+    const Eigen::Ref<const matrix<T>> xi =
+        I == 0 ? x : Eigen::Ref<const matrix<T>>(ws.act[I == 0 ? 0 : I - 1]);
+    const Eigen::Ref<const matrix<T>> dyi = I + 1 == size ? dy : Eigen::Ref<const matrix<T>>(ws.grad[I]);
+    if constexpr (requires { l.backward_params(g, xi, dyi); }) {
+      l.backward_params(g + offsets_[I], xi, dyi);
+    } else {
+      // A layer without a split form: recompute its input gradient into a scratch buffer.
+      matrix<T> scratch(l.in_dim(), xi.cols());
+      l.backward(nullptr, g + offsets_[I], xi, ws.act[I], dyi, scratch);
     }
   }
 
