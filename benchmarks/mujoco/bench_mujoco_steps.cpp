@@ -29,12 +29,18 @@ void bm_raw(benchmark::State& state) {
   Task env;
   lans::rng g(2);
   const auto actions = random_actions<Task>(n_actions);
-  env.reset(g);
+  // async_env::reset takes one draw for its renewal stream before resetting the task; taking it here
+  // too gives both variants the same episodes, so their times compare like for like.
+  auto reset = [&] {
+    (void)g();
+    env.reset(g);
+  };
+  reset();
   std::size_t k = 0;
   for (auto _ : state) {
     auto r = env.step(actions[k++ % n_actions]);
     benchmark::DoNotOptimize(r);
-    if (r.terminated || r.truncated) env.reset(g);
+    if (r.terminated || r.truncated) reset();
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["physics_steps/s"] = benchmark::Counter(

@@ -12,18 +12,26 @@ bench="$build/benchmarks/mujoco/bench_mujoco_steps"
 
 json=$(mktemp)
 trap 'rm -f "$json"' EXIT
-"$bench" --benchmark_report_aggregates_only=true --benchmark_format=json >"$json" 2>/dev/null
+# Random interleaving runs the repetitions of raw and async in mixed order, so a load change hits both.
+"$bench" --benchmark_report_aggregates_only=true --benchmark_enable_random_interleaving=true --benchmark_format=json >"$json" 2>/dev/null
 
-declare -A testspeed
+declare -A testspeed testspeed_cpu
 if command -v mujoco-testspeed >/dev/null; then
   for m in half_cheetah hopper walker2d ant reacher; do
-    # Control noise 1.0 is the closest to a uniform random policy; 1 thread, no pool.
-    testspeed[$m]=$(cd "$models" && mujoco-testspeed "$m.xml" "$nstep" 1 1.0 0 | awk '/Steps per second/ {print $NF}')
+    # Control noise 1.0 is the closest to a uniform random policy; 1 thread, no pool. testspeed reports
+    # wall-clock steps/s; its user CPU time gives the figure comparable to the benchmark's CPU time.
+    out=$(cd "$models" && { TIMEFORMAT=%U; time mujoco-testspeed "$m.xml" "$nstep" 1 1.0 0; } 2>&1)
+    testspeed[$m]=$(awk '/Steps per second/ {print $NF}' <<<"$out")
+    cpu=$(tail -n 1 <<<"$out")
+    testspeed_cpu[$m]=$(awk -v n="$nstep" -v c="$cpu" 'BEGIN {printf "%.0f", n / c}')
   done
 fi
 
-python3 - "$json" "${testspeed[half_cheetah]:-}" "${testspeed[hopper]:-}" "${testspeed[walker2d]:-}" \
-  "${testspeed[ant]:-}" "${testspeed[reacher]:-}" <<'PY'
+ts_args=()
+for m in half_cheetah hopper walker2d ant reacher; do
+  ts_args+=("${testspeed[$m]:-n/a} wall, ${testspeed_cpu[$m]:-n/a} CPU")
+done
+python3 - "$json" "${ts_args[@]}" <<'PY'
 import json, sys
 runs = {b["name"]: b for b in json.load(open(sys.argv[1]))["benchmarks"]}
 ts = dict(zip(["half_cheetah", "hopper", "walker2d", "ant", "reacher"], sys.argv[2:7]))
@@ -33,6 +41,7 @@ def cpu_ns(kind, task):
         if name.startswith(f"{kind}/{task}/") and name.endswith("_min"):
             return b["cpu_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
     return float("nan")
+print("lans columns: CPU time, minimum over 5 interleaved repetitions; testspeed: wall clock and user CPU time\n")
 print("| task | raw env steps/s | async env steps/s | async/raw time | wrapper alone ns/step (share of raw) "
       "| raw physics steps/s | mujoco-testspeed physics steps/s |")
 print("|---|---|---|---|---|---|---|")
