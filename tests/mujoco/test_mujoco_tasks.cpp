@@ -293,3 +293,65 @@ TEST_CASE("model directory can be overridden by the environment") {
   ::unsetenv("LANS_MUJOCO_MODEL_DIR");
   CHECK(lm::model_directory() == dflt);
 }
+
+namespace {
+double total_mass(const lm::simulation& s) {
+  double m = 0.0;
+  for (int b = 0; b < s.model()->nbody; ++b) m += s.model()->body_mass[b];
+  return m;
+}
+}  // namespace
+
+TEST_CASE("models: compiled masses and timing match the Gymnasium facts") {
+  CHECK(total_mass(lm::half_cheetah{}.sim()) == doctest::Approx(14.0).epsilon(1e-9));  // settotalmass
+  CHECK(total_mass(lm::hopper{}.sim()) == doctest::Approx(15.820).epsilon(1e-4));
+  CHECK(total_mass(lm::walker2d{}.sim()) == doctest::Approx(23.677).epsilon(1e-4));
+  CHECK(total_mass(lm::ant{}.sim()) == doctest::Approx(0.910880).epsilon(1e-5));
+  lm::reacher r;
+  CHECK(r.sim().model()->body_mass[r.sim().body("fingertip")] == doctest::Approx(0.004189).epsilon(1e-3));
+  CHECK(r.sim().model()->body_mass[r.sim().body("target")] == doctest::Approx(0.003054).epsilon(1e-3));
+  // Integrators: HalfCheetah Euler, the others RK4.
+  CHECK(lm::half_cheetah{}.sim().model()->opt.integrator == mjINT_EULER);
+  CHECK(lm::hopper{}.sim().model()->opt.integrator == mjINT_RK4);
+  CHECK(lm::ant{}.sim().model()->opt.integrator == mjINT_RK4);
+  CHECK(r.sim().model()->opt.integrator == mjINT_RK4);
+  // Hopper/Walker2d rootz is absolute (ref 1.25); Reacher's target slides are world coordinates.
+  CHECK(lm::hopper{}.sim().qpos0()[1] == 1.25);
+  CHECK(r.sim().qpos0()[2] == doctest::Approx(0.1));
+  CHECK(r.sim().qpos0()[3] == doctest::Approx(-0.1));
+}
+
+TEST_CASE("rewards: HalfCheetah forward minus control, Reacher distance minus control") {
+  lans::rng g(31);
+  lm::half_cheetah hc;
+  hc.reset(g);
+  for (int t = 0; t < 20; ++t) {
+    const auto a = random_action<lm::half_cheetah>(g);
+    const double x0 = hc.sim().qpos()[0];
+    const auto r = hc.step(a);
+    CHECK(r.reward ==
+          doctest::Approx((hc.sim().qpos()[0] - x0) / 0.05 - 0.1 * a.squaredNorm()).epsilon(1e-12));
+    CHECK_FALSE(r.terminated);
+  }
+  lm::reacher re;
+  re.reset(g);
+  for (int t = 0; t < 20; ++t) {
+    const auto a = random_action<lm::reacher>(g);
+    const auto r = re.step(a);
+    // The arm and target move in the plane z = 0.01, so the 3-D distance is that of the observed (dx, dy).
+    CHECK(r.reward == doctest::Approx(-std::hypot(r.state[8], r.state[9]) - a.squaredNorm()).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("Ant: contact-force channels see the ground once the legs touch it") {
+  lm::ant env;
+  lans::rng g(41);
+  env.reset(g);
+  double max_abs = 0.0;
+  for (int t = 0; t < 20; ++t) {
+    const auto r = env.step(lm::ant::action_type::Zero());
+    max_abs = std::max(max_abs, r.state.tail<78>().cwiseAbs().maxCoeff());
+    CHECK(r.state.tail<78>().cwiseAbs().maxCoeff() <= 1.0);  // clipped to ±1
+  }
+  CHECK(max_abs > 0.0);
+}
