@@ -6,3 +6,15 @@ if(LANS_BUILD_MUJOCO)
   target_link_libraries(lans-train PRIVATE lans_mujoco)
   target_compile_definitions(lans-train PRIVATE LANS_TRAIN_WITH_MUJOCO)
 endif()
+
+if(LANS_BUILD_TESTS)
+  # The training program end to end: kill -9 and resume reproduces the uninterrupted run; bad input
+  # exits non-zero, names the value and writes nothing.
+  set(_program_tests ${PROJECT_SOURCE_DIR}/tests/program)
+  add_test(NAME program_resume COMMAND bash ${_program_tests}/program_resume.sh $<TARGET_FILE:lans-train>
+                                       ${CMAKE_CURRENT_BINARY_DIR}/test_resume)
+  add_test(NAME program_bad_input COMMAND bash ${_program_tests}/program_bad_input.sh $<TARGET_FILE:lans-train>
+                                          ${CMAKE_CURRENT_BINARY_DIR}/test_bad_input)
+  set_tests_properties(program_resume PROPERTIES LABELS "slow;program" TIMEOUT 900)
+  set_tests_properties(program_bad_input PROPERTIES LABELS "program" TIMEOUT 300)
+endif()

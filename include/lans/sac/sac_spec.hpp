@@ -121,9 +121,17 @@ struct train_config {
     return c;
   }
 
-  /// @brief Sets the field `key` from text; throws `std::invalid_argument` naming an unknown key or a
-  /// value that does not parse, then validates.
+  /// @brief Sets the field `key` from text; throws `std::invalid_argument` naming an unknown key, a
+  /// value that does not parse or one out of range, and then leaves the configuration unchanged.
   void set(std::string_view key, std::string_view value) {
+    train_config next = *this;
+    next.set_unchecked(key, value);
+    next.validate();
+    *this = next;
+  }
+
+private:
+  void set_unchecked(std::string_view key, std::string_view value) {
     bool found = false;
     for_each_field([&](std::string_view name, auto& field) {
       if (name != key) return;
@@ -137,10 +145,10 @@ struct train_config {
       throw std::invalid_argument("lans::sac::train_config: unknown hyperparameter \"" + std::string(key) +
                                   "\"; known: " + known);
     }
-    validate();
   }
 
-  /// @brief Throws `std::invalid_argument` for a value out of range, naming it.
+public:
+  /// @brief Checks every field.
   void validate() const {
     constexpr const char* w = "lans::sac::train_config";
     require_in_closed(w, "gamma", gamma, 0.0, 1.0);

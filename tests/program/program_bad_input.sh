@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Bad input: a clear message naming the value, a non-zero exit status, and nothing written over.
+set -uo pipefail
+bin=$1
+work=$2
+rm -rf "$work"
+mkdir -p "$work"
+fail=0
+expect_error() {  # expect_error <pattern> <args...>
+  local pattern=$1
+  shift
+  out=$("$bin" "$@" --quiet 2>&1)
+  rc=$?
+  if [ $rc -eq 0 ]; then echo "FAIL: exit 0 for: $*"; fail=1; return; fi
+  if ! grep -q -- "$pattern" <<< "$out"; then echo "FAIL: message for '$*' lacks '$pattern': $out"; fail=1; return; fi
+  echo "ok ($rc): $* -> $(head -c 160 <<< "$out")"
+}
+expect_error 'env = "moon-lander" is unknown' --env moon-lander --out "$work/a"
+expect_error 'method = "ppo" is unknown' --method ppo --out "$work/a"
+expect_error 'rollouts = -5 must be at least 0' --rollouts -5 --out "$work/a"
+expect_error 'grad_steps_per_rollout = -1' --grad-steps -1 --out "$work/a"
+expect_error 'lans_c (c) = 1.5 must lie in (0, 1]' --set lans_c=1.5 --out "$work/a"
+expect_error 'lans_c (c) = 0 must lie in (0, 1]' --set lans_c=0 --out "$work/a"
+expect_error 'unknown hyperparameter "gama"' --set gama=0.9 --out "$work/a"
+printf 'gamma = 0.9\nthis line is wrong\n' > "$work/bad.cfg"
+expect_error 'bad.cfg:2: expected key = value' --config "$work/bad.cfg" --out "$work/a"
+expect_error 'unknown process "poisson"' --renewal 'poisson(3)' --out "$work/a"
+[ -e "$work/a" ] && { echo "FAIL: a run directory was created for bad input"; fail=1; }
+
+# A corrupt checkpoint is refused and left as it was.
+"$bin" --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run" --quiet > /dev/null || { echo "FAIL: short run"; exit 1; }
+printf 'X' | dd of="$work/run/checkpoint.bin" bs=1 seek=100 conv=notrunc 2> /dev/null
+before=$(sha256sum "$work/run/checkpoint.bin" "$work/run/metrics.csv")
+expect_error 'checksum mismatch' --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run"
+after=$(sha256sum "$work/run/checkpoint.bin" "$work/run/metrics.csv")
+[ "$before" = "$after" ] || { echo "FAIL: files changed after a refused resume"; fail=1; }
+head -c 50 "$work/run/checkpoint.bin" > "$work/run/checkpoint.cut" && mv "$work/run/checkpoint.cut" "$work/run/checkpoint.bin"
+expect_error 'truncated' --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run"
+# A different configuration on an existing run directory is refused.
+"$bin" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --out "$work/run2" --quiet > /dev/null
+expect_error 'another configuration' --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --seed 9 --out "$work/run2"
+exit $fail

@@ -1,0 +1,147 @@
+#include "lans/sac/replay.hpp"
+
+#include <doctest/doctest.h>
+
+#include <sstream>
+#include <vector>
+
+#include "lans/amdp/async_env.hpp"
+#include "lans/amdp/imputation.hpp"
+#include "lans/env/point_mass.hpp"
+#include "lans/renewal/discrete_gamma.hpp"
+
+namespace {
+using env_t = lans::point_mass<double>;
+using amdp_t = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
+using replay_t = lans::sac::sequence_replay<amdp_t::space_type, 1, 2>;
+
+replay_t::rollout_type record(amdp_t& a, lans::rng& g, int T) {
+  replay_t::rollout_type r;
+  r.imputed.resize(3, T + 1);
+  r.received.resize(2, T + 1);
+  r.delta.resize(2, T + 1);
+  r.history.resize(2, T + 1);
+  r.actions.resize(1, T);
+  r.rewards.resize(1, T);
+  auto rec = [&](int f, const auto& o) {
+    r.imputed.col(f) = o.imputed.template cast<float>();
+    r.received.col(f) = o.received;
+    r.delta.col(f) = o.delta;
+    r.history.col(f) = Eigen::Map<const Eigen::Vector2d>(o.actions.data()).cast<float>();
+  };
+  rec(0, a.reset(g));
+  for (int t = 0; t < T; ++t) {
+    const float u = lans::random::uniform<float>(g, -1.f, 1.f);
+    const auto s = a.step(Eigen::Matrix<double, 1, 1>(u));
+    r.actions(0, t) = u;
+    r.rewards(t) = static_cast<float>(s.reward);
+    rec(t + 1, s.observation);
+  }
+  r.terminated = true;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("sequence_replay: capacity in frames, oldest rollouts leave first") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper());
+  lans::rng g(1);
+  replay_t rep(100);
+  rep.add(record(a, g, 39));  // 40 frames
+  rep.add(record(a, g, 29));  // 30 frames
+  CHECK(rep.frames() == 70);
+  rep.add(record(a, g, 49));  // 50 frames: the first rollout must go
+  CHECK(rep.frames() == 80);
+  CHECK(rep.size() == 2);
+  CHECK(rep.at(0).transitions() == 29);
+  CHECK(rep.transitions() == 29 + 49);
+}
+
+TEST_CASE("sequence_replay: windows, padding, masks and prefixes are those of the recorded rollouts") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper());
+  lans::rng g(2);
+  replay_t rep(100000);
+  rep.add(record(a, g, 20));
+  rep.add(record(a, g, 70));
+  replay_t::batch_type b;
+  const int B = 64, L = 16;
+  rep.sample(B, L, 0, g, b);
+  CHECK(b.obs.length == L + 1);
+  long padded = 0;
+  std::vector<bool> real(static_cast<std::size_t>(b.obs.imputed.cols()), false);
+  for (int k = 0; k < B; ++k) {
+    // Locate the window by matching its first observation, then check every step against the rollout.
+    bool found = false;
+    for (std::size_t ri = 0; ri < rep.size() && !found; ++ri) {
+      const auto& r = rep.at(ri);
+      for (int s = 0; s < r.transitions() && !found; ++s) {
+        const auto c0 = b.obs.column(0, k);
+        if (r.imputed.col(s) != b.obs.imputed.col(c0) || r.actions(0, s) != b.actions(0, c0)) continue;
+        found = true;
+        for (int t = 0; t <= L; ++t) {
+          const auto c = b.obs.column(t, k);
+          const int f = s + t;
+          if (f > r.transitions()) {
+            CHECK(b.mask(c) == 0.f);
+            CHECK(b.obs.imputed.col(c).isZero());
+            ++padded;
+            continue;
+          }
+          real[static_cast<std::size_t>(c)] = true;
+          CHECK(b.obs.imputed.col(c) == r.imputed.col(f));
+          CHECK((b.obs.delta.col(c) == r.delta.col(f)).all());
+          CHECK(b.history.col(c) == r.history.col(f));
+          const bool transition = f < r.transitions() && t < L;
+          CHECK(b.mask(c) == (transition ? 1.f : 0.f));
+          if (transition) {
+            CHECK(b.rewards(c) == r.rewards(f));
+            CHECK(b.terminated(c) == ((f == r.transitions() - 1) ? 1.f : 0.f));
+          }
+        }
+        // The prefix is the observation before the window, so imputation recomputes consistently.
+        if (s > 0) CHECK(b.obs.prefix_imputed.col(k) == r.imputed.col(s - 1));
+        else CHECK(b.obs.prefix_imputed.col(k).isZero());
+      }
+    }
+    CHECK(found);
+  }
+  CHECK(padded > 0);  // the 20-step rollout forces padding
+  // Recorded frames are consistent with their prefixes (padding is not a frame).
+  auto copy = b.obs;
+  lans::recompute_imputation(copy);
+  for (Eigen::Index c = 0; c < copy.imputed.cols(); ++c) {
+    if (!real[static_cast<std::size_t>(c)]) continue;
+    CHECK(copy.imputed.col(c) == b.obs.imputed.col(c));
+    CHECK((copy.delta.col(c) == b.obs.delta.col(c)).all());
+  }
+}
+
+TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-trips") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper());
+  lans::rng g(3);
+  replay_t rep(100000);
+  rep.add(record(a, g, 200));
+  replay_t::batch_type b;
+  rep.sample(8, 10, 5, g, b);
+  CHECK(b.obs.length == 16);
+  for (int k = 0; k < 8; ++k) {
+    float in_loss = 0;
+    for (int t = 0; t < 16; ++t) in_loss += b.mask(b.obs.column(t, k));
+    CHECK(in_loss <= 10.f);
+  }
+  std::stringstream ss;
+  rep.save(ss);
+  replay_t back(1);
+  back.load(ss);
+  CHECK(back.frames() == rep.frames());
+  CHECK(back.at(0).imputed == rep.at(0).imputed);
+  CHECK((back.at(0).received == rep.at(0).received).all());
+  lans::rng g1(9), g2(9);
+  replay_t::batch_type b1, b2;
+  rep.sample(4, 8, 0, g1, b1);
+  back.sample(4, 8, 0, g2, b2);
+  CHECK(b1.obs.imputed == b2.obs.imputed);
+  std::stringstream full;
+  rep.save(full);
+  std::stringstream truncated(full.str().substr(0, full.str().size() / 2));
+  CHECK_THROWS_AS(back.load(truncated), std::runtime_error);
+}

@@ -1,0 +1,101 @@
+// Learning and resume evidence for Algorithm 1 on the pure C++ AMDP (point mass, paper renewal law).
+#include "lans/sac/trainer.hpp"
+
+#include <doctest/doctest.h>
+
+#include <sstream>
+
+#include "lans/amdp/async_env.hpp"
+#include "lans/env/point_mass.hpp"
+#include "lans/noise/noise.hpp"
+#include "lans/renewal/discrete_gamma.hpp"
+
+namespace {
+struct quick : lans::sac::default_spec {
+  struct actor_spec : lans::nn::actor_spec {
+    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
+  };
+  struct critic_spec : lans::nn::critic_spec {
+    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
+  };
+  static constexpr int batch = 16, seq_len = 32, rollouts = 60, max_rollout_frames = 100, random_rollouts = 4,
+                       grad_steps_per_rollout = 50, eval_every = 250, eval_episodes = 10;
+};
+using env_t = lans::point_mass<double>;
+using amdp_t = lans::async_env<env_t>;
+
+amdp_t target() { return amdp_t(env_t(100), lans::renewal::discrete_gamma::paper()); }
+
+template <class Noise>
+double final_return(Noise noise, std::uint64_t seed) {
+  const auto cfg = lans::sac::train_config::from_spec<quick>();
+  lans::sac::trainer<amdp_t, Noise, quick> tr(target(), target(), noise, cfg, seed);
+  double last = 0;
+  while (!tr.done())
+    for (const auto& e : tr.run_rollout()) last = e.return_mean;
+  // A fresh 50-episode evaluation of the final policy, to lower the noise of the verdict.
+  return tr.evaluate_return(50).first;
+  (void)last;
+}
+
+double random_policy_return(int episodes) {
+  auto a = target();
+  lans::rng g(77);
+  double total = 0;
+  for (int e = 0; e < episodes; ++e) {
+    a.reset(g);
+    for (bool done = false; !done;) {
+      const auto r = a.step(Eigen::Matrix<double, 1, 1>(lans::random::uniform(g, -1.0, 1.0)));
+      total += r.reward;
+      done = r.truncated || r.terminated;
+    }
+  }
+  return total / episodes;
+}
+}  // namespace
+
+TEST_CASE("Algorithm 1: LANS and GRU+SAC both learn the asynchronous point mass") {
+  const double random_ret = random_policy_return(200);
+  // Threshold: far above the random policy (about −75) and the untrained policy, well below what a
+  // learnt controller scores (about −12); a random policy cannot reach it.
+  const double threshold = -30.0;
+  const double lans_ret = final_return(lans::lans_masking(0.5), 11);
+  const double gru_ret = final_return(lans::no_noise{}, 11);
+  MESSAGE("random policy " << random_ret << ", LANS " << lans_ret << ", GRU+SAC " << gru_ret << ", threshold "
+                           << threshold);
+  CHECK(random_ret < threshold - 20.0);
+  CHECK(lans_ret > threshold);
+  CHECK(gru_ret > threshold);
+}
+
+TEST_CASE("Algorithm 1: save at a rollout boundary, load, continue = the uninterrupted run") {
+  auto cfg = lans::sac::train_config::from_spec<quick>();
+  cfg.rollouts = 8;
+  cfg.random_rollouts = 2;
+  cfg.grad_steps_per_rollout = 10;
+  cfg.eval_every = 20;
+  cfg.eval_episodes = 2;
+  using tr_t = lans::sac::trainer<amdp_t, lans::any_noise, quick>;
+  tr_t full(target(), target(), lans::lans_masking(0.5), cfg, 5);
+  std::vector<lans::sac::eval_record> a, b;
+  while (!full.done())
+    for (const auto& e : full.run_rollout()) a.push_back(e);
+
+  tr_t first(target(), target(), lans::lans_masking(0.5), cfg, 5);
+  for (int k = 0; k < 3; ++k)
+    for (const auto& e : first.run_rollout()) b.push_back(e);
+  std::stringstream ss;
+  first.save(ss);
+  tr_t second(target(), target(), lans::lans_masking(0.5), cfg, 123);  // other seed: all state comes from the file
+  second.load(ss);
+  while (!second.done())
+    for (const auto& e : second.run_rollout()) b.push_back(e);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].grad_steps == b[i].grad_steps);
+    CHECK(a[i].env_frames == b[i].env_frames);
+    CHECK(a[i].return_mean == b[i].return_mean);
+    CHECK(a[i].critic_loss == b[i].critic_loss);
+    CHECK(a[i].alpha == b[i].alpha);
+  }
+}
