@@ -8,4 +8,4 @@ $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
   build-essential cmake git ca-certificates \
   libeigen3-dev doctest-dev libbenchmark-dev libcli11-dev \
-  libmujoco-dev doxygen
+  libmujoco-dev libmujoco-samples doxygen

@@ -194,13 +194,26 @@ void print_summary(const fs::path& csv) {
               curve.back().second, best->second, best->first);
 }
 
+// Channel processes from --renewal: one spec for every channel, or (MuJoCo tasks) per-channel entries
+// such as "gamma; rootz=always".
+template <class Task>
+lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std::string& spec) {
+#ifdef LANS_TRAIN_WITH_MUJOCO
+  if constexpr (requires { Task::channel_names; }) {
+    return {std::move(task), lans_mujoco::channel_renewals<Task>(spec)};
+  } else
+#endif
+  {
+    return {std::move(task), lans::renewal::from_string(spec)};
+  }
+}
+
 template <class Spec, class Task>
 int train(options o, Task task) {
   const auto cfg = resolve_config<Spec>(o);
   const auto noise = lans::make_noise(o.method, cfg.lans_c, cfg.dae_nu, cfg.gauss_sigma);
-  const auto renewal = lans::renewal::from_string(o.renewal);
   using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
-  amdp_t amdp(std::move(task), renewal);
+  amdp_t amdp = make_amdp(std::move(task), o.renewal);
   const fs::path dir = o.out;
   const std::string resolved = resolved_text(o, cfg);
   const fs::path ckpt = dir / "checkpoint.bin", csv = dir / "metrics.csv", conf = dir / "config.txt";
