@@ -1,2 +1,4 @@
 # Neural core benchmarks. Numbers in the README need -DLANS_NATIVE=ON -DLANS_OPENMP=ON.
 lans_add_benchmark(bench_nn SOURCES bench_nn.cpp)
+# GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's AVX-512 packet code.
+target_compile_options(bench_nn PRIVATE -Wno-maybe-uninitialized)

@@ -27,11 +27,17 @@ void BM_sac_step(benchmark::State& st) {
   lans_bench::sac_step_work w(kObs, kAct, kB, kL);
   w.parallel = st.range(0) > 1;
   for (int i = 0; i < 2; ++i) w.step();
+  w.phase_s = {};
   for (auto _ : st) {
     w.step();
     benchmark::ClobberMemory();
   }
   const double flops = lans_bench::step_flops(kObs, kAct, kN);
+  const char* names[] = {"ms_actor_fwd",  "ms_targets",   "ms_critic_upd",
+                         "ms_frozen_bwd", "ms_actor_bwd", "ms_rest"};
+  for (std::size_t k = 0; k < 6; ++k) {
+    st.counters[names[k]] = 1e3 * w.phase_s[k] / static_cast<double>(st.iterations());
+  }
   st.counters["steps/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -69,6 +75,22 @@ void BM_critic_fwd_bwd(benchmark::State& st) {
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_critic_fwd_bwd)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A frozen critic inside the actor loss: forward, then the action gradient only (no dW).
+void BM_critic_fwd_input_grad(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  critic<float> q(kObs, kAct, 2);
+  const matrix<float> obs = matrix<float>::Random(kObs, kN), act = matrix<float>::Random(kAct, kN);
+  const row_vector<float> dq = row_vector<float>::Random(kN);
+  for (auto _ : st) {
+    q.forward(obs, act, kB);
+    q.backward(dq, grad_mode::input);
+    benchmark::DoNotOptimize(q.net().input_grad().data());
+  }
+  const double flops = 2 * 2 * lans_bench::net_macs(kObs + kAct, 1) * kN;
+  st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_critic_fwd_input_grad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_critic_fwd(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));

@@ -5,6 +5,8 @@
 // issue owns the production version.
 #pragma once
 
+#include <array>
+#include <chrono>
 #include <cmath>
 
 #include "lans/nn/nn.hpp"
@@ -39,6 +41,16 @@ struct sac_step_work {
   matrix<float> da;
   row_mask<float> mask;
   bool parallel = true;
+  // Accumulated wall time per phase: actor fwd, targets, critic update, frozen critics bwd, actor bwd+Adam,
+  // rest.
+  std::array<double, 6> phase_s{};
+  std::chrono::steady_clock::time_point tick_;
+  void tick(int phase) {
+    const auto now = std::chrono::steady_clock::now();
+    if (phase >= 0)
+      phase_s[static_cast<std::size_t>(phase)] += std::chrono::duration<double>(now - tick_).count();
+    tick_ = now;
+  }
 
   sac_step_work(Eigen::Index obs_dim, Eigen::Index act_dim, Eigen::Index batch, Eigen::Index len)
       : O(obs_dim),
@@ -81,17 +93,18 @@ struct sac_step_work {
   // no cross-thread waiting inside a phase, so a preempted core delays only its own lane).
   void step() {
     const float alpha = std::exp(log_alpha);
-    // 1-2: actor forward || critic 2 on the replay actions; then the twin target critics.
-    run([&] { pi.forward(obs, B, gen, &mask); }, [&] { q2.forward(obs, act, B, &mask); });
+    tick(-1);
+    // 1: actor forward (column-wise layers split over the two cores inside the backbone).
+    pi.forward(obs, B, gen, &mask);
+    tick(0);
+    // 2: the twin target critics, one per core.
     run([&] { q1t.forward(obs, pi.action(), B, &mask); }, [&] { q2t.forward(obs, pi.action(), B, &mask); });
     targets(alpha);
-    // 3: critic backward + Adam; 4a: the updated critics on the actor's actions.
-    run(
-        [&] {
-          q1.forward(obs, act, B, &mask);
-          critic_lane(q1, q1_opt, dq1);
-        },
-        [&] { critic_lane(q2, q2_opt, dq2); });
+    tick(1);
+    // 3: critic forward on the replay actions, backward, Adam; 4a: the updated critics on the actor's
+    // actions. One critic per core.
+    run([&] { critic_lane(q1, q1_opt, dq1); }, [&] { critic_lane(q2, q2_opt, dq2); });
+    tick(2);
     // 4b: actor loss mean(alpha logp - min(Q1, Q2)); the gradient reaches the smaller critic per
     // column; the critics are frozen (input gradient only).
     const float inv_n = 1.0f / static_cast<float>(N);
@@ -99,10 +112,12 @@ struct sac_step_work {
     dq2 = (q1.q().array() > q2.q().array()).cast<float>() * -inv_n;
     run([&] { q1.backward(dq1, grad_mode::input); }, [&] { q2.backward(dq2, grad_mode::input); });
     da = q1.action_grad() + q2.action_grad();
+    tick(3);
     dlogp.setConstant(N, alpha * inv_n);
     pi.zero_grad();
     pi.backward(da, dlogp, grad_mode::params);  // splits its MLP dW from its BPTT over the two cores
     pi_opt.step(pi);
+    tick(4);
     // 5: temperature, loss -(log_alpha (logp + target_entropy)).mean(), one scalar Adam step.
     const float ga = -(pi.log_prob().array() - static_cast<float>(A)).mean();
     ++t_alpha;
@@ -113,9 +128,11 @@ struct sac_step_work {
     // 6: Polyak.
     polyak_update(q1t, q1, 5e-3f);
     polyak_update(q2t, q2, 5e-3f);
+    tick(5);
   }
 
   void critic_lane(critic<float>& q, adam<float>& opt, row_vector<float>& dq) {
+    q.forward(obs, act, B, &mask);
     critic_grad(q, dq);
     q.zero_grad();
     q.backward(dq, grad_mode::params);

@@ -62,3 +62,25 @@ TEST_CASE_TEMPLATE("sequential forward equals the layers applied by hand", T, fl
   m.template layer<2>().forward(p.data() + m.offset(2), r, out);
   CHECK(y == out);
 }
+
+TEST_CASE("the split forms (column ranges, input chain then parameters) equal the whole passes") {
+  auto m = make_mlp<double, 2>(4, 6, 3);
+  vector<double> p(m.param_count());
+  lans::rng gen(12);
+  m.init(p.data(), gen);
+  const Eigen::Index n = 40;
+  matrix<double> x = matrix<double>::Random(4, n), dy = matrix<double>::Random(3, n), dx(4, n), dx2(4, n);
+  decltype(m)::workspace ws, ws2;
+  const matrix<double> y = m.forward(p.data(), x, ws);
+  vector<double> g = vector<double>::Zero(p.size()), g2 = vector<double>::Zero(p.size());
+  m.backward(p.data(), g.data(), x, dy, ws, dx);
+  m.reserve(ws2, n);
+  m.forward_cols(p.data(), x, ws2, 0, 16);
+  m.forward_cols(p.data(), x, ws2, 16, n - 16);
+  CHECK(ws2.act[4] == y);
+  m.backward_input_cols(p.data(), x, dy, ws2, dx2, 0, 16);
+  m.backward_input_cols(p.data(), x, dy, ws2, dx2, 16, n - 16);
+  m.backward_params(g2.data(), x, dy, ws2);
+  CHECK(dx2 == dx);
+  CHECK((g2 - g).cwiseAbs().maxCoeff() < 1e-12);
+}

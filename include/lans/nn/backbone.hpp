@@ -137,12 +137,22 @@ class backbone {
     x_ = x;
     e1_.resize(embed, n);
     c_.resize(concat_dim, n);
-    emb1_.forward(p, x_, e1_);
-    e1_ = e1_.cwiseMax(T(0));
-    gru_.forward(p + off_gru_, e1_, batch, mask, h0, gru_tape_, c_.topRows(hidden));
-    emb2_.forward(p + off_emb2_, x_, c_.bottomRows(embed));
-    c_.bottomRows(embed) = c_.bottomRows(embed).cwiseMax(T(0));
-    return mlp_.forward(p + off_mlp_, c_, mlp_ws_);
+    gru_.forward_begin(e1_, batch, mask, h0, gru_tape_, hidden, n);
+    mlp_.reserve(mlp_ws_, n);
+    // Everything except the GRU recurrence is column-wise; with OpenMP the two halves of the columns
+    // run on the two cores (inside an outer parallel region, one after the other).
+    parallel_cols(n, [&](index c0, index nc) {
+      auto e1 = e1_.middleCols(c0, nc);
+      emb1_.forward(p, x_.middleCols(c0, nc), e1);
+      e1 = e1.cwiseMax(T(0));
+      gru_.project_input(p + off_gru_, e1_, gru_tape_, c0, nc);
+      auto e2 = c_.bottomRows(embed).middleCols(c0, nc);
+      emb2_.forward(p + off_emb2_, x_.middleCols(c0, nc), e2);
+      e2 = e2.cwiseMax(T(0));
+    });
+    gru_.forward_recurrent(p + off_gru_, gru_tape_, c_.topRows(hidden));
+    parallel_cols(n, [&](index c0, index nc) { mlp_.forward_cols(p + off_mlp_, c_, mlp_ws_, c0, nc); });
+    return mlp_ws_.act[mlp_type::size - 1];
   }
 
   /// @brief Backward of the last forward() given dy = dL/dy (out x L*B).
@@ -160,13 +170,24 @@ class backbone {
     dc_.resize(concat_dim, n);
     de1_.resize(embed, n);
     de2_.resize(embed, n);
-    mlp_.backward_input(p + off_mlp_, c_, dy, mlp_ws_, dc_);
-    auto below = [&] {
-      de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
-      gru_.backward(p + off_gru_, g == nullptr ? nullptr : g + off_gru_, e1_, c_.topRows(hidden),
-                    dc_.topRows(hidden), gru_tape_, de1_);
+    parallel_cols(
+        n, [&](index c0, index nc) { mlp_.backward_input_cols(p + off_mlp_, c_, dy, mlp_ws_, dc_, c0, nc); });
+    de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
+    const T* pg = p + off_gru_;
+    const auto gru_out = c_.topRows(hidden);
+    // The MLP's dW products do not feed the layers below, so they overlap the GRU's serial BPTT;
+    // then the GRU's recurrent dW overlaps the rest (with OpenMP on two cores, else in turn).
+    if (g != nullptr) {
+      parallel_invoke([&] { mlp_.backward_params(g + off_mlp_, c_, dy, mlp_ws_); },
+                      [&] { gru_.backward_recurrent(pg, gru_out, dc_.topRows(hidden), gru_tape_); });
+    } else {
+      gru_.backward_recurrent(pg, gru_out, dc_.topRows(hidden), gru_tape_);
+    }
+    auto rest = [&] {
+      gru_.backward_input(pg, gru_tape_, de1_);
       de1_ = (e1_.array() > T(0)).select(de1_, T(0));
       if (g != nullptr) {
+        gru_.backward_params_ih(g + off_gru_, e1_, gru_tape_);
         emb1_.backward_params(g, x_, de1_);
         emb2_.backward_params(g + off_emb2_, x_, de2_);
       }
@@ -177,11 +198,9 @@ class backbone {
       }
     };
     if (g != nullptr) {
-      // The MLP's dW products do not feed the layers below: with OpenMP they run on the second core
-      // while the GRU's BPTT runs on the first (inside an outer parallel region both run in turn).
-      parallel_invoke([&] { mlp_.backward_params(g + off_mlp_, c_, dy, mlp_ws_); }, below);
+      parallel_invoke([&] { gru_.backward_params_hh(g + off_gru_, gru_out, gru_tape_); }, rest);
     } else {
-      below();
+      rest();
     }
   }
 

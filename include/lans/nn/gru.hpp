@@ -100,8 +100,24 @@ class gru {
   /// @param out H x L*B outputs; may be a block of a larger buffer (the backbone's concat)
   void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
                const matrix<T>* h0, tape& tp, Eigen::Ref<matrix<T>> out) const {
+    forward_begin(x, batch, mask, h0, tp, out.rows(), out.cols());
+    project_input(p, x, tp, 0, x.cols());
+    forward_recurrent(p, tp, out);
+  }
+
+  /// @brief First phase of forward(): checks the shapes and sizes the tape (forward() = begin, project,
+  /// recurrent).
+  /// @param x inputs, in x L*B
+  /// @param batch B
+  /// @param mask null or validity mask
+  /// @param h0 null or initial state
+  /// @param tp tape to prepare
+  /// @param out_rows rows of the output buffer (must be H)
+  /// @param out_cols columns of the output buffer (must be L*B)
+  void forward_begin(const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
+                     const matrix<T>* h0, tape& tp, index out_rows, index out_cols) const {
     const index n = x.cols();
-    check_shapes(x, batch, mask, h0, out.rows(), out.cols());
+    check_shapes(x, batch, mask, h0, out_rows, out_cols);
     tp.batch = batch;
     tp.gx.resize(3 * h_, n);
     tp.gates.resize(3 * h_, n);
@@ -118,10 +134,26 @@ class gru {
     } else {
       tp.mask.resize(0);
     }
+  }
+
+  /// @brief Second phase: the input projection W_ih x + b_ih of columns [c0, c0 + nc); column ranges are
+  /// independent.
+  /// @param p flat parameters
+  /// @param x inputs, in x L*B
+  /// @param tp tape prepared by forward_begin()
+  /// @param c0 first column
+  /// @param nc number of columns
+  void project_input(const T* p, const Eigen::Ref<const matrix<T>>& x, tape& tp, index c0, index nc) const {
     // The input projection of all L*B columns is one large GEMM; only W_hh h stays inside the loop.
-    tp.gx.colwise() = b_ih(p);
-    tp.gx.noalias() += w_ih(p) * x;
-    const index steps = n / batch;
+    auto gx = tp.gx.middleCols(c0, nc);
+    gx.colwise() = b_ih(p);
+    gx.noalias() += w_ih(p) * x.middleCols(c0, nc);
+  }
+
+  /// @brief Third phase: the recurrence over all steps, writing h_t into out (H x L*B).
+  void forward_recurrent(const T* p, tape& tp, Eigen::Ref<matrix<T>> out) const {
+    const index batch = tp.batch;
+    const index steps = tp.gx.cols() / batch;
     for (index t = 0; t < steps; ++t) {
       const index c0 = t * batch;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
@@ -145,7 +177,18 @@ class gru {
   void backward(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x,
                 const Eigen::Ref<const matrix<T>>& out, const Eigen::Ref<const matrix<T>>& dout, tape& tp,
                 Eigen::Ref<matrix<T>> dx) const {
-    const index n = x.cols();
+    backward_recurrent(p, out, dout, tp);
+    if (g != nullptr) {
+      backward_params_ih(g, x, tp);
+      backward_params_hh(g, out, tp);
+    }
+    backward_input(p, tp, dx);
+  }
+
+  /// @brief The serial part of backward(): BPTT into the gate gradients of the tape (tp.dgx, tp.dgh, tp.dh).
+  void backward_recurrent(const T* p, const Eigen::Ref<const matrix<T>>& out,
+                          const Eigen::Ref<const matrix<T>>& dout, tape& tp) const {
+    const index n = tp.gx.cols();
     const index b = tp.batch;
     const index steps = n / b;
     tp.dgx.resize(3 * h_, n);
@@ -185,18 +228,30 @@ class gru {
       }
       tp.dh.swap(tp.dh_next);
     }
-    if (g != nullptr) {
-      Eigen::Map<matrix<T>> gwih(g, 3 * h_, in_);
-      Eigen::Map<matrix<T>> gwhh(g + 3 * h_ * in_, 3 * h_, h_);
-      Eigen::Map<vector<T>> gbih(g + 3 * h_ * (in_ + h_), 3 * h_);
-      Eigen::Map<vector<T>> gbhh(g + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_);
-      gwih.noalias() += tp.dgx * x.transpose();
-      gbih.noalias() += tp.dgx.rowwise().sum();
-      // h_{t-1} of step t is out's step t-1 (and h0 for t = 0): one GEMM over all later steps.
-      if (n > b) gwhh.noalias() += tp.dgh.rightCols(n - b) * out.leftCols(n - b).transpose();
-      gwhh.noalias() += tp.dgh.leftCols(b) * tp.h0.transpose();
-      gbhh.noalias() += tp.dgh.rowwise().sum();
-    }
+  }
+
+  /// @brief After backward_recurrent(): accumulates dW_ih and db_ih into g.
+  void backward_params_ih(T* g, const Eigen::Ref<const matrix<T>>& x, const tape& tp) const {
+    Eigen::Map<matrix<T>> gwih(g, 3 * h_, in_);
+    Eigen::Map<vector<T>> gbih(g + 3 * h_ * (in_ + h_), 3 * h_);
+    gwih.noalias() += tp.dgx * x.transpose();
+    gbih.noalias() += tp.dgx.rowwise().sum();
+  }
+
+  /// @brief After backward_recurrent(): accumulates dW_hh and db_hh into g.
+  void backward_params_hh(T* g, const Eigen::Ref<const matrix<T>>& out, const tape& tp) const {
+    const index n = tp.dgh.cols();
+    const index b = tp.batch;
+    Eigen::Map<matrix<T>> gwhh(g + 3 * h_ * in_, 3 * h_, h_);
+    Eigen::Map<vector<T>> gbhh(g + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_);
+    // h_{t-1} of step t is out's step t-1 (and h0 for t = 0): one GEMM over all later steps.
+    if (n > b) gwhh.noalias() += tp.dgh.rightCols(n - b) * out.leftCols(n - b).transpose();
+    gwhh.noalias() += tp.dgh.leftCols(b) * tp.h0.transpose();
+    gbhh.noalias() += tp.dgh.rowwise().sum();
+  }
+
+  /// @brief After backward_recurrent(): dx = W_ih^T dgx.
+  void backward_input(const T* p, const tape& tp, Eigen::Ref<matrix<T>> dx) const {
     dx.noalias() = w_ih(p).transpose() * tp.dgx;
   }
 

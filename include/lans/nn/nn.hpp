@@ -6,7 +6,7 @@
 /// time-major (column t*B + b); masks are 1 x L*B arrays (1 valid, 0 padded). Parameters and
 /// gradients of each network are two flat vectors (params(), grads()).
 ///
-/// Usage for one recurrent SAC step (see benchmarks/nn/bench_sac_step.cpp for all passes):
+/// Usage for one recurrent SAC step (benchmarks/nn/sac_step_work.hpp has every pass):
 ///
 ///     lans::nn::actor<float> pi(obs_dim, act_dim, seed);
 ///     lans::nn::critic<float> q1(obs_dim, act_dim, seed + 1), q1_target = q1;

@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "lans/nn/types.hpp"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -31,6 +33,21 @@ void parallel_invoke(F&& f, G&& g) {
 #endif
   std::forward<F>(f)();
   std::forward<G>(g)();
+}
+
+/// @brief Calls f(c0, nc) on two column ranges covering [0, n) concurrently (see parallel_invoke).
+///
+/// The split point is a multiple of 16 columns so that both halves start on a SIMD boundary;
+/// small n runs as one range. Column-wise work (dense layers, input projections) gives bit-identical
+/// results however it is split.
+template <class F>
+void parallel_cols(index n, F&& f) {
+  const index half = ((n / 2 + 15) / 16) * 16;
+  if (n < 64 || half >= n) {
+    f(index{0}, n);
+    return;
+  }
+  parallel_invoke([&] { f(index{0}, half); }, [&] { f(half, n - half); });
 }
 
 }  // namespace lans::nn

@@ -86,6 +86,21 @@ class sequential {
     backward_impl<size - 1>(p, g, x, dy, ws, dx);
   }
 
+  /// @brief forward() restricted to columns [c0, c0 + nc) of a workspace already sized by reserve().
+  ///
+  /// Column ranges are independent, so two threads may fill disjoint ranges of one workspace.
+  void forward_cols(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws, index c0,
+                    index nc) const {
+    forward_cols_impl<0>(p, x, ws, c0, nc);
+  }
+
+  /// @brief backward_input() restricted to columns [c0, c0 + nc) (after a full forward()).
+  void backward_input_cols(const T* p, const Eigen::Ref<const matrix<T>>& x,
+                           const Eigen::Ref<const matrix<T>>& dy, workspace& ws, Eigen::Ref<matrix<T>> dx,
+                           index c0, index nc) const {
+    backward_cols_impl<size - 1>(p, x, dy, ws, dx, c0, nc);
+  }
+
   /// @brief The input-gradient chain alone: fills ws.grad and dx, no parameter gradient.
   ///
   /// With backward_params() afterwards this equals backward(); the split lets the dW products run
@@ -146,6 +161,33 @@ class sequential {
     }
   }
 
+  template <std::size_t I>
+  void forward_cols_impl(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws, index c0,
+                         index nc) const {
+    if constexpr (I == 0) {
+      std::get<0>(layers_).forward(p + offsets_[0], x.middleCols(c0, nc), ws.act[0].middleCols(c0, nc));
+    } else {
+      std::get<I>(layers_).forward(p + offsets_[I], ws.act[I - 1].middleCols(c0, nc),
+                                   ws.act[I].middleCols(c0, nc));
+    }
+    if constexpr (I + 1 < size) forward_cols_impl<I + 1>(p, x, ws, c0, nc);
+  }
+  template <std::size_t I>
+  void backward_cols_impl(const T* p, const Eigen::Ref<const matrix<T>>& x,
+                          const Eigen::Ref<const matrix<T>>& dy, workspace& ws, Eigen::Ref<matrix<T>> dx,
+                          index c0, index nc) const {
+    const auto& l = std::get<I>(layers_);
+    const Eigen::Ref<const matrix<T>> dyi =
+        I + 1 == size ? dy.middleCols(c0, nc) : Eigen::Ref<const matrix<T>>(ws.grad[I].middleCols(c0, nc));
+    if constexpr (I == 0) {
+      l.backward(p + offsets_[0], nullptr, x.middleCols(c0, nc), ws.act[0].middleCols(c0, nc), dyi,
+                 dx.middleCols(c0, nc));
+    } else {
+      l.backward(p + offsets_[I], nullptr, ws.act[I - 1].middleCols(c0, nc), ws.act[I].middleCols(c0, nc),
+                 dyi, ws.grad[I - 1].middleCols(c0, nc));
+      backward_cols_impl<I - 1>(p, x, dy, ws, dx, c0, nc);
+    }
+  }
   template <std::size_t... I>
   void params_impl(T* g, const Eigen::Ref<const matrix<T>>& x, const Eigen::Ref<const matrix<T>>& dy,
                    workspace& ws, std::index_sequence<I...>) const {
