@@ -8,7 +8,12 @@
 
 #include <doctest/doctest.h>
 
+#include "lans/amdp/async_env.hpp"
+#include "lans/amdp/imputation.hpp"
+#include "lans/amdp/input_builder.hpp"
+#include "lans/amdp/sequence_batch.hpp"
 #include "lans/core/random.hpp"
+#include "lans/env/point_mass.hpp"
 #include "lans/nn/actor.hpp"
 
 using lans::nn::matrix;
@@ -416,6 +421,105 @@ TEST_CASE_TEMPLATE("jacobian_penalty and hold_last_penalty on recorded actor ste
   const auto nm = an::jacobian_penalty(pi, samples, plain, r3, opt);
   CHECK(std::isnan(nm.trace_model));
   CHECK(nm.ratio_sampled() == doctest::Approx(sum.ratio_sampled()).epsilon(0.05));
+}
+
+TEST_CASE_TEMPLATE("masked_input is LANS masking of the current readings (recompute_imputation)", T, float,
+                   double) {
+  using env_t = lans::point_mass<T>;
+  using space = typename env_t::space_type;
+  lans::async_env<env_t, lans::renewal::discrete_gamma, 2> amdp(env_t(300),
+                                                                lans::renewal::discrete_gamma::paper());
+  const auto groups = an::channel_groups(amdp);
+  CHECK(groups == std::vector<Eigen::Index>{0, 0, 1, 0, 1, 2, 3});
+  lans::rng g(7);
+  auto prev = amdp.reset(g);
+  int masked = 0;
+  typename env_t::action_type u;
+  for (int t = 0; t < 200; ++t) {
+    u << lans::random::uniform<T>(g, T(-1), T(1));
+    const auto cur = amdp.step(u).observation;
+    CHECK(an::network_input(amdp, cur) == vector<T>(amdp.network_input()));
+    const vector<T> x = an::masked_input(amdp, prev, cur);
+    // Reference: the two-step sequence [prev, cur] with every reading at the second step masked,
+    // imputation recomputed as LANS does; the prefix reproduces prev's own imputation.
+    lans::sequence_batch<T, space> b;
+    b.resize(1, 2);
+    b.values.col(0) = prev.values;
+    b.received.col(0) = prev.received;
+    b.delta.col(0) = prev.delta;
+    b.imputed.col(0) = prev.imputed;
+    b.values.col(1) = cur.values;
+    b.received.col(1).setConstant(false);
+    b.delta.col(1) = cur.delta;
+    b.imputed.col(1) = cur.imputed;
+    b.prefix_imputed.col(0) = prev.imputed;
+    b.prefix_delta.col(0) = prev.delta - 1;
+    lans::recompute_imputation(b);
+    matrix<T> hist(2, 2);
+    for (int k = 0; k < 2; ++k) {
+      hist(k, 0) = prev.actions(0, k);
+      hist(k, 1) = cur.actions(0, k);
+    }
+    matrix<T> ref(7, 2);
+    lans::build_network_input(b, hist, amdp.options().delta_scale, ref);
+    CHECK(x == vector<T>(ref.col(1)));
+    masked += static_cast<int>(cur.received.count());
+    prev = cur;
+  }
+  CHECK(masked > 50);
+}
+
+TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_penalty with channel groups") {
+  using env_t = lans::point_mass<double>;
+  lans::async_env<env_t, lans::renewal::discrete_gamma, 1> amdp(env_t(300),
+                                                                lans::renewal::discrete_gamma::paper());
+  const small_actor<double> pi(decltype(amdp)::input_dim, 1, 4);
+  auto st = pi.make_step_state();
+  lans::rng g(12);
+  auto prev = amdp.reset(g);
+  (void)pi.act_deterministic(an::network_input(amdp, prev), st);
+  std::vector<an::policy_sample<double>> rec;
+  std::vector<vector<double>> masked;
+  for (int t = 0; t < 60; ++t) {
+    const auto cur = amdp.step(pi.act_deterministic(an::network_input(amdp, prev), st).col(0)).observation;
+    // Only steps where some channel was read carry noise; record before the step that consumes cur.
+    if (cur.received.any()) {
+      rec.push_back(an::capture(an::network_input(amdp, cur), st));
+      masked.push_back(an::masked_input(amdp, prev, cur));
+    }
+    prev = cur;
+  }
+  REQUIRE(rec.size() > 10);
+  an::penalty_options opt;
+  opt.samples = 2000;
+  lans::rng r(1);
+  const auto groups = an::channel_groups(amdp);
+  const auto hl = an::hold_last_penalty(pi, rec, masked, 0.25, groups, r, opt);
+  const auto ls = an::lans_step_penalty(pi, rec, masked, 0.5, groups, r, opt);
+  MESSAGE("point-mass rollout, " << rec.size() << " steps: hold-last p = 0.25: (a) " << hl.variance << " ± "
+                                 << hl.variance_stderr << ", (b) model " << hl.trace_model << ", (a)/(b) "
+                                 << hl.ratio_model() << ", sampled " << hl.ratio_sampled()
+                                 << "; LANS c = 0.5: (a)/(b) " << ls.ratio_model() << ", sampled "
+                                 << ls.ratio_sampled());
+  CHECK(hl.variance > 0);
+  CHECK(std::isfinite(hl.ratio_model()));
+  CHECK(std::isfinite(ls.ratio_model()));
+  // A masked reading moves the δ entry by (δ_{t−1} + 1)·delta_scale ≥ 0.25: not a small perturbation, and
+  // it crosses ReLU switches of this actor, so (a)/(b) is far from 1. Scaling Δ down recovers Prop. 2.
+  std::vector<double> gaps;
+  for (double scale : {0.1, 0.02}) {
+    std::vector<vector<double>> ms;
+    for (std::size_t k = 0; k < rec.size(); ++k)
+      ms.push_back(rec[k].input + scale * (masked[k] - rec[k].input));
+    const auto e = an::hold_last_penalty(pi, rec, ms, 0.25, groups, r, opt);
+    MESSAGE("  Δ scaled by " << scale << ": (a)/(b) " << e.ratio_model() << ", sampled "
+                             << e.ratio_sampled());
+    gaps.push_back(std::abs(e.ratio_model() - 1.0));
+  }
+  CHECK(gaps[1] < gaps[0]);
+  CHECK(gaps[1] < 0.05);
+  CHECK_THROWS_WITH_AS((void)an::lans_step_penalty(pi, rec, masked, 0.0, {}, r), doctest::Contains("c = 0"),
+                       std::invalid_argument);
 }
 
 TEST_CASE("Prop. 2 measurement bad input throws std::invalid_argument naming the value") {

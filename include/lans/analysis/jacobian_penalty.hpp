@@ -16,6 +16,12 @@
 ///
 /// For a recurrent actor the hidden state is held at the recorded h_{t−1} (see actor_function): G perturbs
 /// the current input only, the one-step version of LANS's sequence-level noising.
+///
+/// Prop. 2 is a small-Δ statement. On async_env inputs a masked reading moves the δ entry by
+/// (δ_{t−1} + 1)·delta_scale ≥ 0.25 and the values by a whole inter-reading change, which for a ReLU actor
+/// often crosses activation switches: the tests measure (a)/(b) ≈ 2.6 on a point-mass rollout with a small
+/// random actor, 1.2 with Δ scaled by 0.1 and 1.01 with Δ scaled by 0.02. Report both numbers, not only
+/// the ratio, and read the per-observation estimates.
 #pragma once
 
 #include <cmath>
@@ -377,22 +383,10 @@ template <RecurrentActor Actor, class NoiseFor>
   return summarize_penalty(std::move(est));
 }
 
-/// @brief jacobian_penalty with the Eq. 38 noise: each coordinate of samples[k].input falls back to
-/// previous[k] with probability p (Σ_G of Eq. 39).
-/// @param pi the actor
-/// @param samples recorded (input, hidden state) pairs, non-empty
-/// @param previous õ per sample (same count and size as the inputs)
-/// @param p replacement probability in [0, 1]
-/// @param g generator for the draws
-/// @param opt draws, Jacobian step, chunk size and the differentiated output
-template <RecurrentActor Actor>
-[[nodiscard]] penalty_summary hold_last_penalty(
-    const Actor& pi, const std::vector<policy_sample<typename Actor::scalar>>& samples,
-    const std::vector<nn::vector<typename Actor::scalar>>& previous, double p, lans::rng& g,
-    const penalty_options& opt = {}) {
-  using T = typename Actor::scalar;
-  constexpr const char* where = "lans::analysis::hold_last_penalty";
-  require_in_closed(where, "p", p, 0.0, 1.0);
+namespace detail {
+template <class T>
+void check_previous_list(const char* where, const std::vector<policy_sample<T>>& samples,
+                         const std::vector<nn::vector<T>>& previous) {
   if (previous.size() != samples.size()) {
     throw_invalid(where, "previous.size()", previous.size(),
                   "must equal samples.size() = " + std::to_string(samples.size()));
@@ -404,8 +398,67 @@ template <RecurrentActor Actor>
                         "].input.size() = " + std::to_string(samples[k].input.size()));
     }
   }
+}
+}  // namespace detail
+
+/// @brief jacobian_penalty with the Eq. 38 noise: coordinates of samples[k].input fall back to
+/// previous[k] with probability p, groups switching together (Σ_G of Eq. 39 without groups).
+/// @param pi the actor
+/// @param samples recorded (input, hidden state) pairs, non-empty
+/// @param previous õ per sample (same count and size as the inputs; see masked_input)
+/// @param p replacement probability in [0, 1]
+/// @param group coordinate -> group id (empty: every coordinate alone; see channel_groups)
+/// @param g generator for the draws
+/// @param opt draws, Jacobian step, chunk size and the differentiated output
+template <RecurrentActor Actor>
+[[nodiscard]] penalty_summary hold_last_penalty(
+    const Actor& pi, const std::vector<policy_sample<typename Actor::scalar>>& samples,
+    const std::vector<nn::vector<typename Actor::scalar>>& previous, double p,
+    const std::vector<index>& group, lans::rng& g, const penalty_options& opt = {}) {
+  using T = typename Actor::scalar;
+  constexpr const char* where = "lans::analysis::hold_last_penalty";
+  require_in_closed(where, "p", p, 0.0, 1.0);
+  detail::check_previous_list(where, samples, previous);
+  const Eigen::VectorXd pv = Eigen::VectorXd::Constant(1, p);
   return jacobian_penalty(
-      pi, samples, [&](std::size_t k) { return hold_last_perturbation<T>(previous[k], p); }, g, opt);
+      pi, samples, [&](std::size_t k) { return hold_last_perturbation<T>(previous[k], pv, group); }, g, opt);
+}
+
+/// @brief hold_last_penalty with every coordinate switching alone (Eq. 38-40 exactly).
+/// @param pi the actor
+/// @param samples recorded (input, hidden state) pairs, non-empty
+/// @param previous õ per sample (same count and size as the inputs)
+/// @param p replacement probability in [0, 1]
+/// @param g generator for the draws
+/// @param opt draws, Jacobian step, chunk size and the differentiated output
+template <RecurrentActor Actor>
+[[nodiscard]] penalty_summary hold_last_penalty(
+    const Actor& pi, const std::vector<policy_sample<typename Actor::scalar>>& samples,
+    const std::vector<nn::vector<typename Actor::scalar>>& previous, double p, lans::rng& g,
+    const penalty_options& opt = {}) {
+  return hold_last_penalty(pi, samples, previous, p, std::vector<index>{}, g, opt);
+}
+
+/// @brief jacobian_penalty with the one-step LANS noise (lans_step_perturbation, Eq. 6): per draw
+/// c_b ~ U[c, 1], and each group of samples[k].input falls back to previous[k] with probability 1 − c_b.
+/// @param pi the actor
+/// @param samples recorded (input, hidden state) pairs, non-empty
+/// @param previous õ per sample (same count and size as the inputs; see masked_input)
+/// @param c minimum noise factor in (0, 1] (paper: 0.5)
+/// @param group coordinate -> group id (empty: every coordinate alone; see channel_groups)
+/// @param g generator for the draws
+/// @param opt draws, Jacobian step, chunk size and the differentiated output
+template <RecurrentActor Actor>
+[[nodiscard]] penalty_summary lans_step_penalty(
+    const Actor& pi, const std::vector<policy_sample<typename Actor::scalar>>& samples,
+    const std::vector<nn::vector<typename Actor::scalar>>& previous, double c,
+    const std::vector<index>& group, lans::rng& g, const penalty_options& opt = {}) {
+  using T = typename Actor::scalar;
+  constexpr const char* where = "lans::analysis::lans_step_penalty";
+  require_in_open_closed(where, "c", c, 0.0, 1.0);
+  detail::check_previous_list(where, samples, previous);
+  return jacobian_penalty(
+      pi, samples, [&](std::size_t k) { return lans_step_perturbation<T>(previous[k], c, group); }, g, opt);
 }
 
 }  // namespace lans::analysis
