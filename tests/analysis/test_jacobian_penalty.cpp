@@ -399,9 +399,9 @@ TEST_CASE_TEMPLATE("jacobian_penalty and hold_last_penalty on recorded actor ste
   }
   CHECK(sum.variance == doctest::Approx(v / samples.size()));
   CHECK(sum.trace_model == doctest::Approx(tm / samples.size()));
-  MESSAGE("8 actor steps, Δ = 0.02 d: mean (a) "
-          << sum.variance << " ± " << sum.variance_stderr << ", (b) model " << sum.trace_model << ", ratio "
-          << sum.ratio_model() << ", sampled ratio " << sum.ratio_sampled());
+  MESSAGE(samples.size() << " recorded actor steps, Δ = 0.02 d: mean (a) " << sum.variance << " ± "
+                         << sum.variance_stderr << ", (b) model " << sum.trace_model << ", ratio "
+                         << sum.ratio_model() << ", sampled ratio " << sum.ratio_sampled());
   CHECK(std::abs(sum.variance - sum.trace_model) <= 4 * sum.variance_stderr + 0.05 * sum.trace_model);
   CHECK(sum.ratio_sampled() == doctest::Approx(1.0).epsilon(0.05));
   // The generic overload with the same noise and seed gives the same numbers.
