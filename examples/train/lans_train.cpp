@@ -5,6 +5,7 @@
 //   lans-train --env async-halfcheetah --method gru_sac --set lans_c=0.1 --config my.cfg --out runs/hc
 #include <CLI/CLI.hpp>
 
+#include <lans/analysis/analysis.hpp>
 #include <lans/lans.hpp>
 #include <lans/sac/sac.hpp>
 
@@ -55,6 +56,16 @@ struct options {
   int checkpoint_every = 1;
   std::string renewal = "gamma";
   bool quiet = false;
+};
+
+// `lans-train diagnose`: the paper's diagnostics of a saved policy.
+struct diagnose_options {
+  std::string what = "both";  // curvature | prop2 | both
+  int observations = 1000;    // Sec. 5.3 uses 1,000
+  double h = 0;               // 0: the default step of the actor's scalar
+  std::string coords = "values";
+  int samples = 200;  // Monte-Carlo draws per observation for Prop. 2
+  std::uint64_t seed = 7;
 };
 
 struct usage_error : std::runtime_error {
@@ -277,10 +288,94 @@ int train(options o, Task task) {
   return 0;
 }
 
+// Loads the run's checkpoint, records `observations` steps of the deterministic policy on the target,
+// then reports the curvature (Sec. 5.3) and/or both sides of Prop. 2 (one-step LANS noise, c = lans_c).
+template <class Spec, class Task>
+int diagnose(options o, const diagnose_options& d, Task task) {
+  const auto cfg = resolve_config<Spec>(o);
+  const auto noise = lans::make_noise(o.method, cfg.lans_c, cfg.dae_nu, cfg.gauss_sigma);
+  using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
+  amdp_t amdp = make_amdp(std::move(task), o.renewal);
+  const fs::path dir = o.out, ckpt = dir / "checkpoint.bin";
+  if (!fs::exists(ckpt))
+    throw usage_error("run directory " + dir.string() + " has no checkpoint.bin to diagnose");
+  if (d.observations < 1)
+    throw usage_error("--observations = " + std::to_string(d.observations) + " must be at least 1");
+  if (d.what != "curvature" && d.what != "prop2" && d.what != "both")
+    throw usage_error("--what = \"" + d.what + "\" is unknown; known: curvature, prop2, both");
+  if (d.coords != "values" && d.coords != "all")
+    throw usage_error("--coords = \"" + d.coords + "\" is unknown; known: values, all");
+  lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, cfg, o.seed);
+  {
+    const std::string payload = lans_train::unframe_checkpoint(ckpt);
+    std::istringstream is(payload);
+    std::int64_t rows = 0;
+    is.read(reinterpret_cast<char*>(&rows), sizeof rows);
+    tr.load(is);
+  }
+  const auto& pi = tr.learner().actor();
+  using T = float;
+  std::vector<lans::analysis::policy_sample<T>> samples;
+  std::vector<lans::nn::vector<T>> masked;
+  lans::rng g(d.seed);
+  auto st = pi.make_step_state();
+  lans::nn::matrix<T> x(amdp_t::input_dim, 1);
+  while (static_cast<int>(samples.size()) < d.observations) {
+    auto prev = amdp.reset(g);
+    st.reset();
+    x.col(0) = lans::analysis::network_input(amdp, prev).template cast<T>();
+    auto a = pi.act_deterministic(x, st).col(0).eval();
+    for (int t = 1; t < cfg.max_rollout_frames && static_cast<int>(samples.size()) < d.observations; ++t) {
+      typename amdp_t::action_type u;
+      const auto lo = amdp.env().action_low(), hi = amdp.env().action_high();
+      for (int j = 0; j < amdp_t::action_dim; ++j)
+        u[j] = lo[j] + (double(a[j]) + 1.0) * 0.5 * (hi[j] - lo[j]);
+      const auto r = amdp.step(u);
+      x.col(0) = lans::analysis::network_input(amdp, r.observation).template cast<T>();
+      samples.push_back(lans::analysis::capture(x, st));
+      masked.push_back(lans::analysis::masked_input(amdp, prev, r.observation).template cast<T>());
+      a = pi.act_deterministic(x, st).col(0).eval();
+      prev = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  std::ostringstream report;
+  report << "diagnostics of " << dir.string() << " (rollout " << tr.rollouts() << ", " << tr.grad_steps()
+         << " gradient steps), " << samples.size() << " observations of the deterministic policy\n";
+  if (d.what != "prop2") {
+    lans::analysis::curvature_options co;
+    if (d.coords == "values")
+      for (int i = 0; i < amdp_t::state_dim; ++i) co.coords.push_back(i);
+    const double h = d.h > 0 ? d.h : lans::analysis::default_hessian_step<T>();
+    const auto c = lans::analysis::policy_curvature(pi, samples, h, co);
+    report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords
+           << "||_F = " << c.mean << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h
+           << ")\n";
+  }
+  if (d.what != "curvature") {
+    lans::analysis::penalty_options po;
+    po.samples = d.samples;
+    const auto p = lans::analysis::lans_step_penalty(pi, samples, masked, cfg.lans_c,
+                                                     lans::analysis::channel_groups(amdp), g, po);
+    report << "Prop. 2 (one-step LANS noise, c = " << cfg.lans_c << "): Var[pi(o*)] = " << p.variance << " ± "
+           << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), "
+           << p.trace_sampled << " (sampled covariance); ratio " << p.ratio_model() << "\n";
+  }
+  std::printf("%s", report.str().c_str());
+  lans_train::write_atomically(dir / "diagnostics.txt", report.str());
+  return 0;
+}
+
 template <class F>
 int with_env(const options& o, F&& f) {
   if (o.env == "point-mass") return f(std::type_identity<quick_spec>{}, lans::point_mass<double>(100));
 #ifdef LANS_TRAIN_WITH_MUJOCO
+  // Name check first, so that errors raised while training are never mistaken for a bad name.
+  try {
+    lans_mujoco::with_task(o.env, [](auto) { return 0; });
+  } catch (const std::invalid_argument&) {
+    throw usage_error("env = \"" + o.env + "\" is unknown; known: point-mass, " + lans_mujoco::task_list());
+  }
   return lans_mujoco::with_task(o.env, [&](auto t) {
     using task = typename decltype(t)::type;
     return f(std::type_identity<lans::sac::default_spec>{}, task{});
@@ -300,8 +395,7 @@ int main(int argc, char** argv) {
       "environment: point-mass, async-halfcheetah, async-hopper, async-walker2d, async-ant, async-reacher");
   app.add_option("--method", o.method, "lans | gru_sac | dae | gauss");
   app.add_option("--seed", o.seed, "seed of every random stream");
-  app.add_option("--out", o.out, "run directory (created; an existing one with a checkpoint is resumed)")
-      ->required();
+  app.add_option("--out", o.out, "run directory (created; an existing one with a checkpoint is resumed)");
   app.add_option("--rollouts", o.rollouts, "number of rollouts R");
   app.add_option("--grad-steps", o.grad_steps, "gradient steps per rollout K");
   app.add_option("--set", o.sets, "override a hyperparameter, key=value (repeatable), e.g. --set lans_c=0.1");
@@ -310,12 +404,36 @@ int main(int argc, char** argv) {
   app.add_option("--renewal", o.renewal,
                  "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
   app.add_flag("--quiet", o.quiet, "no progress output");
+  diagnose_options dopt;
+  std::string run;
+  auto* diag = app.add_subcommand("diagnose", "curvature (Sec. 5.3) and Prop. 2 of a saved policy");
+  diag->add_option("--run", run, "run directory with config.txt and checkpoint.bin")->required();
+  diag->add_option("--what", dopt.what, "curvature | prop2 | both");
+  diag->add_option("--observations", dopt.observations, "recorded observations (Sec. 5.3: 1000)");
+  diag->add_option("--h", dopt.h, "finite-difference step (default: the actor scalar's)");
+  diag->add_option("--coords", dopt.coords, "values (the imputed readings) | all (the whole input)");
+  diag->add_option("--samples", dopt.samples, "Monte-Carlo draws per observation for Prop. 2");
+  diag->add_option("--seed", dopt.seed, "seed of the evaluation episodes and noise draws");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
+    if (diag->parsed()) {
+      // The run's own resolved configuration selects the environment, spec and networks.
+      o = options{};
+      o.out = run;
+      o.config_file = (fs::path(run) / "config.txt").string();
+      if (!fs::exists(o.config_file)) throw usage_error("run directory " + run + " has no config.txt");
+      std::istringstream cfg(lans_train::read_file(o.config_file));
+      for (std::string line; std::getline(cfg, line);)
+        if (line.rfind("env = ", 0) == 0) o.env = trim(line.substr(6));
+      return with_env(o, [&](auto spec, auto task) {
+        return diagnose<typename decltype(spec)::type>(o, dopt, std::move(task));
+      });
+    }
+    if (o.out.empty()) throw usage_error("--out is required (the run directory)");
     return with_env(
         o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
   } catch (const usage_error& e) {

@@ -39,4 +39,12 @@ expect_error 'truncated' --rollouts 2 --grad-steps 2 --set eval_every=2 --set ev
 # A different configuration on an existing run directory is refused.
 "$bin" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --out "$work/run2" --quiet > /dev/null
 expect_error 'another configuration' --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --seed 9 --out "$work/run2"
+# Diagnostics of a saved policy: both reports, and a clear error for a bad choice.
+diag=$("$bin" diagnose --run "$work/run2" --observations 20 --samples 20 2>&1) || { echo "FAIL: diagnose: $diag"; fail=1; }
+grep -q "curvature (Sec. 5.3)" <<< "$diag" && grep -q "Prop. 2" <<< "$diag" || { echo "FAIL: diagnose output: $diag"; fail=1; }
+[ -f "$work/run2/diagnostics.txt" ] || { echo "FAIL: no diagnostics.txt"; fail=1; }
+out=$("$bin" diagnose --run "$work/run2" --what hessian 2>&1); rc=$?
+{ [ $rc -ne 0 ] && grep -q 'what = "hessian" is unknown' <<< "$out"; } || { echo "FAIL: bad --what: $rc $out"; fail=1; }
+out=$("$bin" diagnose --run "$work/none" 2>&1); rc=$?
+{ [ $rc -ne 0 ] && grep -q 'has no config.txt' <<< "$out"; } || { echo "FAIL: missing run: $rc $out"; fail=1; }
 exit $fail
