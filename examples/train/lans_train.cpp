@@ -33,17 +33,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Sizes for the point mass: the paper's networks (App. B) learn it too, but these learn it in seconds.
-struct quick_spec : lans::sac::default_spec {
-  struct actor_spec : lans::nn::actor_spec {
-    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
-  };
-  struct critic_spec : lans::nn::critic_spec {
-    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
-  };
-  static constexpr int batch = 16, seq_len = 32, rollouts = 60, max_rollout_frames = 100, random_rollouts = 4,
-                       grad_steps_per_rollout = 50, eval_every = 250, eval_episodes = 10;
-};
+// The point mass learns with the paper's networks (App. B) too, but small_spec learns it in seconds.
+using quick_spec = lans::sac::small_spec;
 
 struct options {
   std::string env = "point-mass";

@@ -22,12 +22,13 @@ TEST_CASE("rng: same seed same numbers, streams differ, state round-trips") {
 
 TEST_CASE("rng: known first outputs (portability of the stream)") {
   // Pinned so that a change of the generator or its seeding, which would silently change every
-  // experiment's numbers, fails here.
+  // experiment's numbers, fails here. The values were produced by this implementation once.
   lans::rng g(0);
-  const auto x0 = g();
-  lans::rng h(0);
-  CHECK(h() == x0);
-  CHECK(x0 != 0);
+  CHECK(g() == 413363158438381972ULL);
+  CHECK(g() == 15628700375737320210ULL);
+  lans::rng h(42, 7);
+  CHECK(h() == 16557298999785938470ULL);
+  CHECK(lans::random::uniform01(h) == 0.56872630967185944);
 }
 
 TEST_CASE("uniform01 and normal: moments within 5 standard errors") {

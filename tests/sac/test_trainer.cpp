@@ -1,5 +1,6 @@
 // Learning and resume evidence for Algorithm 1 on the pure C++ AMDP (point mass, paper renewal law).
 #include "lans/sac/trainer.hpp"
+#include "lans/sac/presets.hpp"
 
 #include <doctest/doctest.h>
 
@@ -11,16 +12,7 @@
 #include "lans/renewal/discrete_gamma.hpp"
 
 namespace {
-struct quick : lans::sac::default_spec {
-  struct actor_spec : lans::nn::actor_spec {
-    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
-  };
-  struct critic_spec : lans::nn::critic_spec {
-    static constexpr int embed = 16, gru_hidden = 32, mlp_hidden = 64;
-  };
-  static constexpr int batch = 16, seq_len = 32, rollouts = 60, max_rollout_frames = 100, random_rollouts = 4,
-                       grad_steps_per_rollout = 50, eval_every = 250, eval_episodes = 10;
-};
+using quick = lans::sac::small_spec;
 using env_t = lans::point_mass<double>;
 using amdp_t = lans::async_env<env_t>;
 
@@ -30,12 +22,9 @@ template <class Noise>
 double final_return(Noise noise, std::uint64_t seed) {
   const auto cfg = lans::sac::train_config::from_spec<quick>();
   lans::sac::trainer<amdp_t, Noise, quick> tr(target(), target(), noise, cfg, seed);
-  double last = 0;
-  while (!tr.done())
-    for (const auto& e : tr.run_rollout()) last = e.return_mean;
+  while (!tr.done()) tr.run_rollout();
   // A fresh 50-episode evaluation of the final policy, to lower the noise of the verdict.
   return tr.evaluate_return(50).first;
-  (void)last;
 }
 
 double random_policy_return(int episodes) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "lans/sac/agent.hpp"
+#include "lans/sac/presets.hpp"
 #include "lans/sac/replay.hpp"
 #include "lans/sac/sac_spec.hpp"
 #include "lans/sac/trainer.hpp"
