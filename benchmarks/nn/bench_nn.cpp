@@ -2,6 +2,8 @@
 // Fast build: -DLANS_NATIVE=ON -DLANS_OPENMP=ON (see benchmarks/nn/README.md).
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
 #include "sac_step_work.hpp"
 
 #ifdef _OPENMP
@@ -119,4 +121,13 @@ BENCHMARK(BM_actor_inference)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN with the malloc setting a training binary would use (see malloc_tuning.hpp);
+// LANS_BENCH_DEFAULT_MALLOC=1 in the environment measures without it.
+int main(int argc, char** argv) {
+  if (std::getenv("LANS_BENCH_DEFAULT_MALLOC") == nullptr) lans::nn::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

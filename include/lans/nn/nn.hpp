@@ -38,6 +38,7 @@
 #include "lans/nn/grad_mode.hpp"
 #include "lans/nn/gru.hpp"
 #include "lans/nn/layer_concepts.hpp"
+#include "lans/nn/malloc_tuning.hpp"
 #include "lans/nn/network_concepts.hpp"
 #include "lans/nn/parallel.hpp"
 #include "lans/nn/polyak.hpp"

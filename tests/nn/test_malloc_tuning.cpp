@@ -1,0 +1,15 @@
+#include "lans/nn/malloc_tuning.hpp"
+
+#include <vector>
+
+#include <doctest/doctest.h>
+
+TEST_CASE("keep_freed_memory applies on glibc and leaves allocation working") {
+#if defined(__GLIBC__)
+  CHECK(lans::nn::keep_freed_memory());
+#else
+  CHECK_FALSE(lans::nn::keep_freed_memory());
+#endif
+  std::vector<float> big(1 << 20, 1.0f);
+  CHECK(big.back() == 1.0f);
+}
