@@ -26,6 +26,12 @@
 ///
 ///     auto s = pi.make_step_state();                  // once per episode stream; s.reset() at episode start
 ///     const auto& a = pi.act(obs_column, s, gen);     // or pi.act_deterministic(obs_column, s)
+///
+/// Threads: build with OpenMP (-DLANS_OPENMP=ON) and the backbone splits its column-wise layers
+/// over two cores, and parallel_invoke() runs the twin critics' passes side by side; without OpenMP
+/// everything runs serially with the same results. Eigen's own GEMM threading is best left off
+/// (Eigen::setNbThreads(1)); OMP_WAIT_POLICY=passive helps on a shared machine. Call
+/// keep_freed_memory() once at start-up to keep Eigen's GEMM buffers off mmap.
 #pragma once
 
 #include "lans/nn/actor.hpp"
