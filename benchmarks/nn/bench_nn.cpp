@@ -17,7 +17,7 @@ constexpr Eigen::Index kObs = 40, kAct = 6, kB = 32, kL = 64, kN = kB * kL;
 
 // n OpenMP threads for lans::nn::parallel_invoke; Eigen's own GEMM stays single-threaded, since its
 // spin-waiting block synchronisation collapses when the other core is busy with another process.
-void set_threads(int n) {
+void set_threads([[maybe_unused]] int n) {
 #ifdef _OPENMP
   omp_set_num_threads(n);
 #endif
