@@ -6,10 +6,6 @@
 
 #include "sac_step_work.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace {
 
 using namespace lans::nn;
@@ -17,12 +13,7 @@ constexpr Eigen::Index kObs = 40, kAct = 6, kB = 32, kL = 64, kN = kB * kL;
 
 // n OpenMP threads for lans::nn::parallel_invoke; Eigen's own GEMM stays single-threaded, since its
 // spin-waiting block synchronisation collapses when the other core is busy with another process.
-void set_threads([[maybe_unused]] int n) {
-#ifdef _OPENMP
-  omp_set_num_threads(n);
-#endif
-  Eigen::setNbThreads(1);
-}
+void set_threads(int n) { lans::nn::use_network_level_threading(n); }
 
 void BM_sac_step(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));

@@ -23,3 +23,8 @@ TEST_CASE("parallel_cols covers every column exactly once, split on a multiple o
     if (first_split > 0) CHECK(first_split % 16 == 0);
   }
 }
+
+TEST_CASE("use_network_level_threading turns Eigen's GEMM threading off") {
+  lans::nn::use_network_level_threading(2);
+  CHECK(Eigen::nbThreads() == 1);
+}

@@ -29,9 +29,10 @@
 ///
 /// Threads: build with OpenMP (-DLANS_OPENMP=ON) and the backbone splits its column-wise layers
 /// over two cores, and parallel_invoke() runs the twin critics' passes side by side; without OpenMP
-/// everything runs serially with the same results. Eigen's own GEMM threading is best left off
-/// (Eigen::setNbThreads(1)); OMP_WAIT_POLICY=passive helps on a shared machine. Call
-/// keep_freed_memory() once at start-up to keep Eigen's GEMM buffers off mmap.
+/// everything runs serially with the same results. Call use_network_level_threading() once at start-up:
+/// it turns Eigen's own GEMM threading off (it collapses when another process shares the cores);
+/// OMP_WAIT_POLICY=passive helps on a shared machine. Call keep_freed_memory() once at start-up to keep
+/// Eigen's GEMM buffers off mmap.
 #pragma once
 
 #include "lans/nn/actor.hpp"

@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include <Eigen/Core>
+
 #include "lans/nn/types.hpp"
 
 #ifdef _OPENMP
@@ -11,6 +13,21 @@
 #endif
 
 namespace lans::nn {
+
+/// @brief Process-wide thread setup for lans::nn: Eigen's own GEMM threading off, `threads` OpenMP threads.
+///
+/// lans::nn parallelises at the level of networks and column halves (parallel_invoke, parallel_cols).
+/// Eigen's internal GEMM threading synchronises its blocks by spin-waiting and slows down by 10-40x
+/// when another process takes one of the cores, so a binary built with OpenMP should call this
+/// once at start-up. Without OpenMP it only sets Eigen to one thread (its default there).
+inline void use_network_level_threading(int threads = 2) {
+  Eigen::setNbThreads(1);
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+}
 
 /// @brief Calls f() and g() concurrently under OpenMP (e.g. the passes of the twin critics), serially
 /// otherwise.
