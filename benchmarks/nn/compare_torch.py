@@ -6,6 +6,7 @@ prints steps/s, GFLOP/s, inference latency and the C++/PyTorch ratios of each ro
 
 DIR holds gru_sac_step.py; LIBDIR is the OpenMP OpenBLAS unpacked by the reference's setup_openblas.sh
 (without it torch uses the netlib reference BLAS). The machines are noisy: compare within a round.
+The reference runs with the environment its README gives; bench_nn with OMP_WAIT_POLICY=passive.
 """
 import argparse
 import json
@@ -19,6 +20,7 @@ def run_torch(ref, libdir, reps):
     env = dict(os.environ)
     env.pop("OPENBLAS_CORETYPE", None)
     env.pop("OPENBLAS_L2_SIZE", None)
+    env.pop("OMP_WAIT_POLICY", None)  # the reference runs as its README says
     if libdir:
         env["LD_LIBRARY_PATH"] = libdir
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
@@ -33,8 +35,9 @@ def run_torch(ref, libdir, reps):
 
 
 def run_cpp(bench, min_time):
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
     p = subprocess.run([bench, "--benchmark_filter=BM_sac_step|BM_actor_inference", "--benchmark_format=json",
-                        f"--benchmark_min_time={min_time}"], check=True, capture_output=True, text=True)
+                        f"--benchmark_min_time={min_time}"], check=True, capture_output=True, text=True, env=env)
     res = json.loads(p.stdout)
     out = {}
     for b in res["benchmarks"]:
