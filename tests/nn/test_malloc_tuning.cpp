@@ -5,7 +5,10 @@
 #include <doctest/doctest.h>
 
 TEST_CASE("keep_freed_memory applies on glibc and leaves allocation working") {
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer replaces malloc; its mallopt() refuses, which must be harmless.
+  (void)lans::nn::keep_freed_memory();
+#elif defined(__GLIBC__)
   CHECK(lans::nn::keep_freed_memory());
 #else
   CHECK_FALSE(lans::nn::keep_freed_memory());

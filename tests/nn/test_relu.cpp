@@ -1,9 +1,14 @@
 #include "lans/nn/relu.hpp"
 
+#include <cmath>
+
 #include <doctest/doctest.h>
+
+#include "fd_check.hpp"
 
 using lans::nn::matrix;
 using lans::nn::relu;
+using lans::nn::vector;
 
 static_assert(lans::nn::ColumnLayer<relu<float>> && lans::nn::ColumnLayer<relu<double>>);
 static_assert(relu<float>::param_count() == 0);
@@ -28,4 +33,23 @@ TEST_CASE_TEMPLATE("relu forward and backward", T, float, double) {
 
 TEST_CASE("relu rejects a non-positive size") {
   CHECK_THROWS_WITH_AS(relu<double>(0), doctest::Contains("dim = 0"), std::invalid_argument);
+}
+
+TEST_CASE("relu input gradient matches finite differences away from the kink") {
+  relu<double> r(3);
+  matrix<double> x = matrix<double>::Random(3, 5), y(3, 5), dx(3, 5);
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    if (std::abs(x(k)) < 0.05) x(k) = 0.3;
+  }
+  const matrix<double> w = matrix<double>::Random(3, 5);
+  r.forward(nullptr, x, y);
+  r.backward(nullptr, nullptr, x, y, w, dx);
+  auto loss = [&] {
+    matrix<double> yy(3, 5);
+    r.forward(nullptr, x, yy);
+    return (yy.array() * w.array()).sum();
+  };
+  Eigen::Map<vector<double>> xf(x.data(), x.size());
+  Eigen::Map<const vector<double>> dxf(dx.data(), dx.size());
+  CHECK(lans_test::fd_max_rel_err(xf, dxf, loss) < 1e-6);
 }
