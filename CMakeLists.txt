@@ -59,6 +59,11 @@ if(LANS_IS_TOP_LEVEL)
   target_compile_options(lans_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
   if(LANS_NATIVE)
     target_compile_options(lans_dev_flags INTERFACE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      # GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized (_mm512_undefined_*, GCC PR 105593);
+      # the portable default build keeps the warning.
+      target_compile_options(lans_dev_flags INTERFACE -Wno-maybe-uninitialized)
+    endif()
   endif()
   if(LANS_OPENMP)
     find_package(OpenMP REQUIRED)

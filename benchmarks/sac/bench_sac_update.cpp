@@ -79,4 +79,8 @@ void data_path(benchmark::State& state) {
 BENCHMARK(data_path)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
-LANS_BENCHMARK_RATIO_MAIN({{"data_path", "sac_update"}})
+int main(int argc, char** argv) {
+  lans::nn::use_network_level_threading();
+  lans::nn::keep_freed_memory();
+  return lans_bench::ratio_main(argc, argv, {{"data_path", "sac_update"}});
+}

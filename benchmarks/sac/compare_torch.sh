@@ -1,22 +1,22 @@
 #!/usr/bin/env bash
 # Times one full SAC gradient step of lans (bench_sac_update) and of the PyTorch reference back to back,
-# and prints the ratio. Usage: compare_torch.sh <build-dir> <dir of gru_sac_step.py>
-# The reference needs `apt-get install python3-torch python3-numpy`; with setup_openblas.sh unpacked
-# next to it (openblas-openmp/), it runs on OpenBLAS as its README describes.
+# and prints the ratio. Usage: compare_torch.sh <build-dir> <dir of gru_sac_step.py> [OpenBLAS lib dir]
+# The reference needs `apt-get install python3-torch python3-numpy`; give the OpenBLAS folder that its
+# setup_openblas.sh unpacks (…/usr/lib/x86_64-linux-gnu/openblas-openmp) to run it as its README does.
 set -euo pipefail
 build=$1
 ref=$2
 bench="$build/benchmarks/sac/bench_sac_update"
 [ -x "$bench" ] || { echo "no $bench: build with -DLANS_BUILD_BENCHMARKS=ON (-DLANS_NATIVE=ON -DLANS_OPENMP=ON)"; exit 2; }
 out=$(mktemp -d)
-lib="$ref/openblas-openmp/usr/lib/x86_64-linux-gnu/openblas-openmp"
+lib=${3:-$ref/openblas-openmp/usr/lib/x86_64-linux-gnu/openblas-openmp}
 for round in 1 2; do
-  OMP_NUM_THREADS=2 "$bench" --benchmark_filter=sac_update --benchmark_format=json > "$out/cpp_$round.json"
+  OMP_WAIT_POLICY=passive "$bench" --benchmark_filter=sac_update --benchmark_out="$out/cpp_$round.json" --benchmark_out_format=json > /dev/null
   if [ -d "$lib" ]; then
     env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE LD_LIBRARY_PATH="$lib" /usr/bin/python3 "$ref/gru_sac_step.py" \
-      --threads 2 --reps 9 --no-breakdown --json "$out/torch_$round.json" > /dev/null
+      --threads 1,2 --reps 9 --no-breakdown --json "$out/torch_$round.json" > /dev/null
   else
-    /usr/bin/python3 "$ref/gru_sac_step.py" --threads 2 --reps 5 --no-breakdown --json "$out/torch_$round.json" > /dev/null
+    /usr/bin/python3 "$ref/gru_sac_step.py" --threads 1,2 --reps 5 --no-breakdown --json "$out/torch_$round.json" > /dev/null
   fi
 done
 /usr/bin/python3 - "$out" <<'PY'

@@ -379,6 +379,9 @@ int with_env(const options& o, F&& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Two-core work is split per network (lans::nn), not inside Eigen's GEMMs; see nn.hpp.
+  lans::nn::use_network_level_threading();
+  lans::nn::keep_freed_memory();
   CLI::App app{"lans-train: LANS and its baselines (Algorithm 1) on asynchronous environments"};
   options o;
   app.add_option(

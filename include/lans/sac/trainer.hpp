@@ -69,7 +69,7 @@ class trainer {
   /// @brief Collects one rollout, runs K gradient steps (evaluating every eval_every), returns the
   /// evaluations it produced. The first call also evaluates the untrained policy.
   std::vector<eval_record> run_rollout() {
-    const auto t0 = std::chrono::steady_clock::now();
+    rollout_start_ = std::chrono::steady_clock::now();
     std::vector<eval_record> out;
     if (rollouts_ == 0 && evals_done_ == 0) out.push_back(evaluate());
     collect();
@@ -77,8 +77,7 @@ class trainer {
       gradient_step();
       if (grad_steps_ % cfg_.eval_every == 0) out.push_back(evaluate());
     }
-    wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (auto& r : out) r.wall_time = wall_;
+    wall_ += seconds_since(rollout_start_);
     return out;
   }
 
@@ -158,6 +157,10 @@ class trainer {
   }
 
  private:
+  static double seconds_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
+
   static train_config validated(train_config c) {
     c.validate();
     return c;
@@ -251,6 +254,7 @@ class trainer {
     e.critic_loss = loss_count_ ? critic_sum_ / loss_count_ : 0.0;
     e.actor_loss = loss_count_ ? actor_sum_ / loss_count_ : 0.0;
     e.alpha = agent_.alpha();
+    e.wall_time = wall_ + seconds_since(rollout_start_);
     critic_sum_ = actor_sum_ = 0;
     loss_count_ = 0;
     ++evals_done_;
@@ -270,6 +274,7 @@ class trainer {
   std::int64_t rollouts_ = 0, grad_steps_ = 0, env_frames_ = 0, learning_frames_ = 0, evals_done_ = 0,
                loss_count_ = 0;
   double critic_sum_ = 0, actor_sum_ = 0, wall_ = 0;
+  std::chrono::steady_clock::time_point rollout_start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace lans::sac
