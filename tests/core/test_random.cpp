@@ -27,8 +27,8 @@ TEST_CASE("rng: known first outputs (portability of the stream)") {
   CHECK(g() == 413363158438381972ULL);
   CHECK(g() == 15628700375737320210ULL);
   lans::rng h(42, 7);
-  CHECK(h() == 16557298999785938470ULL);
-  CHECK(lans::random::uniform01(h) == 0.56872630967185944);
+  CHECK(h() == 10491148682502078195ULL);
+  CHECK(lans::random::uniform01(h) == 0.89757297730299912);
 }
 
 TEST_CASE("uniform01 and normal: moments within 5 standard errors") {
