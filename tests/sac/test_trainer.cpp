@@ -45,7 +45,7 @@ double random_policy_return(int episodes) {
 
 TEST_CASE("Algorithm 1: LANS and GRU+SAC both learn the asynchronous point mass") {
   const double random_ret = random_policy_return(200);
-  // Threshold: far above the random policy (about −75) and the untrained policy, well below what a
+  // Threshold: far above the random policy (about −100) and the untrained policy, well below what a
   // learnt controller scores (about −12); a random policy cannot reach it.
   const double threshold = -30.0;
   const double lans_ret = final_return(lans::lans_masking(0.5), 11);

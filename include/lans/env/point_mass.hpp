@@ -20,7 +20,7 @@ namespace lans {
 /// Channels: 0 = [position x, velocity v] (dimension 2), 1 = [target g] (dimension 1). Action: force
 /// u ∈ [−1, 1]. Semi-implicit Euler with dt = 0.1 and light damping; x is kept in [−2, 2] (a wall).
 /// Reward −|x − g| − 0.01 u²; no termination, truncation after `max_steps` (default 100). A random
-/// policy scores about −75 per episode, a good one about −15; it learns in seconds.
+/// policy scores about −100 per episode, a good one about −12; it learns in seconds.
 template <class Scalar = double>
 class point_mass {
  public:
