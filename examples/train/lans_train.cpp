@@ -196,6 +196,16 @@ void print_summary(const fs::path& csv) {
               curve.back().second, best->second, best->first);
 }
 
+// Restores a trainer from checkpoint.bin; returns the metrics rows written when it was taken.
+template <class Trainer>
+std::int64_t load_checkpoint(Trainer& tr, const fs::path& ckpt) {
+  std::istringstream is(lans_train::unframe_checkpoint(ckpt));
+  std::int64_t rows = 0;
+  is.read(reinterpret_cast<char*>(&rows), sizeof rows);
+  tr.load(is);
+  return rows;
+}
+
 // Channel processes from --renewal: one spec for every channel, or (MuJoCo tasks) per-channel entries
 // such as "gamma; rootz=always".
 template <class Task>
@@ -233,10 +243,7 @@ int train(options o, Task task) {
   lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, cfg, o.seed);
   std::int64_t rows = 0;
   if (resume) {
-    const std::string payload = lans_train::unframe_checkpoint(ckpt);
-    std::istringstream is(payload);
-    is.read(reinterpret_cast<char*>(&rows), sizeof rows);
-    tr.load(is);
+    rows = load_checkpoint(tr, ckpt);
     lans_train::truncate_csv(csv, rows);
     std::fprintf(stderr, "resuming %s at rollout %lld (%lld gradient steps)\n", dir.string().c_str(),
                  static_cast<long long>(tr.rollouts()), static_cast<long long>(tr.grad_steps()));
@@ -297,13 +304,7 @@ int diagnose(options o, const diagnose_options& d, Task task) {
   if (d.coords != "values" && d.coords != "all")
     throw usage_error("--coords = \"" + d.coords + "\" is unknown; known: values, all");
   lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, cfg, o.seed);
-  {
-    const std::string payload = lans_train::unframe_checkpoint(ckpt);
-    std::istringstream is(payload);
-    std::int64_t rows = 0;
-    is.read(reinterpret_cast<char*>(&rows), sizeof rows);
-    tr.load(is);
-  }
+  load_checkpoint(tr, ckpt);
   const auto& pi = tr.learner().actor();
   using T = float;
   std::vector<lans::analysis::policy_sample<T>> samples;
@@ -317,11 +318,7 @@ int diagnose(options o, const diagnose_options& d, Task task) {
     x.col(0) = lans::analysis::network_input(amdp, prev).template cast<T>();
     auto a = pi.act_deterministic(x, st).col(0).eval();
     for (int t = 1; t < cfg.max_rollout_frames && static_cast<int>(samples.size()) < d.observations; ++t) {
-      typename amdp_t::action_type u;
-      const auto lo = amdp.env().action_low(), hi = amdp.env().action_high();
-      for (int j = 0; j < amdp_t::action_dim; ++j)
-        u[j] = lo[j] + (double(a[j]) + 1.0) * 0.5 * (hi[j] - lo[j]);
-      const auto r = amdp.step(u);
+      const auto r = amdp.step(lans::sac::to_env_action(a, amdp));
       x.col(0) = lans::analysis::network_input(amdp, r.observation).template cast<T>();
       samples.push_back(lans::analysis::capture(x, st));
       masked.push_back(lans::analysis::masked_input(amdp, prev, r.observation).template cast<T>());

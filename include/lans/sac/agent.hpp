@@ -64,8 +64,9 @@ class agent {
 
     // 1. Sample ã_t, log π(ã_t) at every step of the window (the tape is kept for the actor update).
     actor_.forward(obs, batch, g);
-    const nn::matrix<float> a_pi = actor_.action();
-    const nn::row_vector<float> logp = actor_.log_prob();
+    // References into the actor's tape: it is not run forward again before its backward.
+    const nn::matrix<float>& a_pi = actor_.action();
+    const nn::row_vector<float>& logp = actor_.log_prob();
 
     // 2. Targets y_t = rs r_t + γ (1 − d_t)(min Q'(o_{t+1}, ã_{t+1}) − α log π(ã_{t+1})), next = column + B.
     nn::row_vector<float> qt1, qt2;

@@ -22,6 +22,17 @@
 
 namespace lans::sac {
 
+/// @brief Maps a network action in [−1, 1]^|A| to the AMDP's action box [low, high] (affine, per
+/// coordinate); the replay stores the network-space action.
+template <class A, class Derived>
+[[nodiscard]] typename A::action_type to_env_action(const Eigen::MatrixBase<Derived>& a, const A& amdp) {
+  using S = typename A::scalar_type;
+  const auto lo = amdp.env().action_low(), hi = amdp.env().action_high();
+  typename A::action_type u;
+  for (int j = 0; j < A::action_dim; ++j) u[j] = lo[j] + (S(a(j)) + S(1)) * S(0.5) * (hi[j] - lo[j]);
+  return u;
+}
+
 /// @brief One evaluation: the metrics CSV row.
 struct eval_record {
   std::int64_t env_frames = 0;       ///< environment steps taken while collecting
@@ -93,7 +104,7 @@ class trainer {
         eval_env_.write_network_input(xin_);
         x_.col(0) = xin_.template cast<float>();
         const auto& a = agent_.actor().act_deterministic(x_, st);
-        const auto r = eval_env_.step(to_env(a.col(0), eval_env_));
+        const auto r = eval_env_.step(to_env_action(a.col(0), eval_env_));
         ret += static_cast<double>(r.reward);
         if (r.terminated || r.truncated) break;
       }
@@ -166,16 +177,6 @@ class trainer {
     return c;
   }
 
-  // Network actions live in [−1, 1]; the environment's box is [low, high].
-  template <class Derived>
-  static typename A::action_type to_env(const Eigen::MatrixBase<Derived>& a, const A& env) {
-    using S = typename A::scalar_type;
-    const auto lo = env.env().action_low(), hi = env.env().action_high();
-    typename A::action_type u;
-    for (int j = 0; j < action_dim; ++j) u[j] = lo[j] + (S(a(j)) + S(1)) * S(0.5) * (hi[j] - lo[j]);
-    return u;
-  }
-
   void collect() {
     const int T = cfg_.max_rollout_frames;
     typename replay_type::rollout_type r;
@@ -207,7 +208,7 @@ class trainer {
         x_.col(0) = xin_.template cast<float>();
         a = agent_.actor().act(x_, st, collect_rng_).col(0);
       }
-      const auto res = env_.step(to_env(a, env_));
+      const auto res = env_.step(to_env_action(a, env_));
       r.actions.col(t) = a;
       r.rewards(t) = static_cast<float>(res.reward);
       record(t + 1, res.observation);
