@@ -18,6 +18,7 @@ lans_add_test(test_nn_grad_mode SOURCES test_grad_mode.cpp)
 lans_add_test(test_nn_types SOURCES test_types.cpp)
 lans_add_test(test_nn_umbrella SOURCES test_nn.cpp)
 lans_add_test(test_nn_malloc_tuning SOURCES test_malloc_tuning.cpp)
+lans_add_test(test_nn_detail_gemm SOURCES detail/test_gemm.cpp)
 
 # A spec with a non-positive size must fail with the backbone's own message.
 lans_add_compile_test(test_nn_spec_ko compile_fail_bad_spec.cpp KO REGEX "Spec::gru_hidden must be positive")
@@ -25,7 +26,7 @@ lans_add_compile_test(test_nn_spec_ok compile_ok_spec.cpp OK)
 
 # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's SIMD packet code.
 foreach(t IN ITEMS dense relu concat sequential gru backbone actor critic adam grad_clip polyak parallel serialize
-               layer_concepts network_concepts grad_mode types umbrella malloc_tuning)
+               layer_concepts network_concepts grad_mode types umbrella malloc_tuning detail_gemm)
   target_compile_options(test_nn_${t} PRIVATE -Wno-maybe-uninitialized)
 endforeach()
 # test_actor replaces the global operator new/delete (allocation counting), which GCC 12 flags as

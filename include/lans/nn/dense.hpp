@@ -6,6 +6,7 @@
 
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/nn/detail/gemm.hpp"
 #include "lans/nn/layer_concepts.hpp"
 
 namespace lans::nn {
@@ -47,7 +48,7 @@ class dense {
   void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> y) const {
     // Bias first, then accumulate: Eigen's `=` product would first zero y, one more pass over memory.
     y.colwise() = bias(p);
-    y.noalias() += weight(p) * x;
+    detail::gemm<T>(y, weight(p), x, true);
   }
 
   /// @brief dx = W^T dy; when g is not null also g += (dW, db) = (dy x^T, row sums of dy).
@@ -63,18 +64,18 @@ class dense {
                        const Eigen::Ref<const matrix<T>>& dy) const {
     Eigen::Map<matrix<T>> gw(g, out_, in_);
     Eigen::Map<vector<T>> gb(g + out_ * in_, out_);
-    gw.noalias() += dy * x.transpose();
+    detail::gemm_bt<T>(gw, dy, x, true);
     gb.noalias() += dy.rowwise().sum();
   }
 
   /// @brief Writes only the input gradient dx = W^T dy.
   void backward_input(const T* p, const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> dx) const {
-    dx.noalias() = weight(p).transpose() * dy;
+    detail::gemm_at<T>(dx, weight(p), dy, false);
   }
 
   /// @brief Adds the input gradient: dx += W^T dy.
   void backward_input_add(const T* p, const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> dx) const {
-    dx.noalias() += weight(p).transpose() * dy;
+    detail::gemm_at<T>(dx, weight(p), dy, true);
   }
 
  private:

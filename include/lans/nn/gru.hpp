@@ -6,6 +6,7 @@
 
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/nn/detail/gemm.hpp"
 #include "lans/nn/layer_concepts.hpp"
 
 namespace lans::nn {
@@ -37,6 +38,7 @@ class gru {
     matrix<T> dgh;      ///< dL/d(W_hh h + b_hh), 3H x N
     matrix<T> dh;       ///< running dL/dh, H x B; after backward it holds dL/dh0
     matrix<T> dh_next;  ///< scratch, H x B
+    matrix<T> whh_t;    ///< W_hh^T, H x 3H, for the per-step products of BPTT
     row_mask<T> mask;   ///< copy of the mask (empty: all valid)
     index batch = 0;
   };
@@ -147,7 +149,7 @@ class gru {
     // The input projection of all L*B columns is one large GEMM; only W_hh h stays inside the loop.
     auto gx = tp.gx.middleCols(c0, nc);
     gx.colwise() = b_ih(p);
-    gx.noalias() += w_ih(p) * x.middleCols(c0, nc);
+    detail::gemm<T>(gx, w_ih(p), x.middleCols(c0, nc), true);
   }
 
   /// @brief Third phase: the recurrence over all steps, writing h_t into out (H x L*B).
@@ -159,7 +161,7 @@ class gru {
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - batch, batch));
       tp.gh.colwise() = b_hh(p);
-      tp.gh.noalias() += w_hh(p) * hprev;
+      detail::gemm<T>(tp.gh, w_hh(p), hprev, true);
       cell(tp.gx.middleCols(c0, batch), tp.gh, hprev, tp.gates.middleCols(c0, batch),
            tp.ghn.middleCols(c0, batch), out.middleCols(c0, batch));
       if (tp.mask.size() != 0) carry_masked(tp.mask.segment(c0, batch), hprev, out.middleCols(c0, batch));
@@ -195,7 +197,8 @@ class gru {
     tp.dgh.resize(3 * h_, n);
     tp.dh.setZero(h_, b);
     tp.dh_next.resize(h_, b);
-    const auto whh = w_hh(p);
+    // W_hh^T once for all steps: the per-step products then read it in place.
+    tp.whh_t = w_hh(p).transpose();
     for (index t = steps - 1; t >= 0; --t) {
       const index c0 = t * b;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
@@ -216,7 +219,7 @@ class gru {
       dgh.middleRows(h_, h_).array() = dh * (hprev.array() - nn) * z * (T(1) - z);
       dgx.topRows(2 * h_) = dgh.topRows(2 * h_);
       tp.dh_next.array() = dh * z;
-      tp.dh_next.noalias() += whh.transpose() * dgh;
+      detail::gemm<T>(tp.dh_next, tp.whh_t, dgh, true);
       if (tp.mask.size() != 0) {
         for (index j = 0; j < b; ++j) {
           if (tp.mask(c0 + j) == T(0)) {
@@ -234,7 +237,7 @@ class gru {
   void backward_params_ih(T* g, const Eigen::Ref<const matrix<T>>& x, const tape& tp) const {
     Eigen::Map<matrix<T>> gwih(g, 3 * h_, in_);
     Eigen::Map<vector<T>> gbih(g + 3 * h_ * (in_ + h_), 3 * h_);
-    gwih.noalias() += tp.dgx * x.transpose();
+    detail::gemm_bt<T>(gwih, tp.dgx, x, true);
     gbih.noalias() += tp.dgx.rowwise().sum();
   }
 
@@ -245,14 +248,14 @@ class gru {
     Eigen::Map<matrix<T>> gwhh(g + 3 * h_ * in_, 3 * h_, h_);
     Eigen::Map<vector<T>> gbhh(g + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_);
     // h_{t-1} of step t is out's step t-1 (and h0 for t = 0): one GEMM over all later steps.
-    if (n > b) gwhh.noalias() += tp.dgh.rightCols(n - b) * out.leftCols(n - b).transpose();
-    gwhh.noalias() += tp.dgh.leftCols(b) * tp.h0.transpose();
+    if (n > b) detail::gemm_bt<T>(gwhh, tp.dgh.rightCols(n - b), out.leftCols(n - b), true);
+    detail::gemm_bt<T>(gwhh, tp.dgh.leftCols(b), tp.h0, true);
     gbhh.noalias() += tp.dgh.rowwise().sum();
   }
 
   /// @brief After backward_recurrent(): dx = W_ih^T dgx.
   void backward_input(const T* p, const tape& tp, Eigen::Ref<matrix<T>> dx) const {
-    dx.noalias() = w_ih(p).transpose() * tp.dgx;
+    detail::gemm_at<T>(dx, w_ih(p), tp.dgx, false);
   }
 
   /// @brief One time step for acting: h (H x B) is replaced by the next state; x is in x B.

@@ -1,0 +1,239 @@
+/// @file gemm.hpp
+/// @brief Register-blocked matrix products for the network passes: C (+)= A B, A B^T and A^T B.
+///
+/// Eigen's general product packs both operands into panels on every call and runs a 3-packet x
+/// 4-column micro-kernel. At the shapes of this library (weights of at most a few hundred rows and
+/// columns times 2,048-column sequence batches, and the GRU's 64 serial products of W_hh with a
+/// 32-column state) the operands already sit in L1/L2, so packing is pure overhead. These kernels
+/// read the operands in place and keep a 3-packet x 8-column block of C in registers (32 vector
+/// registers; 3 x 4 with 16), which reaches about 1.4x Eigen's throughput on AVX-512. Rows that
+/// do not fill a packet go to Eigen's product, so any shape is correct on any target.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lans/nn/types.hpp"
+
+namespace lans::nn::detail {
+
+template <class T>
+struct gemm_traits {
+  using packet = typename Eigen::internal::packet_traits<T>::type;
+  static constexpr index ps = Eigen::internal::packet_traits<T>::size;
+  // Accumulators 3 x nr, three packets of A and one broadcast must fit the register file.
+  static constexpr int nr = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 8 : 4;
+  // Columns of B (and C) per cache block: B's block then stays in L2 while every row block of A
+  // passes over it.
+  static constexpr index column_block = 256;
+  // Steps of the contraction per block in A B^T, for the same reason.
+  static constexpr index depth_block = 512;
+};
+
+// C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:k] * B[0:k, 0:NR]; all column-major with leading dimensions.
+template <class T, int MP, int NR, bool Acc>
+inline void tile_nn(index k, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+  using P = typename gemm_traits<T>::packet;
+  constexpr index ps = gemm_traits<T>::ps;
+  namespace ei = Eigen::internal;
+  P acc[MP][NR];
+  for (int j = 0; j < NR; ++j) {
+    for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
+  }
+  for (index kk = 0; kk < k; ++kk, a += lda) {
+    P av[MP];
+    for (int r = 0; r < MP; ++r) av[r] = ei::ploadu<P>(a + r * ps);
+    for (int j = 0; j < NR; ++j) {
+      const P bv = ei::pset1<P>(b[kk + j * ldb]);
+      for (int r = 0; r < MP; ++r) acc[r][j] = ei::pmadd(av[r], bv, acc[r][j]);
+    }
+  }
+  for (int j = 0; j < NR; ++j) {
+    for (int r = 0; r < MP; ++r) ei::pstoreu(c + r * ps + j * ldc, acc[r][j]);
+  }
+}
+
+// C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:n] * B[0:NR, 0:n]^T.
+template <class T, int MP, int NR, bool Acc>
+inline void tile_nt(index n, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+  using P = typename gemm_traits<T>::packet;
+  constexpr index ps = gemm_traits<T>::ps;
+  namespace ei = Eigen::internal;
+  P acc[MP][NR];
+  for (int j = 0; j < NR; ++j) {
+    for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
+  }
+  for (index t = 0; t < n; ++t, a += lda, b += ldb) {
+    P av[MP];
+    for (int r = 0; r < MP; ++r) av[r] = ei::ploadu<P>(a + r * ps);
+    for (int j = 0; j < NR; ++j) {
+      const P bv = ei::pset1<P>(b[j]);
+      for (int r = 0; r < MP; ++r) acc[r][j] = ei::pmadd(av[r], bv, acc[r][j]);
+    }
+  }
+  for (int j = 0; j < NR; ++j) {
+    for (int r = 0; r < MP; ++r) ei::pstoreu(c + r * ps + j * ldc, acc[r][j]);
+  }
+}
+
+// Picks the tile for mp row packets and nr columns (both at most the maxima) at run time.
+template <class T, bool NT, bool Acc, int MP, int NR = gemm_traits<T>::nr>
+inline void tile_cols(int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+  if constexpr (NR >= 1) {
+    if (nr == NR) {
+      if constexpr (NT) {
+        tile_nt<T, MP, NR, Acc>(depth, a, lda, b, ldb, c, ldc);
+      } else {
+        tile_nn<T, MP, NR, Acc>(depth, a, lda, b, ldb, c, ldc);
+      }
+      return;
+    }
+    tile_cols<T, NT, Acc, MP, NR - 1>(nr, depth, a, lda, b, ldb, c, ldc);
+  }
+}
+template <class T, bool NT, bool Acc>
+inline void tile(int mp, int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+  switch (mp) {
+    case 3:
+      tile_cols<T, NT, Acc, 3>(nr, depth, a, lda, b, ldb, c, ldc);
+      break;
+    case 2:
+      tile_cols<T, NT, Acc, 2>(nr, depth, a, lda, b, ldb, c, ldc);
+      break;
+    default:
+      tile_cols<T, NT, Acc, 1>(nr, depth, a, lda, b, ldb, c, ldc);
+      break;
+  }
+}
+
+// Rows [0, m_main) of C (+)= A B by tiles, m_main a multiple of the packet size.
+template <class T, bool Acc>
+void gemm_nn_main(index m_main, index n, index k, const T* a, index lda, const T* b, index ldb, T* c,
+                  index ldc) {
+  constexpr index ps = gemm_traits<T>::ps;
+  constexpr index nr = gemm_traits<T>::nr;
+  for (index j0 = 0; j0 < n; j0 += gemm_traits<T>::column_block) {
+    const index j1 = std::min(n, j0 + gemm_traits<T>::column_block);
+    for (index i = 0; i < m_main; i += 3 * ps) {
+      const int mp = static_cast<int>(std::min<index>(3, (m_main - i) / ps));
+      for (index j = j0; j < j1; j += nr) {
+        const int cols = static_cast<int>(std::min(nr, j1 - j));
+        tile<T, false, Acc>(mp, cols, k, a + i, lda, b + j * ldb, ldb, c + i + j * ldc, ldc);
+      }
+    }
+  }
+}
+
+// Rows [0, m_main) of C (+)= A B^T by tiles; the contraction runs in blocks, later blocks accumulate.
+template <class T, bool Acc>
+void gemm_nt_main(index m_main, index kr, index n, const T* a, index lda, const T* b, index ldb, T* c,
+                  index ldc) {
+  constexpr index ps = gemm_traits<T>::ps;
+  constexpr index nr = gemm_traits<T>::nr;
+  for (index t0 = 0; t0 < n; t0 += gemm_traits<T>::depth_block) {
+    const index nt = std::min(gemm_traits<T>::depth_block, n - t0);
+    const bool acc = Acc || t0 > 0;
+    for (index i = 0; i < m_main; i += 3 * ps) {
+      const int mp = static_cast<int>(std::min<index>(3, (m_main - i) / ps));
+      for (index j = 0; j < kr; j += nr) {
+        const int cols = static_cast<int>(std::min(nr, kr - j));
+        const T* ai = a + i + t0 * lda;
+        const T* bj = b + j + t0 * ldb;
+        T* cij = c + i + j * ldc;
+        if (acc) {
+          tile<T, true, true>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc);
+        } else {
+          tile<T, true, false>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc);
+        }
+      }
+    }
+  }
+}
+
+// Grows only, so that alternating shapes do not reallocate; one per thread for parallel callers.
+template <class T>
+T* transpose_scratch(index size) {
+  thread_local std::vector<T> buf;
+  if (buf.size() < static_cast<std::size_t>(size)) buf.resize(static_cast<std::size_t>(size));
+  return buf.data();
+}
+
+/// @brief C = A B (accumulate = false) or C += A B; A is m x k, B k x n, C m x n, columns contiguous.
+template <class T>
+void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const Eigen::Ref<const matrix<T>>& b,
+          bool accumulate) {
+  eigen_assert(a.rows() == c.rows() && b.cols() == c.cols() && a.cols() == b.rows());
+  const index m = c.rows(), n = c.cols(), k = a.cols();
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    if (!accumulate) c.setZero();
+    return;
+  }
+  // Fewer columns than a tile (acting on one observation): a product with one accumulator chain per
+  // row block would be latency-bound, Eigen's matrix-vector kernel is not.
+  const index m_main = n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
+  if (m_main > 0) {
+    if (accumulate) {
+      gemm_nn_main<T, true>(m_main, n, k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+                            c.outerStride());
+    } else {
+      gemm_nn_main<T, false>(m_main, n, k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+                             c.outerStride());
+    }
+  }
+  if (m_main < m) {
+    if (accumulate) {
+      c.bottomRows(m - m_main).noalias() += a.bottomRows(m - m_main) * b;
+    } else {
+      c.bottomRows(m - m_main).noalias() = a.bottomRows(m - m_main) * b;
+    }
+  }
+}
+
+/// @brief C = A B^T or C += A B^T; A is m x n, B k x n, C m x k (e.g. a weight gradient dY X^T).
+template <class T>
+void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+             const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
+  eigen_assert(a.rows() == c.rows() && b.rows() == c.cols() && a.cols() == b.cols());
+  const index m = c.rows(), kr = c.cols(), n = a.cols();
+  if (m == 0 || kr == 0) return;
+  if (n == 0) {
+    if (!accumulate) c.setZero();
+    return;
+  }
+  const index m_main = m - m % gemm_traits<T>::ps;
+  if (m_main > 0) {
+    if (accumulate) {
+      gemm_nt_main<T, true>(m_main, kr, n, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+                            c.outerStride());
+    } else {
+      gemm_nt_main<T, false>(m_main, kr, n, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+                             c.outerStride());
+    }
+  }
+  if (m_main < m) {
+    if (accumulate) {
+      c.bottomRows(m - m_main).noalias() += a.bottomRows(m - m_main) * b.transpose();
+    } else {
+      c.bottomRows(m - m_main).noalias() = a.bottomRows(m - m_main) * b.transpose();
+    }
+  }
+}
+
+/// @brief C = A^T B or C += A^T B; A is k x m (e.g. a weight matrix), B k x n, C m x n.
+///
+/// A is transposed into a per-thread buffer first (A is small next to B), so that C's rows are
+/// contiguous in it.
+template <class T>
+void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+             const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
+  eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows());
+  Eigen::Map<matrix<T>> at(transpose_scratch<T>(a.size()), a.cols(), a.rows());
+  at = a.transpose();
+  gemm<T>(c, at, b, accumulate);
+}
+
+}  // namespace lans::nn::detail

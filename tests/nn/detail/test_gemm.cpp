@@ -1,0 +1,105 @@
+#include "lans/nn/detail/gemm.hpp"
+
+#include <doctest/doctest.h>
+
+#include <limits>
+
+using idx = lans::nn::index;
+using lans::nn::matrix;
+
+namespace {
+
+// Shapes around the tile sizes of every target (packets of 2..16 scalars, 4 or 8 columns), the
+// paper's shapes, and a contraction longer than one depth block.
+struct shape {
+  idx m, n, k;
+};
+constexpr shape shapes[] = {{1, 1, 1},    {3, 5, 7},     {16, 8, 4},   {17, 9, 3},     {48, 8, 16},
+                            {49, 33, 5},  {96, 17, 40},  {100, 3, 12}, {160, 64, 256}, {384, 32, 128},
+                            {31, 600, 2}, {64, 1030, 9}, {20, 7, 1100}};
+
+// Rounding bound of a length-k dot product: k eps sum |a_i b_i| (plus the accumulated C).
+template <class T>
+T bound(const matrix<T>& abs_product, idx k) {
+  return T(2) * static_cast<T>(k + 1) * std::numeric_limits<T>::epsilon() * (abs_product.maxCoeff() + T(1));
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("gemm, gemm_bt and gemm_at equal Eigen's products within rounding", T, float, double) {
+  for (const shape s : shapes) {
+    CAPTURE(s.m);
+    CAPTURE(s.n);
+    CAPTURE(s.k);
+    const matrix<T> a = matrix<T>::Random(s.m, s.k);
+    const matrix<T> b = matrix<T>::Random(s.k, s.n);
+    const matrix<T> c0 = matrix<T>::Random(s.m, s.n);
+    const T tol = bound<T>(a.cwiseAbs() * b.cwiseAbs(), s.k);
+
+    matrix<T> c = c0;
+    lans::nn::detail::gemm<T>(c, a, b, true);
+    CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
+    c = c0;
+    lans::nn::detail::gemm<T>(c, a, b, false);
+    CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
+
+    // A B^T with B stored k x n as the transpose of a n x k operand.
+    const matrix<T> bt = b.transpose();
+    c = c0;
+    lans::nn::detail::gemm_bt<T>(c, a, bt, true);
+    CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
+    c = c0;
+    lans::nn::detail::gemm_bt<T>(c, a, bt, false);
+    CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
+
+    // A^T B with A stored transposed.
+    const matrix<T> at = a.transpose();
+    c = c0;
+    lans::nn::detail::gemm_at<T>(c, at, b, true);
+    CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
+    c = c0;
+    lans::nn::detail::gemm_at<T>(c, at, b, false);
+    CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
+  }
+}
+
+TEST_CASE_TEMPLATE("gemm reads and writes blocks with outer strides and leaves the rest alone", T, float,
+                   double) {
+  // Operands inside larger buffers, as the backbone passes row blocks of its concatenation.
+  matrix<T> big_a = matrix<T>::Random(70, 50), big_b = matrix<T>::Random(60, 90);
+  matrix<T> big_c = matrix<T>::Random(80, 100);
+  const matrix<T> before = big_c;
+  auto a = big_a.block(3, 2, 41, 37);
+  auto b = big_b.block(5, 1, 37, 65);
+  auto c = big_c.block(7, 4, 41, 65);
+  const matrix<T> expected = matrix<T>(c) + matrix<T>(a) * matrix<T>(b);
+  lans::nn::detail::gemm<T>(c, a, b, true);
+  const T tol = bound<T>(matrix<T>(a).cwiseAbs() * matrix<T>(b).cwiseAbs(), 37);
+  CHECK((matrix<T>(c) - expected).cwiseAbs().maxCoeff() <= tol);
+  matrix<T> outside = big_c - before;
+  outside.block(7, 4, 41, 65).setZero();
+  CHECK(outside.isZero(0));
+}
+
+TEST_CASE_TEMPLATE("gemm with an empty contraction zeroes or keeps C", T, float, double) {
+  const matrix<T> a(4, 0), b(0, 3);
+  const matrix<T> c0 = matrix<T>::Random(4, 3);
+  matrix<T> c = c0;
+  lans::nn::detail::gemm<T>(c, a, b, true);
+  CHECK(c == c0);
+  lans::nn::detail::gemm<T>(c, a, b, false);
+  CHECK(c.isZero(0));
+}
+
+TEST_CASE("gemm is deterministic and independent of how the columns are split") {
+  // parallel_cols relies on this: each column of C depends only on its column of B.
+  const matrix<float> a = matrix<float>::Random(100, 64), b = matrix<float>::Random(64, 300);
+  matrix<float> whole(100, 300), parts(100, 300);
+  lans::nn::detail::gemm<float>(whole, a, b, false);
+  for (idx c0 : {0, 16, 144}) {
+    const idx nc = c0 == 0 ? 16 : (c0 == 16 ? 128 : 156);
+    auto dst = parts.middleCols(c0, nc);
+    lans::nn::detail::gemm<float>(dst, a, b.middleCols(c0, nc), false);
+  }
+  CHECK(whole == parts);
+}
