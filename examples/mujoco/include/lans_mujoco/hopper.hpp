@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "lans/space/signaled_space.hpp"
-#include "lans_mujoco/mujoco_env.hpp"
+#include "lans_mujoco/planar_locomotion.hpp"
 
 namespace lans_mujoco {
 
@@ -41,15 +41,10 @@ using hopper_space = lans::signaled_space<1, 2, 2, 2, 2, 2>;
 /// healthy_reward·healthy + Δx/dt − 1e-3‖a‖²; terminates when unhealthy (strict bounds, checked
 /// on the post-step state with unclipped velocities, as Gymnasium's code does).
 template <class Spec = hopper_spec>
-class basic_hopper : public mujoco_env<basic_hopper<Spec>, hopper_space, 3> {
-  using base = mujoco_env<basic_hopper<Spec>, hopper_space, 3>;
-  friend base;
+class basic_hopper : public planar_locomotion<basic_hopper<Spec>, Spec, hopper_space, 3> {
+  using base = planar_locomotion<basic_hopper<Spec>, Spec, hopper_space, 3>;
 
  public:
-  using typename base::action_type;
-  using typename base::state_type;
-  using spec_type = Spec;
-
   static constexpr std::string_view name = "hopper";
   static constexpr std::array<std::string_view, 6> channel_names{"rootx",       "rootz",     "rooty",
                                                                  "thigh_joint", "leg_joint", "foot_joint"};
@@ -58,10 +53,7 @@ class basic_hopper : public mujoco_env<basic_hopper<Spec>, hopper_space, 3> {
   static_assert(is_permutation_of_iota(gymnasium_index));
 
   /// @brief Loads the model (default: the shipped `hopper.xml`).
-  explicit basic_hopper(const std::filesystem::path& xml = model_path(Spec::model_file))
-      : base(xml, Spec::frame_skip, Spec::max_episode_steps) {
-    for (std::size_t i = 0; i < joints_.size(); ++i) joints_[i] = this->sim_.joint(channel_names[i]);
-  }
+  explicit basic_hopper(const std::filesystem::path& xml = model_path(Spec::model_file)) : base(xml) {}
 
   /// @brief Gymnasium's `is_healthy` on the current state.
   [[nodiscard]] bool is_healthy() const {
@@ -78,29 +70,6 @@ class basic_hopper : public mujoco_env<basic_hopper<Spec>, hopper_space, 3> {
     for (Eigen::Index i = 0; i < v.size(); ++i) ok = ok && in_state_range(v[i]);
     return ok;
   }
-
- private:
-  void reset_model(lans::rng& g) {
-    add_uniform_noise(this->sim_.qpos(), g, Spec::reset_noise_scale);
-    add_uniform_noise(this->sim_.qvel(), g, Spec::reset_noise_scale);
-  }
-  void before_step() { x_before_ = this->sim_.qpos(joints_[0])[0]; }
-  step_outcome after_step(const action_type& a) const {
-    const double vx = (this->sim_.qpos(joints_[0])[0] - x_before_) / this->dt();
-    const bool healthy = is_healthy();
-    // v5 pays the healthy reward only on healthy steps (v4 also paid it on the terminal step).
-    const double r = (healthy ? Spec::healthy_reward : 0.0) + Spec::forward_reward_weight * vx -
-                     Spec::ctrl_cost_weight * a.squaredNorm();
-    return {r, Spec::terminate_when_unhealthy && !healthy};
-  }
-  void observe(state_type& s) const {
-    int k = this->write_joint(s, 0, joints_[0], 1, Spec::velocity_clip);  // rootx: velocity only
-    for (std::size_t i = 1; i < joints_.size(); ++i)
-      k = this->write_joint(s, k, joints_[i], 0, Spec::velocity_clip);
-  }
-
-  std::array<joint_ref, 6> joints_{};
-  double x_before_ = 0.0;
 };
 
 /// @brief Hopper-v5 with Gymnasium's defaults.

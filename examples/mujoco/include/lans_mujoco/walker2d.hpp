@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "lans/space/signaled_space.hpp"
-#include "lans_mujoco/mujoco_env.hpp"
+#include "lans_mujoco/planar_locomotion.hpp"
 
 namespace lans_mujoco {
 
@@ -37,15 +37,10 @@ using walker2d_space = lans::signaled_space<1, 2, 2, 2, 2, 2, 2, 2, 2>;
 /// healthy_reward·healthy + Δx/dt − 1e-3‖a‖²; terminates when 0.8 < z < 2 or −1 < pitch < 1 fails
 /// (no finiteness check: Gymnasium's code has none for Walker2d, whatever its docs say).
 template <class Spec = walker2d_spec>
-class basic_walker2d : public mujoco_env<basic_walker2d<Spec>, walker2d_space, 6> {
-  using base = mujoco_env<basic_walker2d<Spec>, walker2d_space, 6>;
-  friend base;
+class basic_walker2d : public planar_locomotion<basic_walker2d<Spec>, Spec, walker2d_space, 6> {
+  using base = planar_locomotion<basic_walker2d<Spec>, Spec, walker2d_space, 6>;
 
  public:
-  using typename base::action_type;
-  using typename base::state_type;
-  using spec_type = Spec;
-
   static constexpr std::string_view name = "walker2d";
   static constexpr std::array<std::string_view, 9> channel_names{"rootx",
                                                                  "rootz",
@@ -62,10 +57,7 @@ class basic_walker2d : public mujoco_env<basic_walker2d<Spec>, walker2d_space, 6
   static_assert(is_permutation_of_iota(gymnasium_index));
 
   /// @brief Loads the model (default: the shipped `walker2d.xml`, v5 foot friction).
-  explicit basic_walker2d(const std::filesystem::path& xml = model_path(Spec::model_file))
-      : base(xml, Spec::frame_skip, Spec::max_episode_steps) {
-    for (std::size_t i = 0; i < joints_.size(); ++i) joints_[i] = this->sim_.joint(channel_names[i]);
-  }
+  explicit basic_walker2d(const std::filesystem::path& xml = model_path(Spec::model_file)) : base(xml) {}
 
   /// @brief Gymnasium's `is_healthy` on the current state.
   [[nodiscard]] bool is_healthy() const {
@@ -73,28 +65,6 @@ class basic_walker2d : public mujoco_env<basic_walker2d<Spec>, walker2d_space, 6
     return q[1] > Spec::healthy_z_low && q[1] < Spec::healthy_z_high && q[2] > Spec::healthy_angle_low &&
            q[2] < Spec::healthy_angle_high;
   }
-
- private:
-  void reset_model(lans::rng& g) {
-    add_uniform_noise(this->sim_.qpos(), g, Spec::reset_noise_scale);
-    add_uniform_noise(this->sim_.qvel(), g, Spec::reset_noise_scale);
-  }
-  void before_step() { x_before_ = this->sim_.qpos(joints_[0])[0]; }
-  step_outcome after_step(const action_type& a) const {
-    const double vx = (this->sim_.qpos(joints_[0])[0] - x_before_) / this->dt();
-    const bool healthy = is_healthy();
-    const double r = (healthy ? Spec::healthy_reward : 0.0) + Spec::forward_reward_weight * vx -
-                     Spec::ctrl_cost_weight * a.squaredNorm();
-    return {r, Spec::terminate_when_unhealthy && !healthy};
-  }
-  void observe(state_type& s) const {
-    int k = this->write_joint(s, 0, joints_[0], 1, Spec::velocity_clip);  // rootx: velocity only
-    for (std::size_t i = 1; i < joints_.size(); ++i)
-      k = this->write_joint(s, k, joints_[i], 0, Spec::velocity_clip);
-  }
-
-  std::array<joint_ref, 9> joints_{};
-  double x_before_ = 0.0;
 };
 
 /// @brief Walker2d-v5 with Gymnasium's defaults.
