@@ -68,6 +68,52 @@ TEST_CASE("backbone gradients match finite differences over padded sequences wit
   }
 }
 
+TEST_CASE("backbone with an even batch runs two halves: gradients, dL/dh0 and outputs stay exact") {
+  // An even batch is split into halves of B/2 sequences with their own tapes and gradient buffers.
+  const Eigen::Index in = 3, out = 4, L = 4, B = 4, H = tiny_spec::gru_hidden;
+  backbone<double, tiny_spec> net(in, out, 11);
+  net.params() *= 2.0;
+  matrix<double> x = matrix<double>::Random(in, L * B), w = matrix<double>::Random(out, L * B);
+  matrix<double> h0 = matrix<double>::Random(H, B);
+  const row_mask<double> mask = lans_test::test_mask(L, B);
+  const matrix<double> y = net.forward(x, B, &mask, &h0);
+  net.zero_grad();
+  net.backward(w, grad_mode::both);
+  const vector<double> g = net.grads();
+  const matrix<double> dx = net.input_grad(), dh0 = net.h0_grad();
+  auto loss = [&] { return (net.forward(x, B, &mask, &h0).array() * w.array()).sum(); };
+  CHECK(lans_test::fd_max_rel_err(net.params(), g, loss) < 1e-6);
+  Eigen::Map<vector<double>> xf(x.data(), x.size());
+  Eigen::Map<const vector<double>> dxf(dx.data(), dx.size());
+  CHECK(lans_test::fd_max_rel_err(xf, dxf, loss) < 1e-6);
+  Eigen::Map<vector<double>> hf(h0.data(), h0.size());
+  Eigen::Map<const vector<double>> dhf(dh0.data(), dh0.size());
+  CHECK(lans_test::fd_max_rel_err(hf, dhf, loss) < 1e-6);
+
+  // Each half alone (its sequences as a batch of B/2) gives the same outputs and final states.
+  net.forward(x, B, &mask, &h0);
+  const matrix<double> gru_all = net.gru_output();
+  for (Eigen::Index half = 0; half < 2; ++half) {
+    const Eigen::Index hb = B / 2;
+    matrix<double> xs(in, L * hb), gs(H, L * hb);
+    row_mask<double> ms(L * hb);
+    for (Eigen::Index t = 0; t < L; ++t) {
+      xs.middleCols(t * hb, hb) = x.middleCols(t * B + half * hb, hb);
+      ms.segment(t * hb, hb) = mask.segment(t * B + half * hb, hb);
+    }
+    const matrix<double> h0s = h0.middleCols(half * hb, hb);
+    backbone<double, tiny_spec> alone(in, out, 11);
+    alone.params() = net.params();
+    const matrix<double> ys = alone.forward(xs, hb, &ms, &h0s);
+    for (Eigen::Index t = 0; t < L; ++t) {
+      CHECK((ys.middleCols(t * hb, hb) - y.middleCols(t * B + half * hb, hb)).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((alone.gru_output().middleCols(t * hb, hb) - gru_all.middleCols(t * B + half * hb, hb))
+                .cwiseAbs()
+                .maxCoeff() < 1e-12);
+    }
+  }
+}
+
 TEST_CASE_TEMPLATE("backbone single steps with carried state equal the sequence forward", T, float, double) {
   const Eigen::Index in = 40, out = 12, L = 16;
   for (Eigen::Index B : {1, 4}) {

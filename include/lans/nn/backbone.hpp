@@ -2,6 +2,7 @@
 /// @brief The paper's recurrent network (App. B): two embeddings, a GRU, and an MLP on [GRU; embedding].
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -121,6 +122,10 @@ class backbone {
   }
 
   /// @brief Forward over a sequence batch; keeps the tape for backward().
+  ///
+  /// An even batch is processed as two independent halves of B/2 sequences (on the two cores under
+  /// OpenMP, else one after the other), so the GRU's serial recurrence uses both cores too. The split
+  /// depends only on B, never on the thread count, so results do not depend on the number of threads.
   /// @param x inputs, in x L*B, time-major (column t*B + b)
   /// @param batch B
   /// @param mask null (all steps valid) or 1 x L*B mask; padded steps carry the GRU state
@@ -132,27 +137,30 @@ class backbone {
       throw_invalid("lans::nn::backbone::forward", "x.rows()", x.rows(),
                     "must equal in_dim " + std::to_string(in_dim()));
     }
-    const index n = x.cols();
-    const T* p = params_.data();
-    x_ = x;
-    e1_.resize(embed, n);
-    c_.resize(concat_dim, n);
-    gru_.forward_begin(e1_, batch, mask, h0, gru_tape_, hidden, n);
-    mlp_.reserve(mlp_ws_, n);
-    // Everything except the GRU recurrence is column-wise; with OpenMP the two halves of the columns
-    // run on the two cores (inside an outer parallel region, one after the other).
-    parallel_cols(n, [&](index c0, index nc) {
-      auto e1 = e1_.middleCols(c0, nc);
-      emb1_.forward(p, x_.middleCols(c0, nc), e1);
-      e1 = e1.cwiseMax(T(0));
-      gru_.project_input(p + off_gru_, e1_, gru_tape_, c0, nc);
-      auto e2 = c_.bottomRows(embed).middleCols(c0, nc);
-      emb2_.forward(p + off_emb2_, x_.middleCols(c0, nc), e2);
-      e2 = e2.cwiseMax(T(0));
-    });
-    gru_.forward_recurrent(p + off_gru_, gru_tape_, c_.topRows(hidden));
-    parallel_cols(n, [&](index c0, index nc) { mlp_.forward_cols(p + off_mlp_, c_, mlp_ws_, c0, nc); });
-    return mlp_ws_.act[mlp_type::size - 1];
+    if (batch <= 0) throw_invalid("lans::nn::backbone::forward", "batch", batch, "must be positive");
+    if (x.cols() % batch != 0 || x.cols() == 0) {
+      throw_invalid("lans::nn::backbone::forward", "x.cols()", x.cols(),
+                    "must be a positive multiple of batch " + std::to_string(batch));
+    }
+    if (mask != nullptr && mask->size() != x.cols()) {
+      throw_invalid("lans::nn::backbone::forward", "mask.size()", mask->size(),
+                    "must equal x.cols() " + std::to_string(x.cols()));
+    }
+    if (h0 != nullptr && (h0->rows() != hidden || h0->cols() != batch)) {
+      throw_invalid("lans::nn::backbone::forward", "h0.rows()", h0->rows(),
+                    "and h0.cols() must be hidden x batch");
+    }
+    batch_ = batch;
+    shards_ = batch % 2 == 0 ? 2 : 1;
+    gru_out_valid_ = false;
+    y_.resize(out_dim(), x.cols());
+    if (shards_ == 1) {
+      forward_shard(sh_[0], x, batch, mask, h0);
+      y_ = sh_[0].ws.act[mlp_type::size - 1];
+      return y_;
+    }
+    parallel_invoke([&] { forward_half(0, x, mask, h0); }, [&] { forward_half(1, x, mask, h0); });
+    return y_;
   }
 
   /// @brief Backward of the last forward() given dy = dL/dy (out x L*B).
@@ -160,58 +168,51 @@ class backbone {
   /// With grad_mode::params (or both) parameter gradients are added to grads(); with input (or both)
   /// input_grad() holds dL/dx afterwards.
   void backward(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::params) {
-    if (dy.rows() != out_dim() || dy.cols() != x_.cols()) {
+    if (dy.rows() != out_dim() || dy.cols() != y_.cols()) {
       throw_invalid("lans::nn::backbone::backward", "dy.cols()", dy.cols(),
                     "must match the last forward's output");
     }
-    const T* p = params_.data();
-    T* g = wants_params(mode) ? grads_.data() : nullptr;
-    const index n = x_.cols();
-    dc_.resize(concat_dim, n);
-    de1_.resize(embed, n);
-    de2_.resize(embed, n);
-    parallel_cols(
-        n, [&](index c0, index nc) { mlp_.backward_input_cols(p + off_mlp_, c_, dy, mlp_ws_, dc_, c0, nc); });
-    de2_ = (c_.bottomRows(embed).array() > T(0)).select(dc_.bottomRows(embed), T(0));
-    const T* pg = p + off_gru_;
-    const auto gru_out = c_.topRows(hidden);
-    // The MLP's dW products do not feed the layers below, so they overlap the GRU's serial BPTT;
-    // then the GRU's recurrent dW overlaps the rest (with OpenMP on two cores, else in turn).
-    if (g != nullptr) {
-      parallel_invoke([&] { mlp_.backward_params(g + off_mlp_, c_, dy, mlp_ws_); },
-                      [&] { gru_.backward_recurrent(pg, gru_out, dc_.topRows(hidden), gru_tape_); });
-    } else {
-      gru_.backward_recurrent(pg, gru_out, dc_.topRows(hidden), gru_tape_);
+    const index n = y_.cols();
+    if (wants_input(mode)) dx_.resize(in_dim(), n);
+    dh0_.resize(hidden, batch_);
+    if (shards_ == 1) {
+      backward_shard(sh_[0], dy, mode, wants_params(mode) ? grads_.data() : nullptr);
+      if (wants_input(mode)) dx_ = sh_[0].dx;
+      dh0_ = sh_[0].gru_tape.dh;
+      return;
     }
-    auto rest = [&] {
-      gru_.backward_input(pg, gru_tape_, de1_);
-      de1_ = (e1_.array() > T(0)).select(de1_, T(0));
-      if (g != nullptr) {
-        gru_.backward_params_ih(g + off_gru_, e1_, gru_tape_);
-        emb1_.backward_params(g, x_, de1_);
-        emb2_.backward_params(g + off_emb2_, x_, de2_);
-      }
-      if (wants_input(mode)) {
-        dx_.resize(in_dim(), n);
-        emb1_.backward_input(p, de1_, dx_);
-        emb2_.backward_input_add(p + off_emb2_, de2_, dx_);
-      }
-    };
-    if (g != nullptr) {
-      parallel_invoke([&] { gru_.backward_params_hh(g + off_gru_, gru_out, gru_tape_); }, rest);
-    } else {
-      rest();
-    }
+    // The second half accumulates into its own buffer (the halves may run concurrently), added after.
+    if (wants_params(mode)) grads_half_.setZero(grads_.size());
+    parallel_invoke([&] { backward_half(0, dy, mode, grads_.data()); },
+                    [&] { backward_half(1, dy, mode, grads_half_.data()); });
+    if (wants_params(mode)) grads_ += grads_half_;
   }
 
   /// @brief dL/dx of the last backward() that included grad_mode::input (in x L*B).
   [[nodiscard]] const matrix<T>& input_grad() const noexcept { return dx_; }
   /// @brief dL/dh0 of the last backward() (hidden x B).
-  [[nodiscard]] const matrix<T>& h0_grad() const noexcept { return gru_tape_.dh; }
+  [[nodiscard]] const matrix<T>& h0_grad() const noexcept { return dh0_; }
   /// @brief The outputs of the last forward().
-  [[nodiscard]] const matrix<T>& output() const noexcept { return mlp_ws_.act[mlp_type::size - 1]; }
+  [[nodiscard]] const matrix<T>& output() const noexcept { return y_; }
   /// @brief GRU outputs h_t of the last forward(), hidden x L*B; the last B columns are the final state.
-  [[nodiscard]] auto gru_output() const { return c_.topRows(hidden); }
+  [[nodiscard]] const matrix<T>& gru_output() const {
+    if (!gru_out_valid_) {
+      const index n = y_.cols();
+      gru_out_.resize(hidden, n);
+      if (shards_ == 1) {
+        gru_out_ = sh_[0].c.topRows(hidden);
+      } else {
+        const index hb = batch_ / 2;
+        for (index t = 0; t < n / batch_; ++t) {
+          for (int s = 0; s < 2; ++s) {
+            gru_out_.middleCols(t * batch_ + s * hb, hb) = sh_[s].c.topRows(hidden).middleCols(t * hb, hb);
+          }
+        }
+      }
+      gru_out_valid_ = true;
+    }
+    return gru_out_;
+  }
 
   /// @brief A step_state for `batch` parallel streams, hidden state zero; allocate it once, before acting.
   [[nodiscard]] step_state make_step_state(index batch = 1) const {
@@ -240,18 +241,123 @@ class backbone {
   }
 
  private:
+  // The tape of one forward over a batch of sequences (the whole batch or one half of it).
+  struct shard {
+    matrix<T> x, e1, c;
+    typename gru<T>::tape gru_tape;
+    typename mlp_type::workspace ws;
+    row_mask<T> mask;
+    matrix<T> h0;
+    matrix<T> dy, dc, de1, de2, dx;
+  };
+
+  // Half s holds sequences [s*B/2, (s+1)*B/2): at every step t a block of B/2 adjacent columns.
+  void forward_half(int s, const Eigen::Ref<const matrix<T>>& x, const row_mask<T>* mask,
+                    const matrix<T>* h0) {
+    shard& sh = sh_[s];
+    const index hb = batch_ / 2, steps = x.cols() / batch_, c0 = s * hb;
+    sh.x.resize(in_dim(), steps * hb);
+    for (index t = 0; t < steps; ++t) sh.x.middleCols(t * hb, hb) = x.middleCols(t * batch_ + c0, hb);
+    if (mask != nullptr) {
+      sh.mask.resize(steps * hb);
+      for (index t = 0; t < steps; ++t) sh.mask.segment(t * hb, hb) = mask->segment(t * batch_ + c0, hb);
+    }
+    if (h0 != nullptr) sh.h0 = h0->middleCols(c0, hb);
+    forward_shard(sh, sh.x, hb, mask != nullptr ? &sh.mask : nullptr, h0 != nullptr ? &sh.h0 : nullptr);
+    const matrix<T>& y = sh.ws.act[mlp_type::size - 1];
+    for (index t = 0; t < steps; ++t) y_.middleCols(t * batch_ + c0, hb) = y.middleCols(t * hb, hb);
+  }
+
+  void backward_half(int s, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    shard& sh = sh_[s];
+    const index hb = batch_ / 2, steps = dy.cols() / batch_, c0 = s * hb;
+    sh.dy.resize(out_dim(), steps * hb);
+    for (index t = 0; t < steps; ++t) sh.dy.middleCols(t * hb, hb) = dy.middleCols(t * batch_ + c0, hb);
+    backward_shard(sh, sh.dy, mode, wants_params(mode) ? g : nullptr);
+    if (wants_input(mode)) {
+      for (index t = 0; t < steps; ++t) dx_.middleCols(t * batch_ + c0, hb) = sh.dx.middleCols(t * hb, hb);
+    }
+    dh0_.middleCols(c0, hb) = sh.gru_tape.dh;
+  }
+
+  void forward_shard(shard& sh, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
+                     const matrix<T>* h0) {
+    const index n = x.cols();
+    const T* p = params_.data();
+    if (x.data() != sh.x.data()) sh.x = x;
+    sh.e1.resize(embed, n);
+    sh.c.resize(concat_dim, n);
+    gru_.forward_begin(sh.e1, batch, mask, h0, sh.gru_tape, hidden, n);
+    mlp_.reserve(sh.ws, n);
+    // Everything except the GRU recurrence is column-wise; outside a parallel region (one shard) the
+    // two halves of the columns run on the two cores.
+    parallel_cols(n, [&](index c0, index nc) {
+      auto e1 = sh.e1.middleCols(c0, nc);
+      emb1_.forward(p, sh.x.middleCols(c0, nc), e1);
+      e1 = e1.cwiseMax(T(0));
+      gru_.project_input(p + off_gru_, sh.e1, sh.gru_tape, c0, nc);
+      auto e2 = sh.c.bottomRows(embed).middleCols(c0, nc);
+      emb2_.forward(p + off_emb2_, sh.x.middleCols(c0, nc), e2);
+      e2 = e2.cwiseMax(T(0));
+    });
+    gru_.forward_recurrent(p + off_gru_, sh.gru_tape, sh.c.topRows(hidden));
+    parallel_cols(n, [&](index c0, index nc) { mlp_.forward_cols(p + off_mlp_, sh.c, sh.ws, c0, nc); });
+  }
+
+  void backward_shard(shard& sh, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    const T* p = params_.data();
+    const index n = sh.x.cols();
+    sh.dc.resize(concat_dim, n);
+    sh.de1.resize(embed, n);
+    sh.de2.resize(embed, n);
+    parallel_cols(n, [&](index c0, index nc) {
+      mlp_.backward_input_cols(p + off_mlp_, sh.c, dy, sh.ws, sh.dc, c0, nc);
+    });
+    sh.de2 = (sh.c.bottomRows(embed).array() > T(0)).select(sh.dc.bottomRows(embed), T(0));
+    const T* pg = p + off_gru_;
+    const auto gru_out = sh.c.topRows(hidden);
+    // The MLP's dW products do not feed the layers below, so they overlap the GRU's serial BPTT;
+    // then the GRU's recurrent dW overlaps the rest (with OpenMP on two cores, else in turn).
+    if (g != nullptr) {
+      parallel_invoke([&] { mlp_.backward_params(g + off_mlp_, sh.c, dy, sh.ws); },
+                      [&] { gru_.backward_recurrent(pg, gru_out, sh.dc.topRows(hidden), sh.gru_tape); });
+    } else {
+      gru_.backward_recurrent(pg, gru_out, sh.dc.topRows(hidden), sh.gru_tape);
+    }
+    auto rest = [&] {
+      gru_.backward_input(pg, sh.gru_tape, sh.de1);
+      sh.de1 = (sh.e1.array() > T(0)).select(sh.de1, T(0));
+      if (g != nullptr) {
+        gru_.backward_params_ih(g + off_gru_, sh.e1, sh.gru_tape);
+        emb1_.backward_params(g, sh.x, sh.de1);
+        emb2_.backward_params(g + off_emb2_, sh.x, sh.de2);
+      }
+      if (wants_input(mode)) {
+        sh.dx.resize(in_dim(), n);
+        emb1_.backward_input(p, sh.de1, sh.dx);
+        emb2_.backward_input_add(p + off_emb2_, sh.de2, sh.dx);
+      }
+    };
+    if (g != nullptr) {
+      parallel_invoke([&] { gru_.backward_params_hh(g + off_gru_, gru_out, sh.gru_tape); }, rest);
+    } else {
+      rest();
+    }
+  }
+
   dense<T> emb1_;
   gru<T> gru_;
   dense<T> emb2_;
   mlp_type mlp_;
   index off_gru_ = 0, off_emb2_ = 0, off_mlp_ = 0;
-  vector<T> params_, grads_;
-  // Tape of the last forward().
-  matrix<T> x_, e1_, c_;
-  typename gru<T>::tape gru_tape_;
-  typename mlp_type::workspace mlp_ws_;
-  // Backward scratch.
-  matrix<T> dc_, de1_, de2_, dx_;
+  vector<T> params_, grads_, grads_half_;
+  // Tape of the last forward(): one shard per half of the batch (only the first with an odd batch).
+  std::array<shard, 2> sh_;
+  index batch_ = 0;
+  int shards_ = 1;
+  matrix<T> y_, dx_, dh0_;
+  mutable matrix<T> gru_out_;
+  mutable bool gru_out_valid_ = false;
 };
 
 }  // namespace lans::nn

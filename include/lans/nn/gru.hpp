@@ -199,36 +199,40 @@ class gru {
     tp.dh_next.resize(h_, b);
     // W_hh^T once for all steps: the per-step products then read it in place.
     tp.whh_t = w_hh(p).transpose();
+    const bool masked = tp.mask.size() != 0;
     for (index t = steps - 1; t >= 0; --t) {
       const index c0 = t * b;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - b, b));
-      tp.dh += dout.middleCols(c0, b);
-      const auto gates = tp.gates.middleCols(c0, b);
-      const auto r = gates.topRows(h_).array();
-      const auto z = gates.middleRows(h_, h_).array();
-      const auto nn = gates.bottomRows(h_).array();
-      const auto dh = tp.dh.array();
       auto dgx = tp.dgx.middleCols(c0, b);
       auto dgh = tp.dgh.middleCols(c0, b);
-      // da_n: gradient at the pre-activation of n; W_in x sees it directly, W_hn h through r.
-      dgx.bottomRows(h_).array() = dh * (T(1) - z) * (T(1) - nn * nn);
-      dgh.bottomRows(h_).array() = dgx.bottomRows(h_).array() * r;
-      dgh.topRows(h_).array() =
-          dgx.bottomRows(h_).array() * tp.ghn.middleCols(c0, b).array() * r * (T(1) - r);
-      dgh.middleRows(h_, h_).array() = dh * (hprev.array() - nn) * z * (T(1) - z);
-      dgx.topRows(2 * h_) = dgh.topRows(2 * h_);
-      tp.dh_next.array() = dh * z;
-      detail::gemm<T>(tp.dh_next, tp.whh_t, dgh, true);
-      if (tp.mask.size() != 0) {
-        for (index j = 0; j < b; ++j) {
-          if (tp.mask(c0 + j) == T(0)) {
-            dgx.col(j).setZero();
-            dgh.col(j).setZero();
-            tp.dh_next.col(j) = tp.dh.col(j);
-          }
+      // Column by column, so that one column's gates and gradients stay in L1 across all the terms.
+      for (index j = 0; j < b; ++j) {
+        auto dh = tp.dh.col(j);
+        dh += dout.col(c0 + j);
+        auto gx = dgx.col(j);
+        auto gh = dgh.col(j);
+        if (masked && tp.mask(c0 + j) == T(0)) {
+          gx.setZero();
+          gh.setZero();
+          tp.dh_next.col(j) = dh;
+          continue;
         }
+        const auto g = tp.gates.col(c0 + j);
+        const auto r = g.head(h_).array();
+        const auto z = g.segment(h_, h_).array();
+        const auto nn = g.tail(h_).array();
+        const auto d = dh.array();
+        // da_n: gradient at the pre-activation of n; W_in x sees it directly, W_hn h through r.
+        gx.tail(h_).array() = d * (T(1) - z) * (T(1) - nn * nn);
+        gh.tail(h_).array() = gx.tail(h_).array() * r;
+        gh.head(h_).array() = gx.tail(h_).array() * tp.ghn.col(c0 + j).array() * r * (T(1) - r);
+        gh.segment(h_, h_).array() = d * (hprev.col(j).array() - nn) * z * (T(1) - z);
+        gx.head(2 * h_) = gh.head(2 * h_);
+        tp.dh_next.col(j).array() = d * z;
       }
+      // Padded columns have dgh = 0, so their dh_next stays dh.
+      detail::gemm<T>(tp.dh_next, tp.whh_t, dgh, true);
       tp.dh.swap(tp.dh_next);
     }
   }

@@ -231,9 +231,22 @@ template <class T>
 void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
              const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
   eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows());
-  Eigen::Map<matrix<T>> at(transpose_scratch<T>(a.size()), a.cols(), a.rows());
-  at = a.transpose();
-  gemm<T>(c, at, b, accumulate);
+  const index rows = a.rows(), cols = a.cols(), lda = a.outerStride();
+  T* at = transpose_scratch<T>(a.size());
+  // In 16 x 16 blocks, so that both the reads and the strided writes stay within a few cache lines
+  // (twice as fast as Eigen's element-order transpose at these sizes).
+  constexpr index bs = 16;
+  const T* src = a.data();
+  for (index j0 = 0; j0 < cols; j0 += bs) {
+    const index j1 = std::min(cols, j0 + bs);
+    for (index i0 = 0; i0 < rows; i0 += bs) {
+      const index i1 = std::min(rows, i0 + bs);
+      for (index j = j0; j < j1; ++j) {
+        for (index i = i0; i < i1; ++i) at[j + i * cols] = src[i + j * lda];
+      }
+    }
+  }
+  gemm<T>(c, Eigen::Map<const matrix<T>>(at, cols, rows), b, accumulate);
 }
 
 }  // namespace lans::nn::detail
