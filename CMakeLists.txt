@@ -60,9 +60,10 @@ if(LANS_IS_TOP_LEVEL)
   if(LANS_NATIVE)
     target_compile_options(lans_dev_flags INTERFACE -march=native)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      # GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized (_mm512_undefined_*, GCC PR 105593);
-      # the portable default build keeps the warning.
-      target_compile_options(lans_dev_flags INTERFACE -Wno-maybe-uninitialized)
+      # GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized and -Wuninitialized
+      # (`__m512 __Y = __Y;` in _mm512_undefined_*, GCC PR 105593); the portable default build keeps
+      # both warnings.
+      target_compile_options(lans_dev_flags INTERFACE -Wno-maybe-uninitialized -Wno-uninitialized)
     endif()
   endif()
   if(LANS_OPENMP)

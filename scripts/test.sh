@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds and runs the whole test suite: an optimised build, then an
 # AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
-# build's learning runs and are not memory-safety checks of other code).
+# build's learning runs and are not memory-safety checks of other code), then, on a CPU with
+# AVX-512, the neural-network and SAC tests once more in the build the benchmarks use
+# (-march=native register tiles, OpenMP halves), which the default x86-64 build does not take.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -17,3 +19,11 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DL
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs"
+
+if grep -qw avx512f /proc/cpuinfo; then
+  cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DLANS_NATIVE=ON -DLANS_OPENMP=ON \
+    -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
+  mapfile -t native_tests < <(ctest --test-dir build-native -N -R '^test_(nn|sac)_' -LE compile | awk '/Test +#/ {print $3}')
+  cmake --build build-native -j "$jobs" --target "${native_tests[@]}"
+  OMP_WAIT_POLICY=passive ctest --test-dir build-native --output-on-failure -j "$jobs" -R '^test_(nn|sac)_' -LE compile
+fi

@@ -218,12 +218,16 @@ class trainer {
         break;
       }
     }
-    r.imputed.conservativeResize(Eigen::NoChange, t + 1);
-    r.received.conservativeResize(Eigen::NoChange, t + 1);
-    r.delta.conservativeResize(Eigen::NoChange, t + 1);
-    r.history.conservativeResize(Eigen::NoChange, t + 1);
-    r.actions.conservativeResize(Eigen::NoChange, t);
-    r.rewards.conservativeResize(Eigen::NoChange, t);
+    if (t < T) {
+      // The episode ended early: keep the recorded columns. Copies rather than conservativeResize,
+      // whose over-aligned realloc path GCC 12 flags with a false -Wuse-after-free.
+      r.imputed = r.imputed.leftCols(t + 1).eval();
+      r.received = r.received.leftCols(t + 1).eval();
+      r.delta = r.delta.leftCols(t + 1).eval();
+      r.history = r.history.leftCols(t + 1).eval();
+      r.actions = r.actions.leftCols(t).eval();
+      r.rewards = r.rewards.leftCols(t).eval();
+    }
     env_frames_ += t;
     replay_.add(std::move(r));
     ++rollouts_;

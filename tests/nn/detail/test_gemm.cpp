@@ -26,7 +26,9 @@ T bound(const matrix<T>& abs_product, idx k) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("gemm, gemm_bt and gemm_at equal Eigen's products within rounding", T, float, double) {
+// Both paths are tested on every target: the tiles even where Eigen's product is the default.
+template <class T, bool Tiles>
+void check_products() {
   for (const shape s : shapes) {
     CAPTURE(s.m);
     CAPTURE(s.n);
@@ -37,30 +39,36 @@ TEST_CASE_TEMPLATE("gemm, gemm_bt and gemm_at equal Eigen's products within roun
     const T tol = bound<T>(a.cwiseAbs() * b.cwiseAbs(), s.k);
 
     matrix<T> c = c0;
-    lans::nn::detail::gemm<T>(c, a, b, true);
+    lans::nn::detail::gemm<T, Tiles>(c, a, b, true);
     CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
     c = c0;
-    lans::nn::detail::gemm<T>(c, a, b, false);
+    lans::nn::detail::gemm<T, Tiles>(c, a, b, false);
     CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
 
     // A B^T with B stored k x n as the transpose of a n x k operand.
     const matrix<T> bt = b.transpose();
     c = c0;
-    lans::nn::detail::gemm_bt<T>(c, a, bt, true);
+    lans::nn::detail::gemm_bt<T, Tiles>(c, a, bt, true);
     CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
     c = c0;
-    lans::nn::detail::gemm_bt<T>(c, a, bt, false);
+    lans::nn::detail::gemm_bt<T, Tiles>(c, a, bt, false);
     CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
 
     // A^T B with A stored transposed.
     const matrix<T> at = a.transpose();
     c = c0;
-    lans::nn::detail::gemm_at<T>(c, at, b, true);
+    lans::nn::detail::gemm_at<T, Tiles>(c, at, b, true);
     CHECK((c - (c0 + a * b)).cwiseAbs().maxCoeff() <= tol);
     c = c0;
-    lans::nn::detail::gemm_at<T>(c, at, b, false);
+    lans::nn::detail::gemm_at<T, Tiles>(c, at, b, false);
     CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
   }
+}
+
+TEST_CASE_TEMPLATE("gemm, gemm_bt and gemm_at equal Eigen's products within rounding", T, float, double) {
+  SUBCASE("register tiles") { check_products<T, true>(); }
+  SUBCASE("Eigen's product") { check_products<T, false>(); }
+  SUBCASE("the target's default") { check_products<T, lans::nn::detail::gemm_traits<T>::prefer_tiles>(); }
 }
 
 TEST_CASE_TEMPLATE("gemm reads and writes blocks with outer strides and leaves the rest alone", T, float,
@@ -73,7 +81,7 @@ TEST_CASE_TEMPLATE("gemm reads and writes blocks with outer strides and leaves t
   auto b = big_b.block(5, 1, 37, 65);
   auto c = big_c.block(7, 4, 41, 65);
   const matrix<T> expected = matrix<T>(c) + matrix<T>(a) * matrix<T>(b);
-  lans::nn::detail::gemm<T>(c, a, b, true);
+  lans::nn::detail::gemm<T, true>(c, a, b, true);
   const T tol = bound<T>(matrix<T>(a).cwiseAbs() * matrix<T>(b).cwiseAbs(), 37);
   CHECK((matrix<T>(c) - expected).cwiseAbs().maxCoeff() <= tol);
   matrix<T> outside = big_c - before;
@@ -95,11 +103,11 @@ TEST_CASE("gemm is deterministic and independent of how the columns are split") 
   // parallel_cols relies on this: each column of C depends only on its column of B.
   const matrix<float> a = matrix<float>::Random(100, 64), b = matrix<float>::Random(64, 300);
   matrix<float> whole(100, 300), parts(100, 300);
-  lans::nn::detail::gemm<float>(whole, a, b, false);
+  lans::nn::detail::gemm<float, true>(whole, a, b, false);
   for (idx c0 : {0, 16, 144}) {
     const idx nc = c0 == 0 ? 16 : (c0 == 16 ? 128 : 156);
     auto dst = parts.middleCols(c0, nc);
-    lans::nn::detail::gemm<float>(dst, a, b.middleCols(c0, nc), false);
+    lans::nn::detail::gemm<float, true>(dst, a, b.middleCols(c0, nc), false);
   }
   CHECK(whole == parts);
 }

@@ -6,8 +6,9 @@
 /// columns times 2,048-column sequence batches, and the GRU's 64 serial products of W_hh with a
 /// 32-column state) the operands already sit in L1/L2, so packing is pure overhead. These kernels
 /// read the operands in place and keep a 3-packet x 8-column block of C in registers (32 vector
-/// registers; 3 x 4 with 16), which reaches about 1.4x Eigen's throughput on AVX-512. Rows that
-/// do not fill a packet go to Eigen's product, so any shape is correct on any target.
+/// registers), which reaches about 1.4x Eigen's throughput on AVX-512. Rows that do not fill a
+/// packet go to Eigen's product, so any shape is correct on any target; on targets with 16 vector
+/// registers (the default x86-64 build) Eigen's product is faster and is used throughout.
 #pragma once
 
 #include <algorithm>
@@ -26,6 +27,9 @@ struct gemm_traits {
   static constexpr index ps = Eigen::internal::packet_traits<T>::size;
   // Accumulators 3 x nr, three packets of A and one broadcast must fit the register file.
   static constexpr int nr = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 8 : 4;
+  // With 16 registers (SSE, AVX2) Eigen's own kernel is 10-20% faster than a 3 x 4 tile, with 32
+  // (AVX-512, NEON on AArch64) the 3 x 8 tile is about 1.4x faster than Eigen's.
+  static constexpr bool prefer_tiles = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
   // Columns of B (and C) per cache block: B's block then stays in L2 while every row block of A
   // passes over it.
   static constexpr index column_block = 256;
@@ -162,7 +166,9 @@ T* transpose_scratch(index size) {
 }
 
 /// @brief C = A B (accumulate = false) or C += A B; A is m x k, B k x n, C m x n, columns contiguous.
-template <class T>
+///
+/// Tiles = false is Eigen's product; the default picks the faster one for the target.
+template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
 void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const Eigen::Ref<const matrix<T>>& b,
           bool accumulate) {
   eigen_assert(a.rows() == c.rows() && b.cols() == c.cols() && a.cols() == b.rows());
@@ -174,7 +180,7 @@ void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const E
   }
   // Fewer columns than a tile (acting on one observation): a product with one accumulator chain per
   // row block would be latency-bound, Eigen's matrix-vector kernel is not.
-  const index m_main = n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
+  const index m_main = !Tiles || n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
   if (m_main > 0) {
     if (accumulate) {
       gemm_nn_main<T, true>(m_main, n, k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
@@ -194,7 +200,7 @@ void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const E
 }
 
 /// @brief C = A B^T or C += A B^T; A is m x n, B k x n, C m x k (e.g. a weight gradient dY X^T).
-template <class T>
+template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
 void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
              const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
   eigen_assert(a.rows() == c.rows() && b.rows() == c.cols() && a.cols() == b.cols());
@@ -204,7 +210,7 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
     if (!accumulate) c.setZero();
     return;
   }
-  const index m_main = m - m % gemm_traits<T>::ps;
+  const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
   if (m_main > 0) {
     if (accumulate) {
       gemm_nt_main<T, true>(m_main, kr, n, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
@@ -227,10 +233,18 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
 ///
 /// A is transposed into a per-thread buffer first (A is small next to B), so that C's rows are
 /// contiguous in it.
-template <class T>
+template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
 void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
              const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
   eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows());
+  if constexpr (!Tiles) {
+    if (accumulate) {
+      c.noalias() += a.transpose() * b;
+    } else {
+      c.noalias() = a.transpose() * b;
+    }
+    return;
+  }
   const index rows = a.rows(), cols = a.cols(), lda = a.outerStride();
   T* at = transpose_scratch<T>(a.size());
   // In 16 x 16 blocks, so that both the reads and the strided writes stay within a few cache lines
@@ -246,7 +260,7 @@ void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
       }
     }
   }
-  gemm<T>(c, Eigen::Map<const matrix<T>>(at, cols, rows), b, accumulate);
+  gemm<T, true>(c, Eigen::Map<const matrix<T>>(at, cols, rows), b, accumulate);
 }
 
 }  // namespace lans::nn::detail
