@@ -2,6 +2,12 @@
 
 #include <doctest/doctest.h>
 
+#include <tuple>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "fd_check.hpp"
 
 using namespace lans::nn;
@@ -140,3 +146,27 @@ TEST_CASE("backbone rejects inputs of the wrong width") {
   CHECK_THROWS_WITH_AS(net.forward(x, 2), doctest::Contains("x.rows() = 4"), std::invalid_argument);
   CHECK_THROWS_AS(net.make_step_state(0), std::invalid_argument);
 }
+
+#ifdef _OPENMP
+TEST_CASE("backbone outputs and gradients do not depend on the number of OpenMP threads") {
+  // The halves and column splits are fixed by the shapes, never by the thread count.
+  for (Eigen::Index B : {6, 3}) {
+    const Eigen::Index in = 40, out = 12, L = 16;
+    backbone<float> net(in, out, 3);
+    const matrix<float> x = matrix<float>::Random(in, L * B), w = matrix<float>::Random(out, L * B);
+    auto run = [&](int threads) {
+      omp_set_num_threads(threads);
+      const matrix<float> y = net.forward(x, B);
+      net.zero_grad();
+      net.backward(w, grad_mode::both);
+      return std::make_tuple(y, vector<float>(net.grads()), matrix<float>(net.input_grad()));
+    };
+    const auto [y1, g1, dx1] = run(1);
+    const auto [y2, g2, dx2] = run(2);
+    CAPTURE(B);
+    CHECK(y1 == y2);
+    CHECK(g1 == g2);
+    CHECK(dx1 == dx2);
+  }
+}
+#endif

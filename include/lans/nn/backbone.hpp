@@ -195,7 +195,10 @@ class backbone {
   /// @brief The outputs of the last forward().
   [[nodiscard]] const matrix<T>& output() const noexcept { return y_; }
   /// @brief GRU outputs h_t of the last forward(), hidden x L*B; the last B columns are the final state.
-  [[nodiscard]] const matrix<T>& gru_output() const {
+  ///
+  /// Assembled from the halves' tapes on the first call after a forward() (a diagnostic, not needed by
+  /// backward()), hence not const.
+  [[nodiscard]] const matrix<T>& gru_output() {
     if (!gru_out_valid_) {
       const index n = y_.cols();
       gru_out_.resize(hidden, n);
@@ -356,8 +359,8 @@ class backbone {
   index batch_ = 0;
   int shards_ = 1;
   matrix<T> y_, dx_, dh0_;
-  mutable matrix<T> gru_out_;
-  mutable bool gru_out_valid_ = false;
+  matrix<T> gru_out_;
+  bool gru_out_valid_ = false;
 };
 
 }  // namespace lans::nn

@@ -16,7 +16,8 @@ namespace lans::nn {
 
 /// @brief Process-wide thread setup for lans::nn: Eigen's own GEMM threading off, `threads` OpenMP threads.
 ///
-/// lans::nn parallelises at the level of networks and column halves (parallel_invoke, parallel_cols).
+/// lans::nn parallelises at the level of networks, batch halves and column halves (parallel_invoke,
+/// parallel_cols).
 /// Eigen's internal GEMM threading synchronises its blocks by spin-waiting and slows down by 10-40x
 /// when another process takes one of the cores, so a binary built with OpenMP should call this
 /// once at start-up. Without OpenMP it only sets Eigen to one thread (its default there).
