@@ -37,9 +37,10 @@ struct gemm_traits {
   static constexpr index depth_block = 512;
 };
 
-// C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:k] * B[0:k, 0:NR]; all column-major with leading dimensions.
-template <class T, int MP, int NR, bool Acc>
-inline void tile_nn(index k, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+// C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:depth] * B[0:depth, 0:NR], or with NT A * B[0:NR, 0:depth]^T;
+// all column-major with leading dimensions. Only where B's entry of step kk and column j lives differs.
+template <class T, int MP, int NR, bool Acc, bool NT>
+inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
   using P = typename gemm_traits<T>::packet;
   constexpr index ps = gemm_traits<T>::ps;
   namespace ei = Eigen::internal;
@@ -47,34 +48,11 @@ inline void tile_nn(index k, const T* a, index lda, const T* b, index ldb, T* c,
   for (int j = 0; j < NR; ++j) {
     for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
   }
-  for (index kk = 0; kk < k; ++kk, a += lda) {
+  for (index kk = 0; kk < depth; ++kk, a += lda) {
     P av[MP];
     for (int r = 0; r < MP; ++r) av[r] = ei::ploadu<P>(a + r * ps);
     for (int j = 0; j < NR; ++j) {
-      const P bv = ei::pset1<P>(b[kk + j * ldb]);
-      for (int r = 0; r < MP; ++r) acc[r][j] = ei::pmadd(av[r], bv, acc[r][j]);
-    }
-  }
-  for (int j = 0; j < NR; ++j) {
-    for (int r = 0; r < MP; ++r) ei::pstoreu(c + r * ps + j * ldc, acc[r][j]);
-  }
-}
-
-// C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:n] * B[0:NR, 0:n]^T.
-template <class T, int MP, int NR, bool Acc>
-inline void tile_nt(index n, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
-  using P = typename gemm_traits<T>::packet;
-  constexpr index ps = gemm_traits<T>::ps;
-  namespace ei = Eigen::internal;
-  P acc[MP][NR];
-  for (int j = 0; j < NR; ++j) {
-    for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
-  }
-  for (index t = 0; t < n; ++t, a += lda, b += ldb) {
-    P av[MP];
-    for (int r = 0; r < MP; ++r) av[r] = ei::ploadu<P>(a + r * ps);
-    for (int j = 0; j < NR; ++j) {
-      const P bv = ei::pset1<P>(b[j]);
+      const P bv = ei::pset1<P>(NT ? b[kk * ldb + j] : b[kk + j * ldb]);
       for (int r = 0; r < MP; ++r) acc[r][j] = ei::pmadd(av[r], bv, acc[r][j]);
     }
   }
@@ -88,11 +66,7 @@ template <class T, bool NT, bool Acc, int MP, int NR = gemm_traits<T>::nr>
 inline void tile_cols(int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
   if constexpr (NR >= 1) {
     if (nr == NR) {
-      if constexpr (NT) {
-        tile_nt<T, MP, NR, Acc>(depth, a, lda, b, ldb, c, ldc);
-      } else {
-        tile_nn<T, MP, NR, Acc>(depth, a, lda, b, ldb, c, ldc);
-      }
+      tile_kernel<T, MP, NR, Acc, NT>(depth, a, lda, b, ldb, c, ldc);
       return;
     }
     tile_cols<T, NT, Acc, MP, NR - 1>(nr, depth, a, lda, b, ldb, c, ldc);
@@ -165,6 +139,46 @@ T* transpose_scratch(index size) {
   return buf.data();
 }
 
+// Rows [0, m_main) of C by tiles, the rest (and everything when m_main = 0) by Eigen's product:
+// C (+)= A B, or A B^T when NT; `depth` is the length of the contraction.
+template <class T, bool NT>
+void tiles_then_eigen(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+                      const Eigen::Ref<const matrix<T>>& b, bool accumulate, index m_main, index depth) {
+  auto tiles = [&]<bool Acc>() {
+    if constexpr (NT) {
+      gemm_nt_main<T, Acc>(m_main, c.cols(), depth, a.data(), a.outerStride(), b.data(), b.outerStride(),
+                           c.data(), c.outerStride());
+    } else {
+      gemm_nn_main<T, Acc>(m_main, c.cols(), depth, a.data(), a.outerStride(), b.data(), b.outerStride(),
+                           c.data(), c.outerStride());
+    }
+  };
+  if (m_main > 0) {
+    if (accumulate) {
+      tiles.template operator()<true>();
+    } else {
+      tiles.template operator()<false>();
+    }
+  }
+  const index rest = c.rows() - m_main;
+  if (rest == 0) return;
+  auto c_rest = c.bottomRows(rest);
+  const auto a_rest = a.bottomRows(rest);
+  if constexpr (NT) {
+    if (accumulate) {
+      c_rest.noalias() += a_rest * b.transpose();
+    } else {
+      c_rest.noalias() = a_rest * b.transpose();
+    }
+  } else {
+    if (accumulate) {
+      c_rest.noalias() += a_rest * b;
+    } else {
+      c_rest.noalias() = a_rest * b;
+    }
+  }
+}
+
 /// @brief C = A B (accumulate = false) or C += A B; A is m x k, B k x n, C m x n, columns contiguous.
 ///
 /// Tiles = false is Eigen's product; the default picks the faster one for the target.
@@ -181,22 +195,7 @@ void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const E
   // Fewer columns than a tile (acting on one observation): a product with one accumulator chain per
   // row block would be latency-bound, Eigen's matrix-vector kernel is not.
   const index m_main = !Tiles || n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
-  if (m_main > 0) {
-    if (accumulate) {
-      gemm_nn_main<T, true>(m_main, n, k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
-                            c.outerStride());
-    } else {
-      gemm_nn_main<T, false>(m_main, n, k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
-                             c.outerStride());
-    }
-  }
-  if (m_main < m) {
-    if (accumulate) {
-      c.bottomRows(m - m_main).noalias() += a.bottomRows(m - m_main) * b;
-    } else {
-      c.bottomRows(m - m_main).noalias() = a.bottomRows(m - m_main) * b;
-    }
-  }
+  tiles_then_eigen<T, false>(c, a, b, accumulate, m_main, k);
 }
 
 /// @brief C = A B^T or C += A B^T; A is m x n, B k x n, C m x k (e.g. a weight gradient dY X^T).
@@ -211,22 +210,7 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
     return;
   }
   const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
-  if (m_main > 0) {
-    if (accumulate) {
-      gemm_nt_main<T, true>(m_main, kr, n, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
-                            c.outerStride());
-    } else {
-      gemm_nt_main<T, false>(m_main, kr, n, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
-                             c.outerStride());
-    }
-  }
-  if (m_main < m) {
-    if (accumulate) {
-      c.bottomRows(m - m_main).noalias() += a.bottomRows(m - m_main) * b.transpose();
-    } else {
-      c.bottomRows(m - m_main).noalias() = a.bottomRows(m - m_main) * b.transpose();
-    }
-  }
+  tiles_then_eigen<T, true>(c, a, b, accumulate, m_main, n);
 }
 
 /// @brief C = A^T B or C += A^T B; A is k x m (e.g. a weight matrix), B k x n, C m x n.
