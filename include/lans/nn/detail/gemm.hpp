@@ -28,7 +28,7 @@ struct gemm_traits {
   // Accumulators 3 x nr, three packets of A and one broadcast must fit the register file.
   static constexpr int nr = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 8 : 4;
   // With 16 registers (SSE, AVX2) Eigen's own kernel is 10-20% faster than a 3 x 4 tile, with 32
-  // (AVX-512, NEON on AArch64) the 3 x 8 tile is about 1.4x faster than Eigen's.
+  // (AVX-512; also NEON on AArch64, not measured there) the 3 x 8 tile is about 1.4x faster than Eigen's.
   static constexpr bool prefer_tiles = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
   // Columns of B (and C) per cache block: B's block then stays in L2 while every row block of A
   // passes over it.
