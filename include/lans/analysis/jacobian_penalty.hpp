@@ -402,7 +402,7 @@ void check_previous_list(const char* where, const std::vector<policy_sample<T>>&
 }  // namespace detail
 
 /// @brief jacobian_penalty with the Eq. 38 noise: coordinates of samples[k].input fall back to
-/// previous[k] with probability p, groups switching together (Σ_G of Eq. 39 without groups).
+/// previous[k] with probability p, the coordinates of one group together (no groups: Σ_G of Eq. 39).
 /// @param pi the actor
 /// @param samples recorded (input, hidden state) pairs, non-empty
 /// @param previous õ per sample (same count and size as the inputs; see masked_input)

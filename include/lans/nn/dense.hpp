@@ -46,7 +46,7 @@ class dense {
 
   /// @brief y = W x + b for every column of x.
   void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> y) const {
-    // Bias first, then accumulate: Eigen's `=` product would first zero y, one more pass over memory.
+    // Bias first, then accumulate onto it: adding the bias after the product would be one more pass.
     y.colwise() = bias(p);
     detail::gemm<T>(y, weight(p), x, true);
   }

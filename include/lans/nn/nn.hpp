@@ -27,9 +27,10 @@
 ///     auto s = pi.make_step_state();                  // once per episode stream; s.reset() at episode start
 ///     const auto& a = pi.act(obs_column, s, gen);     // or pi.act_deterministic(obs_column, s)
 ///
-/// Threads: build with OpenMP (-DLANS_OPENMP=ON) and the backbone splits its column-wise layers
-/// over two cores, and parallel_invoke() runs the twin critics' passes side by side; without OpenMP
-/// everything runs serially with the same results. Call use_network_level_threading() once at start-up:
+/// Threads: build with OpenMP (-DLANS_OPENMP=ON) and the backbone runs the two halves of an even
+/// batch on two cores (an odd batch: its column-wise layers in two column halves), and
+/// parallel_invoke() runs the twin critics' passes side by side; without OpenMP everything runs
+/// serially with the same results. Call use_network_level_threading() once at start-up:
 /// it turns Eigen's own GEMM threading off (it collapses when another process shares the cores);
 /// OMP_WAIT_POLICY=passive helps on a shared machine. Call keep_freed_memory() once at start-up to keep
 /// Eigen's GEMM buffers off mmap.
