@@ -30,10 +30,10 @@ void wrapped(benchmark::State& state) {
   lans::rng g(1);
   amdp.reset(g);
   Eigen::Matrix<double, 1, 1> a(0.3);
-  typename decltype(amdp)::input_type x;
+  Eigen::Matrix<float, decltype(amdp)::input_dim, 1> x;
   for (auto _ : state) {
     auto r = amdp.step(a);
-    amdp.write_network_input(x);
+    amdp.encoding().encode(r.observation, x);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(x);
     a[0] = -a[0];

@@ -3,7 +3,7 @@
 // forces). The budget is one gradient step: 50 ms at the 20 steps/s target of the neural core.
 #include <benchmark/benchmark.h>
 
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/noise/noise.hpp"
 #include "lans/space/signaled_space.hpp"
 #include "ratio_main.hpp"

@@ -4,7 +4,7 @@
 // masking, input building) on an Ant-sized AMDP batch, and the step's share of it.
 #include <benchmark/benchmark.h>
 
-#include "lans/amdp/input_builder.hpp"
+#include "lans/data/input_encoding.hpp"
 #include "lans/noise/lans_masking.hpp"
 #include "lans/sac/agent.hpp"
 #include "lans/sac/replay.hpp"
@@ -68,11 +68,12 @@ void data_path(benchmark::State& state) {
   replay_t::batch_type b;
   lans::nn::matrix<float> input;
   const lans::lans_masking noise(0.5);
+  const lans::input_encoding<ant_space, 8, 1> encoding;
   for (auto _ : state) {
     rep.sample(B, Lw - 1, 0, g, b);
     noise.apply(b.obs, g);
     input.resize(ant_space::dim + ant_space::n_channels + 8, b.obs.imputed.cols());
-    lans::build_network_input(b.obs, b.history, 0.25, input);
+    encoding.encode(b.obs, b.history, input);
     benchmark::DoNotOptimize(input.data());
   }
 }

@@ -1,103 +1,111 @@
-// Run directories of lans-train: resolved config, metrics CSV, atomic checksummed checkpoints.
+// Run directories of lans-train: the metrics CSV, its truncation on resume, progress output and the
+// closing learning-curve summary. Checkpoints and atomic writes are the library's (lans/sac/checkpoint.hpp).
 #pragma once
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <lans/core/record_io.hpp>
+#include <lans/sac/trainer.hpp>
 
 namespace lans_train {
 
 namespace fs = std::filesystem;
 
-inline std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  return h;
-}
+inline constexpr const char* csv_header =
+    "env_frames,learning_frames,grad_steps,rollouts,eval_return_mean,eval_return_std,critic_loss,actor_loss,"
+    "alpha,wall_time_s\n";
 
-// Write to a temporary sibling, flush, then rename: a reader (or a resumed run) sees the old file or
-// the new one, never half of one, whenever the process is killed.
-inline void write_atomically(const fs::path& path, const std::string& bytes) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
-    os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    os.flush();
-    if (!os) throw std::runtime_error("short write to " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
-
-inline std::string read_file(const fs::path& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-constexpr char checkpoint_magic[8] = {'L', 'A', 'N', 'S', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t checkpoint_version = 1;
-
-// magic | version | payload size | payload | FNV-1a of payload.
-inline std::string frame_checkpoint(const std::string& payload) {
-  std::string out(checkpoint_magic, 8);
-  const std::uint32_t v = checkpoint_version;
-  const std::uint64_t n = payload.size(), sum = fnv1a64(payload);
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out += payload;
-  out.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  return out;
-}
-
-// The payload, or an exception that says what is wrong with the file.
-inline std::string unframe_checkpoint(const fs::path& path) {
-  const std::string bytes = read_file(path);
-  const std::string where = "checkpoint " + path.string() + ": ";
-  if (bytes.size() < 8 + 4 + 8 + 8)
-    throw std::runtime_error(where + "truncated (" + std::to_string(bytes.size()) + " bytes)");
-  if (bytes.compare(0, 8, std::string(checkpoint_magic, 8)) != 0)
-    throw std::runtime_error(where + "bad magic: not a lans checkpoint");
-  std::uint32_t v = 0;
-  std::uint64_t n = 0, sum = 0;
-  std::memcpy(&v, bytes.data() + 8, sizeof v);
-  std::memcpy(&n, bytes.data() + 12, sizeof n);
-  if (v != checkpoint_version)
-    throw std::runtime_error(where + "version " + std::to_string(v) + ", this program reads version " +
-                             std::to_string(checkpoint_version));
-  if (bytes.size() != 20 + n + 8)
-    throw std::runtime_error(where + "truncated: header announces " + std::to_string(n) +
-                             " payload bytes, file has " +
-                             std::to_string(bytes.size() >= 28 ? bytes.size() - 28 : 0));
-  std::string payload = bytes.substr(20, n);
-  std::memcpy(&sum, bytes.data() + 20 + n, sizeof sum);
-  if (fnv1a64(payload) != sum) throw std::runtime_error(where + "checksum mismatch: the file is corrupt");
-  return payload;
+inline std::string csv_row(const lans::sac::eval_record& e) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n",
+                static_cast<long long>(e.env_frames), static_cast<long long>(e.learning_frames),
+                static_cast<long long>(e.grad_steps), static_cast<long long>(e.rollouts), e.return_mean, e.return_std,
+                e.critic_loss, e.actor_loss, e.alpha, e.wall_time);
+  return buf;
 }
 
 // Keeps the first `rows` data rows of a CSV with a header (rows written after the checkpoint are
 // produced again by the resumed run).
 inline void truncate_csv(const fs::path& path, std::int64_t rows) {
   if (!fs::exists(path)) return;
-  std::istringstream in(read_file(path));
+  std::istringstream in(lans::read_file(path));
   std::string line, out;
   std::int64_t k = -1;
   while (std::getline(in, line) && k < rows) {
     out += line + "\n";
     ++k;
   }
-  write_atomically(path, out);
+  lans::write_file_atomically(path, out);
+}
+
+// A progress bar on a terminal, one log line per evaluation otherwise.
+class progress {
+ public:
+  progress(bool quiet, std::int64_t total) : tty_(!quiet && isatty(2)), quiet_(quiet), total_(total) {}
+  void update(std::int64_t done, double last_return) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = (done - first_) / std::max(el, 1e-9);
+    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int fill = total_ > 0 ? static_cast<int>(width * done / total_) : width;
+      std::fprintf(stderr, "\r[%s%s] %lld/%lld rollouts  %.2f/s  ETA %4.0fs  last eval %.2f ",
+                   std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(), static_cast<long long>(done),
+                   static_cast<long long>(total_), rate, eta, last_return);
+      if (done >= total_) std::fprintf(stderr, "\n");
+    }
+  }
+  void log(const lans::sac::eval_record& e) {
+    if (tty_ || quiet_) return;
+    std::fprintf(stderr, "rollout %lld/%lld  grad steps %lld  eval return %.2f ± %.2f  alpha %.3f  %.1fs\n",
+                 static_cast<long long>(e.rollouts), static_cast<long long>(total_),
+                 static_cast<long long>(e.grad_steps), e.return_mean, e.return_std, e.alpha, e.wall_time);
+  }
+  void start_from(std::int64_t done) { first_ = done; }
+
+ private:
+  bool tty_, quiet_;
+  std::int64_t total_, first_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// The learning curve of a finished run, about a dozen rows.
+inline void print_summary(const fs::path& csv) {
+  std::istringstream in(lans::read_file(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::pair<long long, double>> curve;
+  std::vector<double> sds;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (f.size() < 6) continue;
+    curve.emplace_back(std::stoll(f[2]), std::stod(f[4]));
+    sds.push_back(std::stod(f[5]));
+  }
+  if (curve.empty()) return;
+  std::printf("\nlearning curve (evaluation return, deterministic policy, no reward scaling):\n");
+  std::printf("  %10s  %12s\n", "grad steps", "return");
+  const std::size_t stride = std::max<std::size_t>(1, curve.size() / 12);
+  for (std::size_t i = 0; i < curve.size(); i += stride)
+    std::printf("  %10lld  %8.2f ± %.2f\n", curve[i].first, curve[i].second, sds[i]);
+  if ((curve.size() - 1) % stride != 0)
+    std::printf("  %10lld  %8.2f ± %.2f\n", curve.back().first, curve.back().second, sds.back());
+  const auto best =
+      std::max_element(curve.begin(), curve.end(), [](auto& a, auto& b) { return a.second < b.second; });
+  std::printf("untrained %.2f -> final %.2f (best %.2f at %lld gradient steps)\n", curve.front().second,
+              curve.back().second, best->second, best->first);
 }
 
 }  // namespace lans_train

@@ -77,7 +77,8 @@ TEST_CASE_TEMPLATE("async_env: Eq. 2 semantics of values, δ, imputation and his
       CHECK(ob.delta[i] == delta[static_cast<std::size_t>(i)]);
       for (int j = off; j < off + dim; ++j) CHECK(ob.imputed[j] == last_reading[j]);
     }
-    const auto x = amdp.network_input();
+    Eigen::Matrix<T, amdp_t::input_dim, 1> x;
+    amdp.encoding().encode(ob, x);
     CHECK(x.template head<3>() == ob.imputed);
     CHECK(x[3] == doctest::Approx(0.25 * ob.delta[0]));
     CHECK(x[4] == doctest::Approx(0.25 * ob.delta[1]));

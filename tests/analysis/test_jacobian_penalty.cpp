@@ -9,9 +9,6 @@
 #include <doctest/doctest.h>
 
 #include "lans/amdp/async_env.hpp"
-#include "lans/amdp/imputation.hpp"
-#include "lans/amdp/input_builder.hpp"
-#include "lans/amdp/sequence_batch.hpp"
 #include "lans/core/random.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/nn/actor.hpp"
@@ -423,50 +420,19 @@ TEST_CASE_TEMPLATE("jacobian_penalty and hold_last_penalty on recorded actor ste
   CHECK(nm.ratio_sampled() == doctest::Approx(sum.ratio_sampled()).epsilon(0.05));
 }
 
-TEST_CASE_TEMPLATE("masked_input is LANS masking of the current readings (recompute_imputation)", T, float,
-                   double) {
-  using env_t = lans::point_mass<T>;
-  using space = typename env_t::space_type;
-  lans::async_env<env_t, lans::renewal::discrete_gamma, 2> amdp(env_t(300),
-                                                                lans::renewal::discrete_gamma::paper());
-  const auto groups = an::channel_groups(amdp);
-  CHECK(groups == std::vector<Eigen::Index>{0, 0, 1, 0, 1, 2, 3});
-  lans::rng g(7);
-  auto prev = amdp.reset(g);
-  int masked = 0;
-  typename env_t::action_type u;
-  for (int t = 0; t < 200; ++t) {
-    u << lans::random::uniform<T>(g, T(-1), T(1));
-    const auto cur = amdp.step(u).observation;
-    CHECK(an::network_input(amdp, cur) == vector<T>(amdp.network_input()));
-    const vector<T> x = an::masked_input(amdp, prev, cur);
-    // Reference: the two-step sequence [prev, cur] with every reading at the second step masked,
-    // imputation recomputed as LANS does; the prefix reproduces prev's own imputation.
-    lans::sequence_batch<T, space> b;
-    b.resize(1, 2);
-    b.values.col(0) = prev.values;
-    b.received.col(0) = prev.received;
-    b.delta.col(0) = prev.delta;
-    b.imputed.col(0) = prev.imputed;
-    b.values.col(1) = cur.values;
-    b.received.col(1).setConstant(false);
-    b.delta.col(1) = cur.delta;
-    b.imputed.col(1) = cur.imputed;
-    b.prefix_imputed.col(0) = prev.imputed;
-    b.prefix_delta.col(0) = prev.delta - 1;
-    lans::recompute_imputation(b);
-    matrix<T> hist(2, 2);
-    for (int k = 0; k < 2; ++k) {
-      hist(k, 0) = prev.actions(0, k);
-      hist(k, 1) = cur.actions(0, k);
-    }
-    matrix<T> ref(7, 2);
-    lans::build_network_input(b, hist, amdp.options().delta_scale, ref);
-    CHECK(x == vector<T>(ref.col(1)));
-    masked += static_cast<int>(cur.received.count());
-    prev = cur;
-  }
-  CHECK(masked > 50);
+// The network input of an observation and its one-step masked form, as the library encodes them.
+template <class A>
+vector<typename A::scalar_type> input_of(const A& amdp, const typename A::observation_type& o) {
+  vector<typename A::scalar_type> x(A::input_dim);
+  amdp.encoding().encode(o, x);
+  return x;
+}
+template <class A>
+vector<typename A::scalar_type> masked_of(const A& amdp, const typename A::observation_type& prev,
+                                          const typename A::observation_type& cur) {
+  vector<typename A::scalar_type> x(A::input_dim);
+  amdp.encoding().encode_masked(prev, cur, x);
+  return x;
 }
 
 TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_penalty with channel groups") {
@@ -477,15 +443,15 @@ TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_p
   auto st = pi.make_step_state();
   lans::rng g(12);
   auto prev = amdp.reset(g);
-  (void)pi.act_deterministic(an::network_input(amdp, prev), st);
+  (void)pi.act_deterministic(input_of(amdp, prev), st);
   std::vector<an::policy_sample<double>> rec;
   std::vector<vector<double>> masked;
   for (int t = 0; t < 60; ++t) {
-    const auto cur = amdp.step(pi.act_deterministic(an::network_input(amdp, prev), st).col(0)).observation;
+    const auto cur = amdp.step(pi.act_deterministic(input_of(amdp, prev), st).col(0)).observation;
     // Only steps where some channel was read carry noise; record before the step that consumes cur.
     if (cur.received.any()) {
-      rec.push_back(an::capture(an::network_input(amdp, cur), st));
-      masked.push_back(an::masked_input(amdp, prev, cur));
+      rec.push_back(an::capture(input_of(amdp, cur), st));
+      masked.push_back(masked_of(amdp, prev, cur));
     }
     prev = cur;
   }
@@ -493,7 +459,7 @@ TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_p
   an::penalty_options opt;
   opt.samples = 2000;
   lans::rng r(1);
-  const auto groups = an::channel_groups(amdp);
+  const auto groups = amdp.encoding().groups();
   const auto hl = an::hold_last_penalty(pi, rec, masked, 0.25, groups, r, opt);
   const auto ls = an::lans_step_penalty(pi, rec, masked, 0.5, groups, r, opt);
   MESSAGE("point-mass rollout, " << rec.size() << " steps: hold-last p = 0.25: (a) " << hl.variance << " ± "

@@ -1,2 +1,3 @@
-lans_add_test(test_core_random SOURCES test_random.cpp)
-lans_add_test(test_core_error SOURCES test_error.cpp)
+foreach(t random error config record_io checksum)
+  lans_add_test(test_core_${t} SOURCES test_${t}.cpp)
+endforeach()

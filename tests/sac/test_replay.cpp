@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "lans/amdp/async_env.hpp"
-#include "lans/amdp/imputation.hpp"
+#include "lans/data/imputation.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 

@@ -7,7 +7,6 @@
 namespace {
 struct small : lans::sac::default_spec {
   static constexpr int batch = 8;
-  static constexpr double lans_c = 0.1;
 };
 }  // namespace
 
@@ -30,7 +29,9 @@ TEST_CASE("train_config: App. B defaults, overridden by inheritance and by name"
   CHECK(double(d.rollouts) * d.grad_steps_per_rollout * d.batch * d.seq_len == doctest::Approx(4.03e8).epsilon(0.01));
   auto s = lans::sac::train_config::from_spec<small>();
   CHECK(s.batch == 8);
-  CHECK(s.lans_c == 0.1);
+  CHECK(s.made_from<small>());
+  CHECK_FALSE(s.made_from<lans::sac::default_spec>());
+  CHECK(lans::sac::train_config{}.made_from<lans::sac::default_spec>());
   s.set("seq_len", "16");
   s.set("gamma", " 0.95 ");
   CHECK(s.seq_len == 16);
@@ -51,7 +52,10 @@ TEST_CASE("train_config: bad names and values are errors naming them") {
   CHECK_THROWS_WITH_AS(c.set("batch", "many"), doctest::Contains("batch = \"many\" is not a valid integer"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("rollouts", "-3"), doctest::Contains("rollouts = -3 must be at least 0"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("lans_c", "0"), doctest::Contains("lans_c (c) = 0 must lie in (0, 1]"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("lans_c", "1.5"), doctest::Contains("1.5"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("tau", "0"), "lans::sac::train_config: tau = 0 must lie in (0, 1]", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("replay_capacity", "10"), doctest::Contains("must be at least max_rollout_frames = 1024"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("lans_c", "0.5"), doctest::Contains("unknown hyperparameter \"lans_c\""),
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("gamma", "0.9x"), doctest::Contains("not a valid number"), std::invalid_argument);
 }

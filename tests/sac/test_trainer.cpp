@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <sstream>
+#include <stdexcept>
 
 #include "lans/amdp/async_env.hpp"
 #include "lans/env/point_mass.hpp"
@@ -24,7 +25,7 @@ double final_return(Noise noise, std::uint64_t seed) {
   lans::sac::trainer<amdp_t, Noise, quick> tr(target(), target(), noise, cfg, seed);
   while (!tr.done()) tr.run_rollout();
   // A fresh 50-episode evaluation of the final policy, to lower the noise of the verdict.
-  return tr.evaluate_return(50).first;
+  return tr.evaluate(50).mean;
 }
 
 double random_policy_return(int episodes) {
@@ -87,4 +88,32 @@ TEST_CASE("Algorithm 1: save at a rollout boundary, load, continue = the uninter
     CHECK(a[i].critic_loss == b[i].critic_loss);
     CHECK(a[i].alpha == b[i].alpha);
   }
+}
+
+TEST_CASE("trainer: the spec is given once; a config from another spec is refused, naming the fix") {
+  const auto other = lans::sac::train_config::from_spec<lans::sac::default_spec>();
+  using tr_t = lans::sac::trainer<amdp_t, lans::no_noise, quick>;
+  CHECK_THROWS_WITH_AS(tr_t(target(), target(), lans::no_noise{}, other, 1),
+                       doctest::Contains("start from train_config::from_spec<Spec>()"), std::invalid_argument);
+  tr_t from_spec(target(), target(), lans::no_noise{}, 1);
+  CHECK(from_spec.config().batch == quick::batch);
+}
+
+TEST_CASE("trainer: the last rollout ends with an evaluation even off the eval_every grid") {
+  auto cfg = lans::sac::train_config::from_spec<quick>();
+  cfg.rollouts = 3;
+  cfg.random_rollouts = 1;
+  cfg.grad_steps_per_rollout = 3;
+  cfg.eval_every = 4;
+  cfg.eval_episodes = 1;
+  lans::sac::trainer<amdp_t, lans::no_noise, quick> tr(target(), target(), lans::no_noise{}, cfg, 2);
+  std::vector<lans::sac::eval_record> rows;
+  while (!tr.done())
+    for (const auto& e : tr.run_rollout()) rows.push_back(e);
+  REQUIRE(rows.size() == 4);  // untrained, after 4 and 8 gradient steps, final at 9
+  CHECK(rows[1].grad_steps == 4);
+  CHECK(rows[2].grad_steps == 8);
+  CHECK(rows.back().grad_steps == 9);
+  CHECK(rows.back().rollouts == 3);
+  CHECK(tr.evaluations() == 4);
 }

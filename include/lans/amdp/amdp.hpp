@@ -1,10 +1,8 @@
 /// @file amdp.hpp
-/// @brief The AMDP wrapper, its observation, batches, imputation and network input.
+/// @brief The AMDP wrapper, its concept, per-channel renewal lists and the noise family A[ω].
 #pragma once
 
+#include "lans/amdp/amdp_concepts.hpp"
 #include "lans/amdp/async_env.hpp"
-#include "lans/amdp/imputation.hpp"
-#include "lans/amdp/input_builder.hpp"
-#include "lans/amdp/observation.hpp"
+#include "lans/amdp/at_omega.hpp"
 #include "lans/amdp/per_channel.hpp"
-#include "lans/amdp/sequence_batch.hpp"

@@ -12,7 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "lans/amdp/observation.hpp"
+#include "lans/data/input_encoding.hpp"
+#include "lans/data/observation.hpp"
 #include "lans/amdp/per_channel.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
@@ -32,7 +33,7 @@ enum class episode_start {
 /// @brief Run-time options of `async_env`.
 struct async_options {
   episode_start start = episode_start::all_read;  ///< see `episode_start`
-  /// Network input carries δ·delta_scale (NOTES item 14). The default maps the paper's δ ≤ 4 to [0, 1].
+  /// δ factor of the network input (`input_encoding`, docs/paper-readings.md §14); 0.25 maps δ ≤ 4 to [0, 1].
   double delta_scale = 0.25;
 };
 
@@ -60,11 +61,10 @@ class async_env {
   static constexpr int state_dim = space_type::dim;          ///< Σ dim S_i
   static constexpr int n_channels = space_type::n_channels;  ///< n
   static constexpr int history = HistoryK;                   ///< k of Def. 2
-  /// Size of the flat network input [imputed values, δ·scale, action history].
-  static constexpr int input_dim = state_dim + n_channels + HistoryK * action_dim;
-
-  using observation_type = async_observation<scalar_type, state_dim, n_channels, action_dim, HistoryK>;
-  using input_type = Eigen::Matrix<scalar_type, input_dim, 1>;  ///< flat network input
+  using encoding_type = input_encoding<space_type, action_dim, HistoryK>;  ///< network-input layout
+  static constexpr int input_dim = encoding_type::dim;                     ///< network input size
+  /// @brief What the agent sees at one step.
+  using observation_type = typename encoding_type::template observation_type<scalar_type>;
 
   /// @brief One AMDP transition.
   struct step_type {
@@ -76,14 +76,17 @@ class async_env {
 
   /// @brief Wraps `env`; a single process is copied to every channel, a `per_channel` list is used as is.
   async_env(Env env, Renewals renewals, async_options options = {})
-      : env_(std::move(env)), renewals_(expand(std::move(renewals))), options_(validated(options)) {
+      : env_(std::move(env)),
+        renewals_(expand(std::move(renewals))),
+        options_(options),
+        encoding_(options.delta_scale) {
     clear_observation();
   }
 
   /// @brief Wraps `env` with one process of the same type but its own parameters per channel.
   async_env(Env env, std::array<Renewals, static_cast<std::size_t>(n_channels)> renewals,
             async_options options = {}) requires RenewalProcess<Renewals>
-      : env_(std::move(env)), renewals_(std::move(renewals)), options_(validated(options)) {
+      : env_(std::move(env)), renewals_(std::move(renewals)), options_(options), encoding_(options.delta_scale) {
     clear_observation();
   }
 
@@ -144,25 +147,8 @@ class async_env {
   /// @brief The current observation.
   [[nodiscard]] const observation_type& observation() const noexcept { return obs_; }
 
-  /// @brief Writes [imputed values, δ·delta_scale, a_{t−K}, …, a_{t−1}] into `out` (size input_dim).
-  template <class Derived>
-  void write_network_input(Eigen::MatrixBase<Derived>& out) const {
-    static_assert(Derived::RowsAtCompileTime == input_dim || Derived::RowsAtCompileTime == Eigen::Dynamic,
-                  "lans::async_env::write_network_input: output size must be input_dim");
-    out.template head<state_dim>() = obs_.imputed;
-    out.template segment<n_channels>(state_dim) =
-        (obs_.delta.template cast<scalar_type>() * static_cast<scalar_type>(options_.delta_scale)).matrix();
-    if constexpr (HistoryK > 0) {
-      out.template tail<HistoryK * action_dim>() =
-          Eigen::Map<const Eigen::Matrix<scalar_type, HistoryK * action_dim, 1>>(obs_.actions.data());
-    }
-  }
-  /// @brief The flat network input of the current observation.
-  [[nodiscard]] input_type network_input() const {
-    input_type x;
-    write_network_input(x);
-    return x;
-  }
+  /// @brief How observations become network inputs (its δ scale is `options().delta_scale`).
+  [[nodiscard]] const encoding_type& encoding() const noexcept { return encoding_; }
 
   /// @brief λ_i of every channel, exact.
   [[nodiscard]] std::array<double, static_cast<std::size_t>(n_channels)> rates() const {
@@ -176,6 +162,11 @@ class async_env {
     for (double l : rates()) sum += l;
     return sum / n_channels;
   }
+
+  /// @brief Lower action bounds of the wrapped MDP.
+  [[nodiscard]] action_type action_low() const { return env_.action_low(); }
+  /// @brief Upper action bounds of the wrapped MDP.
+  [[nodiscard]] action_type action_high() const { return env_.action_high(); }
 
   /// @brief The wrapped MDP.
   [[nodiscard]] const Env& env() const noexcept { return env_; }
@@ -225,11 +216,6 @@ class async_env {
     obs_.delta.setZero();
   }
 
-  static async_options validated(async_options o) {
-    require_positive("lans::async_env", "delta_scale", o.delta_scale);
-    return o;
-  }
-
   // Element loops rather than run-time-sized segments: channels are a few coordinates, and GCC 12
   // otherwise warns about Eigen's (never taken) packet path on small fixed vectors.
   void read(int i, const state_type& s) {
@@ -265,6 +251,7 @@ class async_env {
   Env env_;
   storage_type renewals_;
   async_options options_;
+  encoding_type encoding_;
   rng renewal_rng_{};
   std::array<int, static_cast<std::size_t>(n_channels)> countdown_{};
   observation_type obs_{};

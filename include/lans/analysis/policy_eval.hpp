@@ -32,7 +32,7 @@ using nn::index;
 /// @brief One recorded acting step: the network input o_t and the GRU state h_{t−1} held when consuming it.
 template <class T>
 struct policy_sample {
-  nn::vector<T> input;   ///< o_t (layout of async_env::write_network_input: values, δ·scale, actions)
+  nn::vector<T> input;   ///< o_t (the layout of lans::input_encoding: values, δ·scale, actions)
   nn::vector<T> hidden;  ///< h_{t−1}, one column of the actor's step_state::hidden()
 };
 

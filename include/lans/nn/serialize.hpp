@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "lans/core/checksum.hpp"
 #include "lans/nn/adam.hpp"
 #include "lans/nn/network_concepts.hpp"
 
@@ -55,16 +56,7 @@ namespace detail {
 
 inline constexpr std::array<char, 8> serialize_magic = {'L', 'A', 'N', 'S', 'N', 'E', 'T', '\0'};
 
-struct fnv1a {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  void add(const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 0x100000001b3ULL;
-    }
-  }
-};
+using lans::detail::fnv1a;
 
 inline std::string shape_string(const std::vector<std::int64_t>& s) {
   std::string out = "{";

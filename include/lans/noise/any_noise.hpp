@@ -13,6 +13,7 @@
 #include "lans/noise/gaussian_noise.hpp"
 #include "lans/noise/lans_masking.hpp"
 #include "lans/noise/no_noise.hpp"
+#include "lans/noise/noise_config.hpp"
 
 namespace lans {
 
@@ -46,15 +47,14 @@ class any_noise {
   variant_type v_;
 };
 
-/// @brief `lans` (c), `gru_sac`, `dae` (ν) or `gauss` (σ); throws `std::invalid_argument` naming an
-/// unknown method and listing the known ones.
-[[nodiscard]] inline any_noise make_noise(std::string_view method, double c, double nu, double sigma) {
-  if (method == lans_masking::name) return lans_masking(c);
-  if (method == no_noise::name) return no_noise{};
-  if (method == dae_masking::name) return dae_masking(nu);
-  if (method == gaussian_noise::name) return gaussian_noise(sigma);
-  throw std::invalid_argument("lans::make_noise: method = \"" + std::string(method) +
-                              "\" is unknown; known: lans, gru_sac, dae, gauss");
+/// @brief The policy `cfg` names, with its parameter; throws `std::invalid_argument` naming an unknown
+/// method or a parameter out of range.
+[[nodiscard]] inline any_noise make_noise(const noise_config& cfg) {
+  cfg.validate();
+  if (cfg.method == lans_masking::name) return lans_masking(cfg.lans_c);
+  if (cfg.method == no_noise::name) return no_noise{};
+  if (cfg.method == dae_masking::name) return dae_masking(cfg.dae_nu);
+  return gaussian_noise(cfg.gauss_sigma);
 }
 
 }  // namespace lans

@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 

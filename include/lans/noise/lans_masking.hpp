@@ -4,8 +4,8 @@
 
 #include <string_view>
 
-#include "lans/amdp/imputation.hpp"
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/imputation.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 

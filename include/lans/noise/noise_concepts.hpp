@@ -5,7 +5,7 @@
 #include <concepts>
 #include <string_view>
 
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/core/random.hpp"
 #include "lans/space/signaled_space.hpp"
 

@@ -6,10 +6,13 @@
 #include <cmath>
 #include <istream>
 #include <ostream>
+#include <sstream>
+#include <string>
 
 #include <Eigen/Core>
 
 #include "lans/core/random.hpp"
+#include "lans/core/record_io.hpp"
 #include "lans/nn/nn.hpp"
 #include "lans/sac/sac_spec.hpp"
 
@@ -132,37 +135,48 @@ class agent {
   /// @brief Current α.
   [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
 
-  /// @brief Writes every network, optimiser and α (for checkpoints).
+  /// @brief Version of the AGNT record.
+  static constexpr std::uint32_t record_version = 1;
+
+  /// @brief Writes every network, optimiser and α as one AGNT record (for checkpoints).
   void save(std::ostream& os) const {
-    nn::save(os, actor_, actor_opt_);
-    nn::save(os, q1_, q1_opt_);
-    nn::save(os, q2_, q2_opt_);
-    nn::save(os, q1_target_);
-    nn::save(os, q2_target_);
-    os.write(reinterpret_cast<const char*>(log_alpha_.data()), sizeof(float));
+    std::ostringstream p;
+    nn::save(p, actor_, actor_opt_);
+    nn::save(p, q1_, q1_opt_);
+    nn::save(p, q2_, q2_opt_);
+    nn::save(p, q1_target_);
+    nn::save(p, q2_target_);
+    p.write(reinterpret_cast<const char*>(log_alpha_.data()), sizeof(float));
     const std::uint64_t t = alpha_opt_.steps();
-    os.write(reinterpret_cast<const char*>(&t), sizeof t);
-    os.write(reinterpret_cast<const char*>(alpha_opt_.m().data()), sizeof(float));
-    os.write(reinterpret_cast<const char*>(alpha_opt_.v().data()), sizeof(float));
+    p.write(reinterpret_cast<const char*>(&t), sizeof t);
+    p.write(reinterpret_cast<const char*>(alpha_opt_.m().data()), sizeof(float));
+    p.write(reinterpret_cast<const char*>(alpha_opt_.v().data()), sizeof(float));
+    write_record(os, make_tag("AGNT"), record_version, p.str());
   }
-  /// @brief Restores what save() wrote; throws on a mismatch or a short read.
+  /// @brief Restores what save() wrote; throws `record_error` or `nn::serialize_error` on a mismatch,
+  /// a corrupt or a short record, and then leaves the agent unchanged.
   void load(std::istream& is) {
-    nn::load(is, actor_, actor_opt_);
-    nn::load(is, q1_, q1_opt_);
-    nn::load(is, q2_, q2_opt_);
-    nn::load(is, q1_target_);
-    nn::load(is, q2_target_);
+    constexpr const char* where = "lans::sac::agent::load";
+    std::istringstream p(read_record(is, make_tag("AGNT"), record_version, where));
+    agent next = *this;
+    nn::load(p, next.actor_, next.actor_opt_);
+    nn::load(p, next.q1_, next.q1_opt_);
+    nn::load(p, next.q2_, next.q2_opt_);
+    nn::load(p, next.q1_target_);
+    nn::load(p, next.q2_target_);
     std::uint64_t t = 0;
     float m = 0, v = 0, la = 0;
-    is.read(reinterpret_cast<char*>(&la), sizeof la);
-    is.read(reinterpret_cast<char*>(&t), sizeof t);
-    is.read(reinterpret_cast<char*>(&m), sizeof m);
-    is.read(reinterpret_cast<char*>(&v), sizeof v);
-    if (!is) throw std::runtime_error("lans::sac::agent::load: truncated temperature state");
-    log_alpha_[0] = la;
-    alpha_opt_.set_steps(t);
-    alpha_opt_.m()[0] = m;
-    alpha_opt_.v()[0] = v;
+    p.read(reinterpret_cast<char*>(&la), sizeof la);
+    p.read(reinterpret_cast<char*>(&t), sizeof t);
+    p.read(reinterpret_cast<char*>(&m), sizeof m);
+    p.read(reinterpret_cast<char*>(&v), sizeof v);
+    if (!p || p.peek() != std::char_traits<char>::eof())
+      throw record_error(std::string(where) + ": record AGNT has a truncated or overlong temperature state");
+    next.log_alpha_[0] = la;
+    next.alpha_opt_.set_steps(t);
+    next.alpha_opt_.m()[0] = m;
+    next.alpha_opt_.v()[0] = v;
+    *this = std::move(next);
   }
 
  private:

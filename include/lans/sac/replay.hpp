@@ -7,32 +7,19 @@
 #include <deque>
 #include <istream>
 #include <ostream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/rollout.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/core/record_io.hpp"
 
 namespace lans::sac {
-
-/// @brief One recorded rollout: observations o_0 … o_T, actions a_0 … a_{T−1}, rewards, end flags.
-///
-/// Actions are stored in the network's [−1, 1] space. Values are float whatever the environment's
-/// scalar, the precision the networks train in.
-template <int StateDim, int Channels, int ActionDim, int HistoryK>
-struct rollout {
-  Eigen::Matrix<float, StateDim, Eigen::Dynamic> imputed;              ///< hold-last values per observation
-  Eigen::Array<bool, Channels, Eigen::Dynamic> received;               ///< readings per observation
-  Eigen::Array<int, Channels, Eigen::Dynamic> delta;                   ///< δ per observation
-  Eigen::Matrix<float, HistoryK * ActionDim, Eigen::Dynamic> history;  ///< action history per observation
-  Eigen::Matrix<float, ActionDim, Eigen::Dynamic> actions;             ///< a_t, network space
-  Eigen::Matrix<float, 1, Eigen::Dynamic> rewards;                     ///< r_t, unscaled
-  bool terminated = false;                                             ///< the last transition is absorbing
-  /// @brief Number of transitions T.
-  [[nodiscard]] int transitions() const noexcept { return static_cast<int>(actions.cols()); }
-};
 
 /// @brief A sampled training batch: L_w = burn_in + L + 1 observation steps per window, time-major.
 template <class Space, int ActionDim, int HistoryK>
@@ -53,7 +40,7 @@ struct replay_batch {
 template <class Space, int ActionDim, int HistoryK>
 class sequence_replay {
  public:
-  using rollout_type = rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>;  ///< stored unit
+  using rollout_type = lans::rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>;  ///< stored unit
   using batch_type = replay_batch<Space, ActionDim, HistoryK>;                       ///< sampled unit
 
   /// @brief A buffer keeping at most `capacity_frames` observations (≥ 1).
@@ -144,8 +131,12 @@ class sequence_replay {
     }
   }
 
-  /// @brief Writes every rollout (for checkpoints).
-  void save(std::ostream& os) const {
+  /// @brief Version of the RPLY record.
+  static constexpr std::uint32_t record_version = 1;
+
+  /// @brief Writes every rollout as one RPLY record (for checkpoints).
+  void save(std::ostream& out) const {
+    std::ostringstream os;
     write(os, capacity_);
     write(os, static_cast<std::uint64_t>(rollouts_.size()));
     for (const auto& r : rollouts_) {
@@ -158,9 +149,12 @@ class sequence_replay {
       write_block(os, r.actions);
       write_block(os, r.rewards);
     }
+    write_record(out, make_tag("RPLY"), record_version, os.str());
   }
-  /// @brief Replaces the contents with what save() wrote; throws `std::runtime_error` on a short read.
-  void load(std::istream& is) {
+  /// @brief Replaces the contents with what save() wrote; throws `record_error` (or
+  /// `std::runtime_error`) on a corrupt or short record, and then leaves the replay unchanged.
+  void load(std::istream& in) {
+    std::istringstream is(read_record(in, make_tag("RPLY"), record_version, "lans::sac::sequence_replay::load"));
     std::deque<rollout_type> loaded;
     std::int64_t cap = 0;
     std::uint64_t count = 0;
@@ -185,6 +179,8 @@ class sequence_replay {
       read_block(is, r.rewards, T);
       loaded.push_back(std::move(r));
     }
+    if (is.peek() != std::char_traits<char>::eof())
+      throw std::runtime_error("lans::sac::sequence_replay::load: trailing bytes after the last rollout");
     capacity_ = cap;
     rollouts_ = std::move(loaded);
     frames_ = 0;

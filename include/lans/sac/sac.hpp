@@ -1,8 +1,9 @@
 /// @file sac.hpp
-/// @brief Recurrent SAC and Algorithm 1: spec, replay, agent, trainer.
+/// @brief Recurrent SAC and Algorithm 1: spec, replay, agent, trainer, checkpoints.
 #pragma once
 
 #include "lans/sac/agent.hpp"
+#include "lans/sac/checkpoint.hpp"
 #include "lans/sac/presets.hpp"
 #include "lans/sac/replay.hpp"
 #include "lans/sac/sac_spec.hpp"

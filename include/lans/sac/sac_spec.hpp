@@ -1,30 +1,37 @@
 /// @file sac_spec.hpp
-/// @brief Every hyperparameter of App. B in one spec struct, and its run-time form `train_config`.
+/// @brief Every hyperparameter of App. B in one spec struct, and its run-time form `train_config`,
+/// both read from one table of fields.
 #pragma once
 
-#include <charconv>
-#include <cmath>
 #include <cstdint>
-#include <functional>
-#include <map>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 #include <string_view>
-#include <vector>
+#include <tuple>
+#include <type_traits>
 
+#include "lans/core/config.hpp"
 #include "lans/core/error.hpp"
 #include "lans/nn/actor.hpp"
 #include "lans/nn/critic.hpp"
 
 namespace lans::sac {
 
-/// @brief The paper's values (App. B, NOTES items 10–14) as compile-time defaults; override by inheritance.
+namespace detail {
+// One address per spec type: a train_config remembers which spec it was made from.
+template <class S>
+inline constexpr char spec_tag = 0;
+}  // namespace detail
+
+/// @brief The paper's values (App. B, docs/paper-readings.md §10–14) as compile-time defaults; override
+/// by inheritance.
 ///
 ///     struct small : lans::sac::default_spec {
 ///       struct actor_spec : lans::nn::actor_spec { static constexpr int gru_hidden = 32; };
 ///       static constexpr int batch = 16;
 ///     };
+///
+/// The network sizes (`actor_spec`, `critic_spec`) are compile-time only; every other constant is the
+/// default of the `train_config` field of the same name.
 struct default_spec {
   using actor_spec = nn::actor_spec;                  ///< actor backbone sizes (App. B)
   using critic_spec = nn::critic_spec;                ///< critic backbone sizes (App. B)
@@ -44,35 +51,12 @@ struct default_spec {
   static constexpr int eval_every = 1024;             ///< gradient steps between evaluations
   static constexpr int eval_episodes = 16;            ///< episodes per evaluation
   static constexpr std::int64_t replay_capacity = std::int64_t{1} << 21;  ///< frames kept
-  static constexpr double lans_c = 0.5;       ///< LANS minimum noise factor c (Sec. 5.2)
-  static constexpr double dae_nu = 0.5;       ///< DAE masked fraction ν
-  static constexpr double gauss_sigma = 0.1;  ///< GAUSSNOISE σ (not given by the paper)
 };
 
-/// @brief A spec's values after compile-time checks; fails with a message naming the bad value.
-template <class S>
-constexpr bool check_spec() {
-  static_assert(S::gamma >= 0.0 && S::gamma <= 1.0, "lans::sac spec: gamma must lie in [0, 1]");
-  static_assert(S::tau > 0.0 && S::tau <= 1.0, "lans::sac spec: tau must lie in (0, 1]");
-  static_assert(S::reward_scale > 0.0, "lans::sac spec: reward_scale must be positive");
-  static_assert(S::lr > 0.0, "lans::sac spec: lr must be positive");
-  static_assert(S::initial_alpha > 0.0, "lans::sac spec: initial_alpha must be positive");
-  static_assert(S::batch >= 1 && S::seq_len >= 1, "lans::sac spec: batch and seq_len must be at least 1");
-  static_assert(S::burn_in >= 0, "lans::sac spec: burn_in must be non-negative");
-  static_assert(S::grad_steps_per_rollout >= 0 && S::random_rollouts >= 0 && S::rollouts >= 0,
-                "lans::sac spec: budgets must be non-negative");
-  static_assert(S::max_rollout_frames >= 1, "lans::sac spec: max_rollout_frames must be at least 1");
-  static_assert(S::eval_every >= 1 && S::eval_episodes >= 1,
-                "lans::sac spec: eval_every and eval_episodes >= 1");
-  static_assert(S::lans_c > 0.0 && S::lans_c <= 1.0, "lans::sac spec: lans_c must lie in (0, 1]");
-  static_assert(S::dae_nu >= 0.0 && S::dae_nu <= 1.0, "lans::sac spec: dae_nu must lie in [0, 1]");
-  static_assert(S::gauss_sigma >= 0.0, "lans::sac spec: gauss_sigma must be non-negative");
-  static_assert(S::replay_capacity >= S::max_rollout_frames,
-                "lans::sac spec: replay_capacity must hold at least one rollout");
-  return true;
-}
-
 /// @brief Run-time hyperparameters: a spec's values, overridable by name (command line, config file).
+///
+/// Default-constructed, it holds `default_spec`'s values; `from_spec<S>()` gives spec S's. Every
+/// operation (set, validate, to_string, from_spec) iterates the one table in `fields()`.
 struct train_config {
   double gamma = default_spec::gamma;                                 ///< see default_spec
   double tau = default_spec::tau;                                     ///< see default_spec
@@ -90,140 +74,111 @@ struct train_config {
   int eval_every = default_spec::eval_every;                          ///< see default_spec
   int eval_episodes = default_spec::eval_episodes;                    ///< see default_spec
   std::int64_t replay_capacity = default_spec::replay_capacity;       ///< see default_spec
-  double lans_c = default_spec::lans_c;                               ///< see default_spec
-  double dae_nu = default_spec::dae_nu;                               ///< see default_spec
-  double gauss_sigma = default_spec::gauss_sigma;                     ///< see default_spec
 
-  /// @brief The values of spec S.
+  /// @brief True when this configuration was made by `from_spec<S>()` (default-constructed: S =
+  /// default_spec); the trainer checks it, so that a spec and a configuration cannot disagree.
   template <class S>
-  [[nodiscard]] static train_config from_spec() {
-    static_assert(check_spec<S>());
-    train_config c;
-    c.gamma = S::gamma;
-    c.tau = S::tau;
-    c.reward_scale = S::reward_scale;
-    c.lr = S::lr;
-    c.initial_alpha = S::initial_alpha;
-    c.max_grad_norm = S::max_grad_norm;
-    c.batch = S::batch;
-    c.seq_len = S::seq_len;
-    c.burn_in = S::burn_in;
-    c.rollouts = S::rollouts;
-    c.max_rollout_frames = S::max_rollout_frames;
-    c.random_rollouts = S::random_rollouts;
-    c.grad_steps_per_rollout = S::grad_steps_per_rollout;
-    c.eval_every = S::eval_every;
-    c.eval_episodes = S::eval_episodes;
-    c.replay_capacity = S::replay_capacity;
-    c.lans_c = S::lans_c;
-    c.dae_nu = S::dae_nu;
-    c.gauss_sigma = S::gauss_sigma;
-    return c;
+  [[nodiscard]] bool made_from() const noexcept {
+    return origin_ == &detail::spec_tag<S>;
   }
+
+  /// @brief Prefix of error messages.
+  static constexpr std::string_view where = "lans::sac::train_config";
+  /// @brief What a key is called in error messages.
+  static constexpr std::string_view key_kind = "hyperparameter";
+
+  /// @brief The table: name, member, spec constant, description, range.
+  static constexpr auto fields() {
+    using c = train_config;
+    using b = bound_kind;
+    // clang-format off
+    return std::tuple{
+      field("gamma", &c::gamma, [](auto s) { return decltype(s)::type::gamma; }, "discount", 0, b::closed, 1, b::closed),
+      field("tau", &c::tau, [](auto s) { return decltype(s)::type::tau; }, "Polyak factor of the target critics", 0, b::open, 1, b::closed),
+      field("reward_scale", &c::reward_scale, [](auto s) { return decltype(s)::type::reward_scale; }, "reward factor in training (never in evaluation)", 0, b::open),
+      field("lr", &c::lr, [](auto s) { return decltype(s)::type::lr; }, "Adam learning rate of every network and of alpha", 0, b::open),
+      field("initial_alpha", &c::initial_alpha, [](auto s) { return decltype(s)::type::initial_alpha; }, "entropy temperature at start", 0, b::open),
+      field("max_grad_norm", &c::max_grad_norm, [](auto s) { return decltype(s)::type::max_grad_norm; }, "gradient clipping norm, 0 = off", 0, b::closed),
+      field("batch", &c::batch, [](auto s) { return decltype(s)::type::batch; }, "B, sub-trajectories per gradient step", 1, b::closed),
+      field("seq_len", &c::seq_len, [](auto s) { return decltype(s)::type::seq_len; }, "L, steps per sub-trajectory in the loss", 1, b::closed),
+      field("burn_in", &c::burn_in, [](auto s) { return decltype(s)::type::burn_in; }, "steps before each window that only warm the GRU", 0, b::closed),
+      field("rollouts", &c::rollouts, [](auto s) { return decltype(s)::type::rollouts; }, "R, rollouts in the run", 0, b::closed),
+      field("max_rollout_frames", &c::max_rollout_frames, [](auto s) { return decltype(s)::type::max_rollout_frames; }, "T, frames per rollout at most", 1, b::closed),
+      field("random_rollouts", &c::random_rollouts, [](auto s) { return decltype(s)::type::random_rollouts; }, "uniform-action rollouts first", 0, b::closed),
+      field("grad_steps_per_rollout", &c::grad_steps_per_rollout, [](auto s) { return decltype(s)::type::grad_steps_per_rollout; }, "K, gradient steps after each rollout", 0, b::closed),
+      field("eval_every", &c::eval_every, [](auto s) { return decltype(s)::type::eval_every; }, "gradient steps between evaluations", 1, b::closed),
+      field("eval_episodes", &c::eval_episodes, [](auto s) { return decltype(s)::type::eval_episodes; }, "deterministic episodes per evaluation", 1, b::closed),
+      field("replay_capacity", &c::replay_capacity, [](auto s) { return decltype(s)::type::replay_capacity; }, "frames the replay keeps (at least one rollout)", 1, b::closed),
+    };
+    // clang-format on
+  }
+
+  /// @brief The values of spec S (its constants must lie in their ranges: checked at compile time).
+  template <class S>
+  [[nodiscard]] static train_config from_spec();
 
   /// @brief Sets the field `key` from text; throws `std::invalid_argument` naming an unknown key, a
   /// value that does not parse or one out of range, and then leaves the configuration unchanged.
-  void set(std::string_view key, std::string_view value) {
-    train_config next = *this;
-    next.set_unchecked(key, value);
-    next.validate();
-    *this = next;
-  }
-
-private:
-  void set_unchecked(std::string_view key, std::string_view value) {
-    bool found = false;
-    for_each_field([&](std::string_view name, auto& field) {
-      if (name != key) return;
-      found = true;
-      parse_into(name, value, field);
-    });
-    if (!found) {
-      std::string known;
-      for_each_field(
-          [&](std::string_view name, auto&) { known.append(known.empty() ? "" : ", ").append(name); });
-      throw std::invalid_argument("lans::sac::train_config: unknown hyperparameter \"" + std::string(key) +
-                                  "\"; known: " + known);
-    }
-  }
-
-public:
-  /// @brief Checks every field.
-  void validate() const {
-    constexpr const char* w = "lans::sac::train_config";
-    require_in_closed(w, "gamma", gamma, 0.0, 1.0);
-    require_in_open_closed(w, "tau", tau, 0.0, 1.0);
-    require_positive(w, "reward_scale", reward_scale);
-    require_positive(w, "lr", lr);
-    require_positive(w, "initial_alpha", initial_alpha);
-    if (!(max_grad_norm >= 0.0)) throw_invalid(w, "max_grad_norm", max_grad_norm, "must be non-negative");
-    auto at_least = [&](const char* n, std::int64_t v, std::int64_t lo) {
-      if (v < lo) throw_invalid(w, n, v, "must be at least " + std::to_string(lo));
-    };
-    at_least("batch", batch, 1);
-    at_least("seq_len", seq_len, 1);
-    at_least("burn_in", burn_in, 0);
-    at_least("rollouts", rollouts, 0);
-    at_least("max_rollout_frames", max_rollout_frames, 1);
-    at_least("random_rollouts", random_rollouts, 0);
-    at_least("grad_steps_per_rollout", grad_steps_per_rollout, 0);
-    at_least("eval_every", eval_every, 1);
-    at_least("eval_episodes", eval_episodes, 1);
-    at_least("replay_capacity", replay_capacity, max_rollout_frames);
-    require_in_open_closed(w, "lans_c (c)", lans_c, 0.0, 1.0);
-    require_in_closed(w, "dae_nu", dae_nu, 0.0, 1.0);
-    if (!(gauss_sigma >= 0.0) || !std::isfinite(gauss_sigma))
-      throw_invalid(w, "gauss_sigma", gauss_sigma, "must be non-negative and finite");
-  }
-
+  void set(std::string_view key, std::string_view value) { config_table<train_config>::set(*this, key, value); }
+  /// @brief Checks every field; throws `std::invalid_argument` naming the first bad one.
+  void validate() const { config_table<train_config>::validate(*this); }
   /// @brief `key = value` lines of every field, the run directory's resolved config.
-  [[nodiscard]] std::string to_string() const {
-    std::ostringstream os;
-    os.precision(17);
-    const_cast<train_config*>(this)->for_each_field(
-        [&](std::string_view name, auto& field) { os << name << " = " << field << "\n"; });
-    return os.str();
-  }
+  [[nodiscard]] std::string to_string() const { return config_table<train_config>::to_string(*this); }
 
-  /// @brief Calls f(name, field&) for every field, in a fixed order.
-  template <class F>
-  void for_each_field(F&& f) {
-    f("gamma", gamma);
-    f("tau", tau);
-    f("reward_scale", reward_scale);
-    f("lr", lr);
-    f("initial_alpha", initial_alpha);
-    f("max_grad_norm", max_grad_norm);
-    f("batch", batch);
-    f("seq_len", seq_len);
-    f("burn_in", burn_in);
-    f("rollouts", rollouts);
-    f("max_rollout_frames", max_rollout_frames);
-    f("random_rollouts", random_rollouts);
-    f("grad_steps_per_rollout", grad_steps_per_rollout);
-    f("eval_every", eval_every);
-    f("eval_episodes", eval_episodes);
-    f("replay_capacity", replay_capacity);
-    f("lans_c", lans_c);
-    f("dae_nu", dae_nu);
-    f("gauss_sigma", gauss_sigma);
+  /// @brief The constraint between fields: the replay holds at least one whole rollout.
+  void validate_relations() const {
+    if (replay_capacity < max_rollout_frames) {
+      throw_invalid(where, "replay_capacity", replay_capacity,
+                    "must be at least max_rollout_frames = " + std::to_string(max_rollout_frames));
+    }
   }
 
  private:
-  template <class V>
-  static void parse_into(std::string_view name, std::string_view text, V& out) {
-    while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
-      text.remove_suffix(1);
-    V v{};
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc{} || ptr != text.data() + text.size()) {
-      throw std::invalid_argument("lans::sac::train_config: " + std::string(name) + " = \"" +
-                                  std::string(text) + "\" is not a valid " +
-                                  (std::is_integral_v<V> ? "integer" : "number"));
-    }
-    out = v;
+  const char* origin_ = &detail::spec_tag<default_spec>;
+};
+
+namespace detail {
+// A string usable as a template argument, so that a diagnostic can show a field's name.
+template <std::size_t N>
+struct spec_field_name {
+  char text[N + 1]{};
+  constexpr explicit spec_field_name(std::string_view s) {
+    for (std::size_t i = 0; i < N; ++i) text[i] = s[i];
   }
 };
+
+// Instantiated with the offending constant's name, which the compiler prints beside the message.
+template <spec_field_name Name>
+struct spec_constant_out_of_range {
+  static_assert(Name.text[0] == '\0',
+                "lans::sac spec: the constant named in this template's argument lies outside its train_config "
+                "range (train_config::fields() lists every range)");
+};
+
+template <class S>
+constexpr void check_spec_ranges() {
+  constexpr std::string_view bad = config_table<train_config>::first_spec_out_of_range<S>();
+  (void)spec_constant_out_of_range<spec_field_name<bad.size()>(bad)>{};
+}
+}  // namespace detail
+
+/// @brief A spec's values after compile-time checks; fails with a message when one is out of range.
+template <class S>
+constexpr bool check_spec() {
+  static_assert(std::is_class_v<typename S::actor_spec> && std::is_class_v<typename S::critic_spec>,
+                "lans::sac spec: actor_spec and critic_spec must name network size specs");
+  detail::check_spec_ranges<S>();
+  static_assert(S::replay_capacity >= S::max_rollout_frames,
+                "lans::sac spec: replay_capacity must hold at least one rollout");
+  return true;
+}
+
+template <class S>
+train_config train_config::from_spec() {
+  static_assert(check_spec<S>());
+  train_config c = config_table<train_config>::from_spec<S>();
+  c.origin_ = &detail::spec_tag<S>;
+  return c;
+}
 
 }  // namespace lans::sac

@@ -1,4 +1,4 @@
-/// @file noise_family.hpp
+/// @file at_omega.hpp
 /// @brief The noise family A[ω] (Eq. 4, 5): ω of an AMDP, and A[ω] for ω ≤ ω̃ by thinning.
 #pragma once
 
@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "lans/amdp/amdp_concepts.hpp"
 #include "lans/amdp/async_env.hpp"
 #include "lans/core/error.hpp"
 #include "lans/renewal/thinned.hpp"
@@ -14,8 +15,8 @@
 namespace lans {
 
 /// @brief ω = (1/n) Σ λ_i (Eq. 4), exact.
-template <class Env, class R, int K>
-[[nodiscard]] double omega(const async_env<Env, R, K>& amdp) {
+template <AsyncMdp A>
+[[nodiscard]] double omega(const A& amdp) {
   return amdp.omega();
 }
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "lans/amdp/async_env.hpp"
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/core/random.hpp"
 
 namespace lans_test {

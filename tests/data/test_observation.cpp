@@ -1,4 +1,4 @@
-#include "lans/amdp/observation.hpp"
+#include "lans/data/observation.hpp"
 
 #include <doctest/doctest.h>
 

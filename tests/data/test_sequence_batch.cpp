@@ -1,4 +1,4 @@
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 #include <doctest/doctest.h>
 

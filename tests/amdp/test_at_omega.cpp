@@ -1,4 +1,4 @@
-#include "lans/noise/noise_family.hpp"
+#include "lans/amdp/at_omega.hpp"
 
 #include <doctest/doctest.h>
 

@@ -2,7 +2,7 @@
 /// @brief Hold-last imputation (Sec. 3.2, Algorithm 1, NOTES item 4): ⊥ ← s_{t−δ}, recomputing δ.
 #pragma once
 
-#include "lans/amdp/sequence_batch.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans {
 

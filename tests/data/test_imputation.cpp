@@ -1,4 +1,4 @@
-#include "lans/amdp/imputation.hpp"
+#include "lans/data/imputation.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,0 +1,51 @@
+/// @file amdp_concepts.hpp
+/// @brief The `AsyncMdp` concept: what training, evaluation and the diagnostics use of an AMDP.
+#pragma once
+
+#include <concepts>
+
+#include "lans/core/random.hpp"
+#include "lans/space/space_concepts.hpp"
+
+namespace lans {
+
+/// @brief An asynchronous MDP (Def. 2) as the learner sees it: observations with ⊥, δ and the last k
+/// actions, their network-input encoding, exact ω, and a box action space.
+///
+/// Requires the types `scalar_type`, `space_type` (a SignaledSpace), `action_type`, `observation_type`,
+/// `encoding_type` (an `input_encoding` that reads `observation_type`) and `step_type` (with
+/// `observation`, `reward`, `terminated`, `truncated`); the constants `action_dim`, `history` and
+/// `input_dim`; `reset(lans::rng&)` and `step(action)`, `observation()`, `encoding()`, `omega()`,
+/// `action_low()` and `action_high()`. Nothing else: a user type with these members can be trained and
+/// evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that `lans::at_omega`
+/// returns.
+template <class A>
+concept AsyncMdp = requires {
+  typename A::scalar_type;
+  typename A::space_type;
+  typename A::action_type;
+  typename A::observation_type;
+  typename A::encoding_type;
+  typename A::step_type;
+  { A::action_dim } -> std::convertible_to<int>;
+  { A::history } -> std::convertible_to<int>;
+  { A::input_dim } -> std::convertible_to<int>;
+  requires SignaledSpace<typename A::space_type>;
+  requires A::input_dim == A::encoding_type::dim;
+  requires std::same_as<typename A::observation_type,
+                        typename A::encoding_type::template observation_type<typename A::scalar_type>>;
+} && requires(A& a, const A& ca, rng& g, const typename A::action_type& u, const typename A::step_type& r) {
+  { a.reset(g) } -> std::convertible_to<const typename A::observation_type&>;
+  { a.step(u) } -> std::same_as<typename A::step_type>;
+  { r.observation } -> std::convertible_to<const typename A::observation_type&>;
+  { r.reward } -> std::convertible_to<double>;
+  { r.terminated } -> std::convertible_to<bool>;
+  { r.truncated } -> std::convertible_to<bool>;
+  { ca.observation() } -> std::convertible_to<const typename A::observation_type&>;
+  { ca.encoding() } -> std::convertible_to<const typename A::encoding_type&>;
+  { ca.omega() } -> std::convertible_to<double>;
+  { ca.action_low() } -> std::convertible_to<typename A::action_type>;
+  { ca.action_high() } -> std::convertible_to<typename A::action_type>;
+};
+
+}  // namespace lans

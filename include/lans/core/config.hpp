@@ -1,0 +1,276 @@
+/// @file config.hpp
+/// @brief Run-time configurations from one table of fields: parse, validate, print and read a spec,
+/// all by iterating the same table; and the `key = value` text format of config files.
+#pragma once
+
+#include <charconv>
+#include <cstddef>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "lans/core/error.hpp"
+
+namespace lans {
+
+/// @brief How a numeric field's bound is checked.
+enum class bound_kind {
+  none,    ///< unbounded on this side
+  closed,  ///< the bound itself is allowed
+  open,    ///< the bound itself is excluded
+};
+
+/// @brief One field of a configuration: its name, member, the spec constant it defaults to, its range
+/// and a one-line description.
+///
+/// `from_spec` is a generic callable taking `std::type_identity<Spec>` and returning that spec's value.
+/// Numeric fields check [lo, hi] with each end closed, open or absent; other field types (strings,
+/// enums with `parse_config_value`/`to_string` overloads) check nothing here.
+template <class Config, class V, class FromSpec>
+struct config_field {
+  using value_type = V;            ///< field type
+  std::string_view name;           ///< key in config files and on command lines
+  V Config::*member;               ///< where the value lives
+  FromSpec from_spec;              ///< spec constant → default value
+  std::string_view doc;            ///< one-line description
+  double lo = 0;                   ///< lower bound
+  bound_kind lo_kind = bound_kind::none;  ///< lower bound kind
+  double hi = 0;                   ///< upper bound
+  bound_kind hi_kind = bound_kind::none;  ///< upper bound kind
+
+  /// @brief True when `v` satisfies the bounds (and is finite, for floating point).
+  [[nodiscard]] constexpr bool in_range(const V& v) const {
+    if constexpr (std::is_arithmetic_v<V>) {
+      if constexpr (std::is_floating_point_v<V>) {
+        if (!(v == v) || v > std::numeric_limits<V>::max() || v < std::numeric_limits<V>::lowest()) return false;
+      }
+      const double x = static_cast<double>(v);
+      if (lo_kind == bound_kind::closed && !(x >= lo)) return false;
+      if (lo_kind == bound_kind::open && !(x > lo)) return false;
+      if (hi_kind == bound_kind::closed && !(x <= hi)) return false;
+      if (hi_kind == bound_kind::open && !(x < hi)) return false;
+    }
+    return true;
+  }
+
+  /// @brief The requirement in words, e.g. "must lie in (0, 1]" or "must be at least 1".
+  [[nodiscard]] std::string requirement() const {
+    const auto num = [](double x) { return detail::format_value(x); };
+    if (lo_kind != bound_kind::none && hi_kind != bound_kind::none) {
+      return "must lie in " + std::string(lo_kind == bound_kind::closed ? "[" : "(") + num(lo) + ", " + num(hi) +
+             (hi_kind == bound_kind::closed ? "]" : ")");
+    }
+    if (lo_kind == bound_kind::closed) {
+      return lo == 0 && std::is_floating_point_v<V> ? "must be non-negative and finite" : "must be at least " + num(lo);
+    }
+    if (lo_kind == bound_kind::open) return lo == 0 ? "must be positive and finite" : "must exceed " + num(lo);
+    if (hi_kind == bound_kind::closed) return "must be at most " + num(hi);
+    if (hi_kind == bound_kind::open) return "must be below " + num(hi);
+    return "must be finite";
+  }
+};
+
+/// @brief A field table entry; see `config_field`.
+template <class Config, class V, class FromSpec>
+constexpr config_field<Config, V, FromSpec> field(std::string_view name, V Config::*member, FromSpec from_spec,
+                                                  std::string_view doc, double lo = 0,
+                                                  bound_kind lo_kind = bound_kind::none, double hi = 0,
+                                                  bound_kind hi_kind = bound_kind::none) {
+  return {name, member, from_spec, doc, lo, lo_kind, hi, hi_kind};
+}
+
+namespace detail {
+
+[[nodiscard]] inline std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+template <class V>
+void parse_config_value(std::string_view where, std::string_view name, std::string_view text, V& out) {
+  if constexpr (std::is_same_v<V, std::string>) {
+    out = std::string(text);
+  } else if constexpr (std::is_same_v<V, bool>) {
+    if (text == "true" || text == "1") {
+      out = true;
+    } else if (text == "false" || text == "0") {
+      out = false;
+    } else {
+      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" + std::string(text) +
+                                  "\" is not a valid boolean (true or false)");
+    }
+  } else if constexpr (std::is_arithmetic_v<V>) {
+    V v{};
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc{} || ptr != text.data() + text.size() || text.empty()) {
+      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" + std::string(text) +
+                                  "\" is not a valid " + (std::is_integral_v<V> ? "integer" : "number"));
+    }
+    out = v;
+  } else {
+    // Enumerations and other types: found by argument-dependent lookup beside the type.
+    parse_config_value(text, out);
+  }
+}
+
+template <class V>
+[[nodiscard]] std::string print_config_value(const V& v) {
+  if constexpr (std::is_same_v<V, std::string>) {
+    return v;
+  } else if constexpr (std::is_same_v<V, bool>) {
+    return v ? "true" : "false";
+  } else if constexpr (std::is_arithmetic_v<V>) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+  } else {
+    return std::string(to_string(v));
+  }
+}
+
+}  // namespace detail
+
+/// @brief Operations on a configuration type `Config` whose `Config::fields()` returns its table (a
+/// tuple of `config_field`s); `where` prefixes every error message.
+template <class Config>
+struct config_table {
+  /// @brief Calls f(field) for every field, in table order.
+  template <class F>
+  static constexpr void for_each(F&& f) {
+    std::apply([&](const auto&... fd) { (f(fd), ...); }, Config::fields());
+  }
+
+  /// @brief The values of spec S, as its static constants give them.
+  template <class S>
+  [[nodiscard]] static Config from_spec() {
+    Config c{};
+    for_each([&](const auto& fd) { c.*fd.member = fd.from_spec(std::type_identity<S>{}); });
+    return c;
+  }
+
+  /// @brief True when every constant of spec S lies in its field's range (usable in static_assert).
+  template <class S>
+  [[nodiscard]] static constexpr bool spec_in_range() {
+    bool ok = true;
+    for_each([&](const auto& fd) { ok = ok && fd.in_range(fd.from_spec(std::type_identity<S>{})); });
+    return ok;
+  }
+
+  /// @brief Name of the first constant of spec S outside its range ("" if none).
+  template <class S>
+  [[nodiscard]] static constexpr std::string_view first_spec_out_of_range() {
+    std::string_view bad;
+    for_each([&](const auto& fd) {
+      if (bad.empty() && !fd.in_range(fd.from_spec(std::type_identity<S>{}))) bad = fd.name;
+    });
+    return bad;
+  }
+
+  /// @brief True when `key` names a field.
+  [[nodiscard]] static bool has(std::string_view key) {
+    bool found = false;
+    for_each([&](const auto& fd) { found = found || fd.name == key; });
+    return found;
+  }
+
+  /// @brief The field names, comma-separated.
+  [[nodiscard]] static std::string names() {
+    std::string s;
+    for_each([&](const auto& fd) { s.append(s.empty() ? "" : ", ").append(fd.name); });
+    return s;
+  }
+
+  /// @brief Sets field `key` of `c` from text (surrounding blanks ignored); throws
+  /// `std::invalid_argument` naming an unknown key, a value that does not parse or one out of range,
+  /// and then leaves `c` unchanged.
+  static void set(Config& c, std::string_view key, std::string_view value) {
+    Config next = c;
+    bool found = false;
+    const std::string_view text = detail::trim(value);
+    for_each([&](const auto& fd) {
+      if (fd.name != key) return;
+      found = true;
+      detail::parse_config_value(Config::where, fd.name, text, next.*fd.member);
+    });
+    if (!found) {
+      throw std::invalid_argument(std::string(Config::where) + ": unknown " + std::string(Config::key_kind) + " \"" +
+                                  std::string(key) + "\"; known: " + names());
+    }
+    validate(next);
+    c = std::move(next);
+  }
+
+  /// @brief Checks every field's range; throws `std::invalid_argument` naming the first bad one.
+  static void validate(const Config& c) {
+    for_each([&](const auto& fd) {
+      if constexpr (std::is_arithmetic_v<typename std::remove_cvref_t<decltype(fd)>::value_type>) {
+        if (!fd.in_range(c.*fd.member)) throw_invalid(Config::where, fd.name, c.*fd.member, fd.requirement());
+      }
+    });
+    // Constraints between fields, if the configuration has any.
+    if constexpr (requires { c.validate_relations(); }) c.validate_relations();
+  }
+
+  /// @brief `key = value` lines of every field, in table order (17 significant digits: parses back
+  /// to the same values).
+  [[nodiscard]] static std::string to_string(const Config& c) {
+    std::string s;
+    for_each([&](const auto& fd) {
+      s.append(fd.name).append(" = ").append(detail::print_config_value(c.*fd.member)).append("\n");
+    });
+    return s;
+  }
+
+  /// @brief `name — description [requirement]` lines, for `--help` texts and documentation.
+  [[nodiscard]] static std::string describe() {
+    std::string s;
+    for_each([&](const auto& fd) {
+      s.append(fd.name).append(": ").append(fd.doc);
+      if constexpr (std::is_arithmetic_v<typename std::remove_cvref_t<decltype(fd)>::value_type>) {
+        if (fd.lo_kind != bound_kind::none || fd.hi_kind != bound_kind::none) s.append(" (").append(fd.requirement()).append(")");
+      }
+      s.append("\n");
+    });
+    return s;
+  }
+};
+
+/// @brief One `key = value` entry of a config text, with where it came from.
+struct config_entry {
+  std::string key;    ///< left of the first '='
+  std::string value;  ///< right of it
+  int line = 0;       ///< 1-based line number
+};
+
+/// @brief Parses `key = value` lines ('#' starts a comment, blank lines are skipped); throws
+/// `std::invalid_argument` naming `source` and the line of an entry without '=' or without a key.
+[[nodiscard]] inline std::vector<config_entry> parse_key_values(std::string_view text, std::string_view source) {
+  std::vector<config_entry> out;
+  int n = 0;
+  while (!text.empty()) {
+    const auto nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
+    ++n;
+    line = detail::trim(line.substr(0, line.find('#')));
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    const std::string at = std::string(source) + ":" + std::to_string(n);
+    if (eq == std::string_view::npos)
+      throw std::invalid_argument(at + ": expected key = value, got \"" + std::string(line) + "\"");
+    const auto key = detail::trim(line.substr(0, eq));
+    if (key.empty()) throw std::invalid_argument(at + ": the key before '=' is empty");
+    out.push_back({std::string(key), std::string(detail::trim(line.substr(eq + 1))), n});
+  }
+  return out;
+}
+
+}  // namespace lans

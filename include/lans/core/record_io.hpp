@@ -1,0 +1,188 @@
+/// @file record_io.hpp
+/// @brief Framed, versioned, checksummed records in a binary stream, and durable atomic file writes:
+/// the one framing of every lans checkpoint.
+///
+/// A record is
+///
+///     char[4]  tag (e.g. "AGNT")
+///     u32      record version
+///     u64      payload size n
+///     u8[n]    payload
+///     u64      FNV-1a 64 of the payload
+///
+/// in x86-64 byte order. Readers verify the tag, version, size and checksum before they hand out a
+/// payload, and can skip a record without reading it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <concepts>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#if __has_include(<fcntl.h>) && __has_include(<unistd.h>)
+#include <fcntl.h>
+#include <unistd.h>
+#define LANS_HAVE_POSIX_FSYNC 1
+#endif
+
+#include "lans/core/checksum.hpp"
+
+namespace lans {
+
+/// @brief A file or record that cannot be read as written: truncated, corrupt, of another version or
+/// of the wrong kind; what() names the file or record and what is wrong.
+class record_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// @brief A record's four-character tag.
+using record_tag = std::array<char, 4>;
+
+/// @brief The tag spelled by a 4-character literal, e.g. `make_tag("AGNT")`.
+[[nodiscard]] constexpr record_tag make_tag(const char (&s)[5]) { return {s[0], s[1], s[2], s[3]}; }
+
+/// @brief Printable form of a tag.
+[[nodiscard]] inline std::string tag_string(const record_tag& t) { return std::string(t.data(), t.size()); }
+
+/// @brief Writes one record with `payload`.
+inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t version, std::string_view payload) {
+  const std::uint64_t n = payload.size();
+  detail::fnv1a sum;
+  sum.add(payload);
+  os.write(tag.data(), 4);
+  os.write(reinterpret_cast<const char*>(&version), sizeof version);
+  os.write(reinterpret_cast<const char*>(&n), sizeof n);
+  os.write(payload.data(), static_cast<std::streamsize>(n));
+  os.write(reinterpret_cast<const char*>(&sum.h), sizeof sum.h);
+  if (!os) throw record_error("lans::write_record: the output stream failed writing record " + tag_string(tag));
+}
+
+/// @brief The header of a record, read by `read_record_header`.
+struct record_header {
+  record_tag tag{};            ///< the record's tag
+  std::uint32_t version = 0;   ///< its version
+  std::uint64_t size = 0;      ///< payload bytes
+};
+
+/// @brief Reads the next record's header; throws `record_error` naming `where` on a short read.
+inline record_header read_record_header(std::istream& is, std::string_view where) {
+  record_header h;
+  is.read(h.tag.data(), 4);
+  is.read(reinterpret_cast<char*>(&h.version), sizeof h.version);
+  is.read(reinterpret_cast<char*>(&h.size), sizeof h.size);
+  if (!is) throw record_error(std::string(where) + ": truncated: the stream ends inside a record header");
+  return h;
+}
+
+/// @brief Reads the payload of a record whose header was just read, verifying its checksum and
+/// `max_size`; throws `record_error` naming `where` and the record.
+inline std::string read_record_payload(std::istream& is, const record_header& h, std::string_view where,
+                                       std::uint64_t max_size = std::uint64_t{1} << 40) {
+  const std::string what = std::string(where) + ": record " + tag_string(h.tag);
+  if (h.size > max_size) {
+    throw record_error(what + " announces " + std::to_string(h.size) + " bytes, more than the " +
+                       std::to_string(max_size) + " it may hold (corrupt header)");
+  }
+  std::string payload;
+  // Grown as it arrives, so a corrupt size cannot make us allocate what the stream does not hold.
+  constexpr std::uint64_t chunk = std::uint64_t{1} << 24;
+  for (std::uint64_t done = 0; done < h.size;) {
+    const std::uint64_t k = std::min(chunk, h.size - done);
+    payload.resize(static_cast<std::size_t>(done + k));
+    is.read(payload.data() + done, static_cast<std::streamsize>(k));
+    if (static_cast<std::uint64_t>(is.gcount()) != k) {
+      throw record_error(what + " is truncated: " + std::to_string(done + static_cast<std::uint64_t>(is.gcount())) +
+                         " of " + std::to_string(h.size) + " payload bytes");
+    }
+    done += k;
+  }
+  std::uint64_t stored = 0;
+  is.read(reinterpret_cast<char*>(&stored), sizeof stored);
+  if (!is) throw record_error(what + " is truncated: its checksum is missing");
+  detail::fnv1a sum;
+  sum.add(payload);
+  if (sum.h != stored) throw record_error(what + ": checksum mismatch (the data is corrupt)");
+  return payload;
+}
+
+/// @brief Reads the next record, which must carry `tag` and `version`; returns its verified payload.
+inline std::string read_record(std::istream& is, const record_tag& tag, std::uint32_t version, std::string_view where) {
+  const record_header h = read_record_header(is, where);
+  if (h.tag != tag) {
+    throw record_error(std::string(where) + ": expected record " + tag_string(tag) + ", found " + tag_string(h.tag) +
+                       " (not a lans file of this kind, or corrupt)");
+  }
+  if (h.version != version) {
+    throw record_error(std::string(where) + ": record " + tag_string(tag) + " has version " +
+                       std::to_string(h.version) + "; this build reads version " + std::to_string(version));
+  }
+  return read_record_payload(is, h, where);
+}
+
+/// @brief Skips the payload and checksum of a record whose header was just read.
+inline void skip_record(std::istream& is, const record_header& h, std::string_view where) {
+  is.seekg(static_cast<std::streamoff>(h.size + sizeof(std::uint64_t)), std::ios::cur);
+  if (!is) throw record_error(std::string(where) + ": truncated inside record " + tag_string(h.tag));
+}
+
+/// @brief Reads a whole file; throws `record_error` naming it if it cannot be opened.
+[[nodiscard]] inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw record_error("cannot read " + path.string());
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+namespace detail {
+inline void fsync_path(const std::filesystem::path& p, bool directory) {
+#ifdef LANS_HAVE_POSIX_FSYNC
+  const int fd = ::open(p.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) throw record_error("cannot open " + p.string() + " to flush it to disk");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw record_error("fsync of " + p.string() + " failed");
+#else
+  (void)p;
+  (void)directory;
+#endif
+}
+}  // namespace detail
+
+/// @brief Replaces `path` durably and atomically by what `write(std::ostream&)` writes: into a temporary
+/// sibling, flushed and fsynced, renamed over `path`, then the directory fsynced. A reader, or a run
+/// resumed after a crash at any moment, sees the old file or the new one, never a mixture.
+template <class Writer>
+  requires std::invocable<Writer&, std::ostream&>
+void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw record_error("cannot write " + tmp.string());
+    write(os);
+    os.flush();
+    if (!os) throw record_error("short write to " + tmp.string());
+  }
+  detail::fsync_path(tmp, false);
+  std::filesystem::rename(tmp, path);
+  const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  detail::fsync_path(dir, true);
+}
+
+/// @brief `write_file_atomically` of a string.
+inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  write_file_atomically(path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+}
+
+}  // namespace lans

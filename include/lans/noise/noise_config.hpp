@@ -1,0 +1,67 @@
+/// @file noise_config.hpp
+/// @brief The run-time choice of noise policy and its parameters (Sec. 5.2), read from one table of
+/// fields like `sac::train_config`.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <tuple>
+
+#include "lans/core/config.hpp"
+
+namespace lans {
+
+/// @brief The paper's noise parameters (Sec. 5.2, docs/paper-readings.md §5–7) as compile-time
+/// defaults; override by inheritance like `sac::default_spec`.
+struct default_noise_spec {
+  static constexpr double lans_c = 0.5;       ///< LANS minimum noise factor c
+  static constexpr double dae_nu = 0.5;       ///< DAE masked fraction ν
+  static constexpr double gauss_sigma = 0.1;  ///< GAUSSNOISE σ (not given by the paper)
+};
+
+/// @brief Which noise policy trains the agent and with which parameter: `method` is `lans` (c =
+/// `lans_c`), `gru_sac` (none), `dae` (ν = `dae_nu`) or `gauss` (σ = `gauss_sigma`).
+struct noise_config {
+  std::string method = "lans";                       ///< lans | gru_sac | dae | gauss
+  double lans_c = default_noise_spec::lans_c;        ///< see default_noise_spec
+  double dae_nu = default_noise_spec::dae_nu;        ///< see default_noise_spec
+  double gauss_sigma = default_noise_spec::gauss_sigma;  ///< see default_noise_spec
+
+  /// @brief Prefix of error messages.
+  static constexpr std::string_view where = "lans::noise_config";
+  /// @brief What a key is called in error messages.
+  static constexpr std::string_view key_kind = "noise parameter";
+  /// @brief The known methods, in the order `make_noise` documents them.
+  static constexpr std::string_view methods = "lans, gru_sac, dae, gauss";
+
+  /// @brief The table: name, member, spec constant, description, range.
+  static constexpr auto fields() {
+    using c = noise_config;
+    using b = bound_kind;
+    // clang-format off
+    return std::tuple{
+      field("method", &c::method, [](auto) { return std::string("lans"); }, "noise policy: lans, gru_sac, dae or gauss"),
+      field("lans_c", &c::lans_c, [](auto s) { return decltype(s)::type::lans_c; }, "LANS: omega_b ~ U[c omega, omega] (Eq. 6)", 0, b::open, 1, b::closed),
+      field("dae_nu", &c::dae_nu, [](auto s) { return decltype(s)::type::dae_nu; }, "DAE: fraction of value coordinates masked", 0, b::closed, 1, b::closed),
+      field("gauss_sigma", &c::gauss_sigma, [](auto s) { return decltype(s)::type::gauss_sigma; }, "GAUSSNOISE: standard deviation of the shifts", 0, b::closed),
+    };
+    // clang-format on
+  }
+
+  /// @brief Sets field `key` from text; throws `std::invalid_argument` naming the key or value, and
+  /// then leaves the configuration unchanged.
+  void set(std::string_view key, std::string_view value) { config_table<noise_config>::set(*this, key, value); }
+  /// @brief Checks every field.
+  void validate() const { config_table<noise_config>::validate(*this); }
+  /// @brief `key = value` lines of every field.
+  [[nodiscard]] std::string to_string() const { return config_table<noise_config>::to_string(*this); }
+  /// @brief `method` must name a known policy.
+  void validate_relations() const {
+    if (method != "lans" && method != "gru_sac" && method != "dae" && method != "gauss") {
+      throw std::invalid_argument(std::string(where) + ": method = \"" + method + "\" is unknown; known: " +
+                                  std::string(methods));
+    }
+  }
+};
+
+}  // namespace lans

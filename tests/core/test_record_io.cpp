@@ -1,0 +1,76 @@
+#include "lans/core/record_io.hpp"
+
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+TEST_CASE("records: written, read back, skipped; corruption and truncation are named") {
+  std::stringstream ss;
+  lans::write_record(ss, lans::make_tag("ABCD"), 3, "payload one");
+  lans::write_record(ss, lans::make_tag("EFGH"), 1, std::string(1000, 'z'));
+  lans::write_record(ss, lans::make_tag("IJKL"), 1, "");
+  const std::string bytes = ss.str();
+  {
+    std::istringstream is(bytes);
+    CHECK(lans::read_record(is, lans::make_tag("ABCD"), 3, "test") == "payload one");
+    const auto h = lans::read_record_header(is, "test");
+    CHECK(lans::tag_string(h.tag) == "EFGH");
+    CHECK(h.size == 1000);
+    lans::skip_record(is, h, "test");
+    CHECK(lans::read_record(is, lans::make_tag("IJKL"), 1, "test").empty());
+  }
+  {
+    std::istringstream is(bytes);
+    CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("WXYZ"), 3, "test"),
+                         "test: expected record WXYZ, found ABCD (not a lans file of this kind, or corrupt)",
+                         lans::record_error);
+  }
+  {
+    std::istringstream is(bytes);
+    CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("ABCD"), 4, "test"),
+                         "test: record ABCD has version 3; this build reads version 4", lans::record_error);
+  }
+  {
+    std::string bad = bytes;
+    bad[20] ^= 1;  // inside the first payload
+    std::istringstream is(bad);
+    CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("ABCD"), 3, "test"),
+                         "test: record ABCD: checksum mismatch (the data is corrupt)", lans::record_error);
+  }
+  {
+    std::istringstream is(bytes.substr(0, 22));
+    CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("ABCD"), 3, "test"),
+                         "test: record ABCD is truncated: 6 of 11 payload bytes", lans::record_error);
+  }
+  {
+    std::istringstream is(bytes.substr(0, 10));
+    CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("ABCD"), 3, "test"),
+                         doctest::Contains("truncated: the stream ends inside a record header"), lans::record_error);
+  }
+  {
+    // A corrupt size beyond the limit is refused before anything is allocated.
+    std::istringstream is(bytes);
+    const auto h = lans::read_record_header(is, "test");
+    CHECK_THROWS_WITH_AS(lans::read_record_payload(is, h, "test", 4), doctest::Contains("more than the 4 it may hold"),
+                         lans::record_error);
+  }
+}
+
+TEST_CASE("write_file_atomically: replaces the file whole and leaves no temporary") {
+  const fs::path dir = fs::temp_directory_path() / "lans_test_record_io";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path f = dir / "state.bin";
+  lans::write_file_atomically(f, std::string("first"));
+  CHECK(lans::read_file(f) == "first");
+  lans::write_file_atomically(f, [](std::ostream& os) { os << "second, longer"; });
+  CHECK(lans::read_file(f) == "second, longer");
+  CHECK_FALSE(fs::exists(dir / "state.bin.tmp"));
+  CHECK_THROWS_WITH_AS(lans::read_file(dir / "missing"), doctest::Contains("cannot read"), lans::record_error);
+  CHECK_THROWS_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")), lans::record_error);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,3 @@
+foreach(t observation sequence_batch imputation input_encoding rollout)
+  lans_add_test(test_data_${t} SOURCES test_${t}.cpp)
+endforeach()
