@@ -8,4 +8,5 @@ $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
   build-essential cmake git ca-certificates \
   libeigen3-dev doctest-dev libbenchmark-dev libcli11-dev \
-  libmujoco-dev libmujoco-samples doxygen
+  libmujoco-dev libmujoco-samples doxygen \
+  slurm-wlm munge python3-matplotlib python3-pandas
