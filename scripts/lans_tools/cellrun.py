@@ -11,8 +11,8 @@ start a fresh run in a non-empty directory, so a step that starts a cell from sc
 checkpoint.bin holds a run that died before its first checkpoint; its config.txt and metrics.csv are
 removed so that lans-train starts it again (nothing of it could be resumed).
 
-A failed step (an exit status other than 0 and 75) leaves `ROOT/.lans-sweep/failed/<cell>.txt`
-naming the step, the status and the log; a successful step of the cell removes it.
+A failed step (an exit status other than 0 and 75) leaves `ROOT/.lans-sweep/failed/<cell>.<step>.txt`
+naming the step, the status and the log; a later successful run of that step removes it.
 """
 
 from __future__ import annotations
@@ -37,9 +37,9 @@ def state_dir(sweep: Sweep) -> pathlib.Path:
     return sweep.root / ".lans-sweep"
 
 
-def failure_file(sweep: Sweep, cell: Cell) -> pathlib.Path:
-    """Where a failed step of `cell` is recorded."""
-    return state_dir(sweep) / "failed" / f"{cell.name}.txt"
+def failure_file(sweep: Sweep, cell: Cell, step: str) -> pathlib.Path:
+    """Where a failed `step` of `cell` is recorded."""
+    return state_dir(sweep) / "failed" / f"{cell.name}.{step}.txt"
 
 
 def staged_logs(sweep: Sweep, cell: Cell) -> list[pathlib.Path]:
@@ -98,18 +98,20 @@ def clear_unresumable(sweep: Sweep, cell: Cell) -> None:
 
 def record_failure(sweep: Sweep, cell: Cell, step: str, status: int, log: pathlib.Path) -> pathlib.Path:
     """Writes the failure record of `cell` and returns its path."""
-    path = failure_file(sweep, cell)
+    path = failure_file(sweep, cell, step)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(f"step {step}\nexit {status}\nlog {log}\n")
     return path
 
 
-def read_failure(sweep: Sweep, cell: Cell) -> dict[str, str] | None:
-    """The failure record of `cell` (step, exit, log), or None."""
-    path = failure_file(sweep, cell)
-    if not path.exists():
-        return None
-    return dict(line.split(" ", 1) for line in path.read_text().splitlines() if " " in line)
+def read_failures(sweep: Sweep, cell: Cell, steps) -> list[dict[str, str]]:
+    """The failure records (step, exit, log) of those of `steps` that failed last time they ran."""
+    out = []
+    for step in steps:
+        path = failure_file(sweep, cell, step)
+        if path.exists():
+            out.append(dict(line.split(" ", 1) for line in path.read_text().splitlines() if " " in line))
+    return out
 
 
 class StepResult:
@@ -168,7 +170,7 @@ def run_step(sweep: Sweep, cell: Cell, step: str, lans_train: str, on_poll=None)
         if (cell.dir / "config.txt").exists():
             logs = [cell.dir / n for n in LOG_NAMES]
     if status == 0:
-        failure_file(sweep, cell).unlink(missing_ok=True)
+        failure_file(sweep, cell, step).unlink(missing_ok=True)
     elif status != STOPPED and not interrupted:
         record_failure(sweep, cell, step, status, logs[1])
     return StepResult(status, logs[1], bool(interrupted))

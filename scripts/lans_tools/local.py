@@ -1,8 +1,8 @@
 """The local backend: runs every unfinished cell on this machine, one after the other.
 
 Each lans-train run already uses both cores, so cells run one at a time. A failed step is reported
-(cell, exit status, log) and recorded, and the sweep goes on with the next cell (that cell's later
-steps are skipped); the exit status is then 1. An interrupted step (SIGINT/SIGTERM, or lans-train's
+(cell, exit status, log) and recorded, and the sweep goes on: a failed train skips the cell's other
+steps, a failed evaluate or diagnose does not skip the other one; the exit status is then 1. An interrupted step (SIGINT/SIGTERM, or lans-train's
 status 75) stops the sweep with status 75: rerun it to resume.
 """
 
@@ -22,15 +22,15 @@ def status_rows(sweep: Sweep) -> list[dict]:
         run = rundir.inspect(cell.dir)
         steps = cellrun.pending_steps(sweep, cell, run)
         state, detail = run.state, run.problem
-        failure = cellrun.read_failure(sweep, cell)
-        if failure and steps:
+        failures = cellrun.read_failures(sweep, cell, steps)
+        if failures:
             state = "failed"
-            detail = f"{failure.get('step', '?')} exited {failure.get('exit', '?')}; log {failure.get('log', '?')}"
+            detail = "; ".join(f"{f.get('step', '?')} exited {f.get('exit', '?')}, log {f.get('log', '?')}"
+                               for f in failures)
             if run.state != rundir.NOT_STARTED:
                 detail = f"{run.state}; " + detail
         elif run.state == rundir.DONE:
-            extra = [s for s in steps]
-            detail = f"to do: {', '.join(extra)}" if extra else "complete"
+            detail = f"to do: {', '.join(steps)}" if steps else "complete"
         rows.append({"cell": cell.name, "state": state, "detail": detail, "steps": steps, "run": run})
     return rows
 
@@ -46,13 +46,14 @@ class Progress:
         self.total = sum(int(c.train_args[c.train_args.index("--rollouts") + 1]) - self.base[c.name]
                          for c, steps in todo if "train" in steps)
         self.finished = 0  # rollouts of cells already left behind
+        self.last_line = -1e9
 
     @staticmethod
     def _reached(cell) -> int:
         run = rundir.inspect(cell.dir)
         return int(run.last["rollouts"]) if run.last else 0
 
-    def show(self, index: int, cell, step: str, final=False):
+    def show(self, index: int, cell, step: str, final=False, poll=False):
         done = self.finished + self._reached(cell) - self.base[cell.name]
         elapsed = time.monotonic() - self.start
         eta = f"ETA {cellrun.format_duration(elapsed / done * (self.total - done))}" if done > 0 else "ETA ?"
@@ -60,8 +61,9 @@ class Progress:
                 f"| {cellrun.format_duration(elapsed)} elapsed, {eta}")
         if self.tty:
             self.stream.write("\r\033[K" + line + ("\n" if final else ""))
-        elif not final:
-            self.stream.write(line + "\n")
+        elif final or time.monotonic() - self.last_line >= 30 or not poll:
+            self.stream.write(line + "\n")  # not a terminal: a line per step and every 30 s
+            self.last_line = time.monotonic()
         self.stream.flush()
 
     def cell_done(self, cell):
@@ -84,7 +86,7 @@ def run(sweep: Sweep, lans_train: str, stream=sys.stderr) -> int:
             progress.show(index, cell, step)
             try:
                 result = cellrun.run_step(sweep, cell, step, lans_train,
-                                          on_poll=lambda: progress.show(index, cell, step))
+                                          on_poll=lambda: progress.show(index, cell, step, poll=True))
             except RuntimeError as e:
                 failures.append(f"{cell.name} {step}: {e}")
                 print(f"\nlans-sweep: {cell.name}: {e}", file=stream)
@@ -98,9 +100,10 @@ def run(sweep: Sweep, lans_train: str, stream=sys.stderr) -> int:
                 msg = f"{cell.name} {step} failed with exit status {result.status}; log {result.log}"
                 failures.append(msg)
                 print(f"\nlans-sweep: {msg}", file=stream)
-                break
-        progress.cell_done(cell)
+                if step == "train":
+                    break
         progress.show(index, cell, "done", final=index == len(todo) - 1)
+        progress.cell_done(cell)
     if failures:
         print(f"lans-sweep: {len(failures)} cell(s) failed:", file=stream)
         for msg in failures:

@@ -33,7 +33,7 @@ case "$i" in
 esac
 echo "lans-sweep: cell $name (array task $i of job ${SLURM_ARRAY_JOB_ID:-?}) on $(hostname), $(date -Is)"
 
-child=0 signalled=0 requeue=0
+child=0 signalled=0 requeue=0 failed=0
 stop_child() { signalled=1; if [ "$child" -gt 0 ]; then kill -TERM "$child" 2>/dev/null; fi; }
 trap 'requeue=1; stop_child' USR1
 trap 'stop_child' TERM INT
@@ -67,16 +67,17 @@ clear_unresumable() {  # a run that died before its first checkpoint: start it a
   rm -f "$dir/config.txt" "$dir/metrics.csv" "$dir/${LOGS[0]}" "$dir/${LOGS[1]}"
 }
 fail() {  # step status log
-  mkdir -p "$(dirname "$STATE/failed/$name.txt")"
-  printf 'step %s\nexit %s\nlog %s\n' "$1" "$2" "$3" >"$STATE/failed/$name.txt"
+  mkdir -p "$(dirname "$STATE/failed/$name")"
+  printf 'step %s\nexit %s\nlog %s\n' "$1" "$2" "$3" >"$STATE/failed/$name.$1.txt"
   echo "lans-sweep: $name $1 failed with exit status $2; log $3" >&2
-  exit 1
+  failed=1
+  [ "$1" != train ] || exit 1
 }
 run_step() {  # step args...
   local step=$1 out err fresh=0 status
   shift
   if [ "$step" = train ] && [ ! -e "$dir/checkpoint.bin" ]; then
-    clear_unresumable || fail "$step" 2 "$STATE/slurm"
+    clear_unresumable || fail "$step" 2 "${SLURM_JOB_ID:-?} output in $STATE/slurm"
     fresh=1 out=$(staged stdout) err=$(staged stderr)
   else
     merge_staged
@@ -100,8 +101,7 @@ run_step() {  # step args...
     fi
     exit 75
   fi
-  [ "$status" = 0 ] || fail "$step" "$status" "$err"
-  rm -f "$STATE/failed/$name.txt"
+  if [ "$status" = 0 ]; then rm -f "$STATE/failed/$name.$step.txt"; else fail "$step" "$status" "$err"; fi
 }
 
 [ -e "$dir/checkpoint.bin" ] && merge_staged
@@ -112,6 +112,7 @@ for step in "${steps[@]}"; do
     diagnose) [ -e "$dir/diagnostics.txt" ] || run_step diagnose "${diagnose[@]}" ;;
   esac
 done
+[ "$failed" = 0 ] || exit 1
 echo "lans-sweep: $name complete, $(date -Is)"
 """
 

@@ -1,0 +1,29 @@
+"""The paper's Table 1 (paper_table1.csv beside this module), keyed by lans-train's task and method names."""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+
+DATA = pathlib.Path(__file__).with_name("paper_table1.csv")
+METHOD_LABELS = {"lans": "LANS", "gru_sac": "GRU+SAC", "dae": "DAE", "gauss": "GaussNoise"}
+TASK_LABELS = {"async-halfcheetah": "Async-HalfCheetah", "async-hopper": "Async-Hopper",
+               "async-walker2d": "Async-Walker2d", "async-ant": "Async-Ant", "async-reacher": "Async-Reacher",
+               "point-mass": "point mass"}
+
+
+def table1(path=DATA) -> dict[tuple[str, str], tuple[float, float]]:
+    """(task, method) -> (mean, spread) of the paper's Table 1, in return units."""
+    with open(path, newline="") as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return {(r["task"], r["method"]): (float(r["mean"]), float(r["spread"])) for r in rows}
+
+
+def method_label(method: str) -> str:
+    """The paper's name of a method (LANS, GRU+SAC, DAE, GaussNoise)."""
+    return METHOD_LABELS.get(method, method)
+
+
+def task_label(task: str) -> str:
+    """The paper's name of a task."""
+    return TASK_LABELS.get(task, task)

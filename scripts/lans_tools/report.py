@@ -1,0 +1,308 @@
+"""lans-report: Table 1, Fig. 2, Fig. 3 and robustness plots from a tree of lans-train run directories.
+
+Rules:
+* A run directory is any directory below ROOT holding config.txt, metrics.csv or checkpoint.bin
+  (hidden directories such as ROOT/.lans-sweep are skipped).
+* Only *done* runs (metrics.csv's last row at config.txt's rollouts) enter Table 1 and the figures.
+  Incomplete runs are listed in report.md under "Incomplete runs" with their last evaluation;
+  corrupt ones (config.txt or metrics.csv unreadable) under "Corrupt run directories"; both also on
+  stderr.
+* Runs are grouped by (task, method). Within a group the configuration (config.txt without the seed)
+  that most runs share is the group's; runs with another one are listed as excluded, with the keys
+  that differ, and not averaged in.
+* Final return of a run: eval_return_mean of its last metrics row. Table 1 gives over seeds the mean,
+  the sample standard deviation, a 95% percentile-bootstrap interval of the mean (stats.py, fixed
+  seed) and the interquartile mean, the learning frames of the last row, and the paper's value.
+* Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
+  error bars the std over seeds) by the GRU+SAC mean of the same task.
+"""
+
+from __future__ import annotations
+
+import collections
+import csv
+import math
+import pathlib
+import subprocess
+import sys
+
+from . import figures, paper, rundir, stats
+
+TABLE_COLUMNS = ["task", "method", "seeds", "seed_list", "final_return_mean", "final_return_std",
+                 "ci95_low", "ci95_high", "final_return_iqm", "learning_frames", "rollouts",
+                 "grad_steps_per_rollout", "paper_mean", "paper_spread"]
+
+
+class Collected:
+    """Every run directory below a root, sorted into groups and problems."""
+
+    def __init__(self, root: pathlib.Path):
+        self.root = root
+        self.runs = [rundir.inspect(p) for p in rundir.find_run_dirs(root)]
+        self.incomplete = [r for r in self.runs if r.state in (rundir.PARTIAL, rundir.NOT_STARTED)]
+        self.corrupt = [r for r in self.runs if r.state == rundir.CORRUPT]
+        self.excluded = []  # (run, differing keys)
+        self.groups = {}    # (task, method) -> [done runs], sorted by seed
+        by_key = collections.defaultdict(list)
+        for r in self.runs:
+            if r.state == rundir.DONE:
+                by_key[(r.config["env"], r.config["method"])].append(r)
+        for key, runs in sorted(by_key.items(), key=lambda kv: (kv[0][0], figures.method_sort_key(kv[0][1]))):
+            configs = collections.Counter(r.config_without_seed() for r in runs)
+            best = max(sorted(configs), key=lambda c: configs[c])
+            keep = []
+            for r in runs:
+                if r.config_without_seed() == best:
+                    keep.append(r)
+                else:
+                    ref = dict(best)
+                    diff = sorted(k for k in set(ref) | set(r.config) - {"seed"} if ref.get(k) != r.config.get(k))
+                    self.excluded.append((r, diff))
+            self.groups[key] = sorted(keep, key=lambda r: int(r.config["seed"]))
+
+    def rel(self, r) -> str:
+        """A run's path relative to the root."""
+        return str(r.path.relative_to(self.root)) or "."
+
+    def tasks(self) -> list[str]:
+        return sorted({t for t, _ in self.groups})
+
+
+def table_rows(c: Collected) -> list[dict]:
+    """One Table 1 row per (task, method) group of done runs."""
+    ref = paper.table1()
+    rows = []
+    for (task, method), runs in c.groups.items():
+        finals = [r.last["eval_return_mean"] for r in runs]
+        frames = sorted({int(r.last["learning_frames"]) for r in runs})
+        lo, hi = stats.bootstrap_ci(finals)
+        p = ref.get((task, method))
+        rows.append({"task": task, "method": method, "seeds": len(runs),
+                     "seed_list": " ".join(r.config["seed"] for r in runs),
+                     "final_return_mean": stats.mean(finals), "final_return_std": stats.std(finals),
+                     "ci95_low": lo, "ci95_high": hi, "final_return_iqm": stats.iqm(finals),
+                     "learning_frames": "/".join(str(f) for f in frames),
+                     "rollouts": runs[0].config["rollouts"],
+                     "grad_steps_per_rollout": runs[0].config.get("grad_steps_per_rollout", ""),
+                     "paper_mean": p[0] if p else "", "paper_spread": p[1] if p else ""})
+    return rows
+
+
+def fmt(x, digits=2) -> str:
+    """A number for the markdown tables; NaN as an en dash."""
+    if x == "" or x is None:
+        return ""
+    if isinstance(x, float) and math.isnan(x):
+        return "–"
+    return f"{x:,.{digits}f}" if isinstance(x, float) else str(x)
+
+
+def write_table(rows: list[dict], out: pathlib.Path) -> str:
+    """Writes table1.csv and table1.md; returns the markdown table."""
+    with open(out / "table1.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, TABLE_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+    lines = ["| task | method | seeds | final return, mean (std) | 95% CI of the mean | IQM | learning frames "
+             "| paper, mean (spread) at 400M frames |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ours = f"{fmt(r['final_return_mean'])} ({fmt(r['final_return_std'])})"
+        theirs = f"{fmt(r['paper_mean'], 1)} ({fmt(r['paper_spread'], 1)})" if r["paper_mean"] != "" else "–"
+        lines.append(f"| {paper.task_label(r['task'])} | {paper.method_label(r['method'])} | {r['seeds']} | {ours} "
+                     f"| [{fmt(r['ci95_low'])}, {fmt(r['ci95_high'])}] | {fmt(r['final_return_iqm'])} "
+                     f"| {r['learning_frames']} | {theirs} |")
+    text = "\n".join(lines) + "\n"
+    notes = ("\nFinal return: the last evaluation of each finished run (eval_return_mean, deterministic policy, "
+             "no reward scaling). std: sample standard deviation over seeds (– with one seed). 95% CI: "
+             f"percentile bootstrap of the mean over seeds ({stats.BOOTSTRAP_RESAMPLES} resamples, seed "
+             f"{stats.BOOTSTRAP_SEED}). IQM: mean of the middle half of the seeds (the mean below four seeds). "
+             "Paper: Table 1 after 400M learning frames over five runs, in return units; its parenthesised "
+             "spread is what the paper calls the variance.\n")
+    (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
+    return text + notes
+
+
+def ensure_diagnostics(c: Collected, lans_train: str | None, log) -> list[str]:
+    """Runs `lans-train diagnose` on done LANS/GRU+SAC runs without diagnostics.txt (with
+    lans_train); returns the problems left (runs without a usable curvature)."""
+    problems = []
+    for (task, method), runs in c.groups.items():
+        if method not in ("lans", "gru_sac"):
+            continue
+        for r in runs:
+            path = r.path / "diagnostics.txt"
+            if not path.exists() and lans_train:
+                print(f"lans-report: diagnosing {c.rel(r)}", file=log)
+                done = subprocess.run([lans_train, "diagnose", "--run", str(r.path), "--what", "curvature"],
+                                      capture_output=True, text=True)
+                if done.returncode != 0:
+                    problems.append(f"{c.rel(r)}: lans-train diagnose failed (exit {done.returncode}): "
+                                    f"{done.stderr.strip()[-300:]}")
+                    continue
+            if not path.exists():
+                problems.append(f"{c.rel(r)}: no diagnostics.txt (pass --lans-train to compute it)")
+                continue
+            try:
+                if rundir.read_curvature(path) is None:
+                    problems.append(f"{c.rel(r)}: diagnostics.txt has no curvature line")
+            except (rundir.RunDirError, OSError) as e:
+                problems.append(f"{c.rel(r)}: {e}")
+    return problems
+
+
+def curvature_rows(c: Collected) -> list[dict]:
+    """Per task with GRU+SAC curvature: LANS and GRU+SAC mean/std over seeds, divided by GRU+SAC's mean."""
+    values = {}
+    for (task, method), runs in c.groups.items():
+        if method in ("lans", "gru_sac"):
+            got = []
+            for r in runs:
+                p = r.path / "diagnostics.txt"
+                try:
+                    cv = rundir.read_curvature(p) if p.exists() else None
+                except (rundir.RunDirError, OSError):
+                    cv = None
+                if cv is not None:
+                    got.append(cv["mean"])
+            if got:
+                values[(task, method)] = got
+    rows = []
+    for (task, method), got in sorted(values.items(), key=lambda kv: (kv[0][0], figures.method_sort_key(kv[0][1]))):
+        base = values.get((task, "gru_sac"))
+        if not base:
+            continue
+        norm = stats.mean(base)
+        rows.append({"task": task, "method": method, "seeds": len(got), "mean": stats.mean(got),
+                     "std": stats.std(got), "normaliser": norm, "normalised_mean": stats.mean(got) / norm,
+                     "normalised_std": stats.std(got) / norm})
+    return rows
+
+
+def robustness_groups(c: Collected) -> tuple[dict, list[str]]:
+    """task -> method -> [robustness rows of each done run that has robustness.csv]; and problems."""
+    out, problems = collections.defaultdict(dict), []
+    for (task, method), runs in c.groups.items():
+        per_seed = []
+        for r in runs:
+            p = r.path / "robustness.csv"
+            if not p.exists():
+                problems.append(f"{c.rel(r)}: no robustness.csv (lans-train evaluate)")
+                continue
+            try:
+                rows = rundir.read_robustness(p)
+            except (rundir.RunDirError, OSError) as e:
+                problems.append(f"{c.rel(r)}: {e}")
+                continue
+            per_seed.append(rows)
+        if per_seed:
+            out[task][method] = per_seed
+    return out, problems
+
+
+def budget_lines(c: Collected) -> list[str]:
+    """One line per group: seeds, rollouts x gradient steps, renewal, learning frames reached."""
+    lines = ["| task | method | seeds | rollouts × gradient steps | renewal | learning frames |",
+             "|---|---|---|---|---|---|"]
+    for (task, method), runs in c.groups.items():
+        cf = runs[0].config
+        frames = "/".join(sorted({str(int(r.last["learning_frames"])) for r in runs}))
+        lines.append(f"| {task} | {method} | {', '.join(r.config['seed'] for r in runs)} | {cf['rollouts']} × "
+                     f"{cf.get('grad_steps_per_rollout', '?')} | `{cf.get('renewal', '?')}` | {frames} |")
+    return lines
+
+
+def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.stderr) -> int:
+    """Writes the whole report; returns 0, or 1 when ROOT holds no run directory at all."""
+    c = Collected(root)
+    if not c.runs:
+        print(f"lans-report: no run directory (config.txt / metrics.csv) below {root}", file=log)
+        return 1
+    out.mkdir(parents=True, exist_ok=True)
+    for r in c.incomplete:
+        print(f"lans-report: incomplete, not in Table 1: {c.rel(r)} ({r.problem})", file=log)
+    for r in c.corrupt:
+        print(f"lans-report: corrupt, not in Table 1: {c.rel(r)} ({r.problem})", file=log)
+    for r, diff in c.excluded:
+        print(f"lans-report: excluded, configuration differs from its group's in {', '.join(diff)}: {c.rel(r)}",
+              file=log)
+    md = [f"# lans report: {root}", "",
+          f"{len(c.runs)} run directories: {sum(len(v) for v in c.groups.values())} finished runs in "
+          f"{len(c.groups)} task/method groups, {len(c.incomplete)} incomplete, {len(c.corrupt)} corrupt, "
+          f"{len(c.excluded)} excluded. Only finished runs (the last evaluation at the configured number of "
+          "rollouts) enter the table and the figures.", ""]
+    if c.groups:
+        md += ["## Seeds and budgets", ""] + budget_lines(c) + [""]
+        md += ["## Table 1", "", "[table1.md](table1.md), [table1.csv](table1.csv)", "",
+               write_table(table_rows(c), out)]
+        md += ["## Fig. 2: learning curves", ""]
+        for task in c.tasks():
+            name = f"fig2-{task}.png"
+            figures.learning_curves(task, {m: runs for (t, m), runs in c.groups.items() if t == task}, out / name)
+            md += [f"![{task}]({name})", ""]
+    else:
+        write_table([], out)
+        md += ["No finished run: no table and no figures.", ""]
+
+    diag_problems = ensure_diagnostics(c, lans_train, log)
+    curv = curvature_rows(c)
+    md += ["## Fig. 3: policy curvature", ""]
+    if curv:
+        figures.curvature_bars(curv, out / "fig3.png")
+        with open(out / "fig3.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, list(curv[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()} for r in curv)
+        md += ["![curvature](fig3.png) ([fig3.csv](fig3.csv))", "",
+               "Each bar: mean over seeds of the run's mean Frobenius norm of the Hessian of tanh(μ) with "
+               "respect to the observed values (diagnostics.txt), divided by the mean of GRU+SAC on the same "
+               "task (so GRU+SAC is 1); error bars: standard deviation over seeds, divided the same way.", "",
+               "| task | method | seeds | curvature mean (std) | normalised mean (std) |", "|---|---|---|---|---|"]
+        md += [f"| {r['task']} | {paper.method_label(r['method'])} | {r['seeds']} | {r['mean']:.4g} "
+               f"({fmt(r['std'], 4)}) | {r['normalised_mean']:.3f} ({fmt(r['normalised_std'], 3)}) |" for r in curv]
+        md.append("")
+    else:
+        md += ["No task has GRU+SAC runs with a curvature: no figure.", ""]
+
+    rob, rob_problems = robustness_groups(c)
+    md += ["## Robustness across ω", ""]
+    for task in sorted(rob):
+        name = f"robustness-{task}.png"
+        figures.robustness(task, rob[task], out / name)
+        md += [f"![robustness {task}]({name})", ""]
+    if not rob:
+        md += ["No finished run has robustness.csv: no figure.", ""]
+    else:
+        md += ["Points: mean over seeds of each run's mean return on A[ω] (lans-train evaluate); error bars: "
+               "standard deviation over seeds (the run's standard error with one seed); star: the "
+               "synchronous task.", ""]
+
+    md += ["## What is missing", ""]
+    missing = False
+    if c.incomplete:
+        missing = True
+        md += ["### Incomplete runs (not in Table 1 or the figures)", "",
+               "| run | state | last evaluation | learning frames | return |", "|---|---|---|---|---|"]
+        for r in c.incomplete:
+            last = r.last
+            md.append(f"| {c.rel(r)} | {r.state} | {r.problem} | {int(last['learning_frames']) if last else '–'} "
+                      f"| {fmt(last['eval_return_mean']) if last else '–'} |")
+        md.append("")
+    if c.corrupt:
+        missing = True
+        md += ["### Corrupt run directories", ""] + [f"* {c.rel(r)}: {r.problem}" for r in c.corrupt] + [""]
+    if c.excluded:
+        missing = True
+        md += ["### Excluded runs (configuration differs from their group's)", ""]
+        md += [f"* {c.rel(r)}: differs in {', '.join(d)}" for r, d in c.excluded] + [""]
+    for title, items in (("Curvature", diag_problems), ("Robustness", rob_problems)):
+        if items:
+            missing = True
+            md += [f"### {title}", ""] + [f"* {p}" for p in items] + [""]
+            for p in items:
+                print(f"lans-report: {title.lower()}: {p}", file=log)
+    if not missing:
+        md += ["Nothing: every run is finished, diagnosed and evaluated.", ""]
+    (out / "report.md").write_text("\n".join(md))
+    print(f"lans-report: wrote {out / 'report.md'}", file=log)
+    return 0

@@ -1,0 +1,164 @@
+"""lans-report on synthetic run directories: Table 1 and Fig. 3 numbers against a recomputation with
+the standard library, the pictures, and incomplete / corrupt / excluded runs being reported."""
+
+import math
+import pathlib
+import random
+import re
+import statistics
+import tempfile
+import unittest
+
+import synth
+
+TASKS = ("async-hopper", "async-reacher")
+METHODS = ("lans", "gru_sac", "dae")
+SEEDS = (1, 2, 3, 4, 5)
+
+
+def independent_bootstrap(xs, resamples=20000, seed=99):
+    """Percentile bootstrap of the mean with Python's random module (another generator, another count)."""
+    rng = random.Random(seed)
+    means = sorted(statistics.fmean(rng.choices(xs, k=len(xs))) for _ in range(resamples))
+    return means[int(0.025 * resamples)], means[int(0.975 * resamples) - 1]
+
+
+class SyntheticReport(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        root = cls.root = pathlib.Path(cls.tmp.name) / "runs"
+        n = 0
+        for task in TASKS:
+            for method in METHODS:
+                for seed in SEEDS:
+                    n += 1
+                    curv = 0.05 + 0.01 * n if method in ("lans", "gru_sac") else None
+                    rob = [(w, 1000 * w + n) for w in (0.39, 0.2, 0.05)] + [(1, 2000 + n)]
+                    synth.write_run(root / task / method / f"seed-{seed}", env=task, method=method, seed=seed,
+                                    rng_seed=n, curvature=curv, robustness=rob)
+        # Not to be averaged in: a partial run, a corrupt CSV, a missing config, another configuration.
+        synth.write_run(root / "async-hopper/lans/seed-9", env="async-hopper", method="lans", seed=9,
+                        finished=False, rng_seed=100)
+        bad = root / "async-hopper/gru_sac/seed-8"
+        synth.write_run(bad, env="async-hopper", method="gru_sac", seed=8, rng_seed=101)
+        with open(bad / "metrics.csv", "a") as f:
+            f.write("1,2,three\n")
+        orphan = root / "async-reacher/dae/seed-7"
+        synth.write_run(orphan, env="async-reacher", method="dae", seed=7, rng_seed=102)
+        (orphan / "config.txt").unlink()
+        synth.write_run(root / "async-reacher/lans/seed-6", env="async-reacher", method="lans", seed=6,
+                        rng_seed=103, extra={"lans_c": "0.1"})
+        cls.out = pathlib.Path(cls.tmp.name) / "report"
+        cls.result = synth.run([synth.REPORT, str(root), "--out", str(cls.out)])
+        cls.table = synth.read_csv(cls.out / "table1.csv")
+        cls.md = (cls.out / "report.md").read_text()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_exit_status(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+
+    def test_table_recomputed_from_metrics(self):
+        self.assertEqual(len(self.table), len(TASKS) * len(METHODS))
+        for row in self.table:
+            dirs = [self.root / row["task"] / row["method"] / f"seed-{s}" for s in SEEDS]
+            finals = [synth.final_return(d) for d in dirs]
+            self.assertEqual(int(row["seeds"]), len(SEEDS), row)
+            self.assertEqual(row["seed_list"].split(), [str(s) for s in SEEDS])
+            self.assertAlmostEqual(float(row["final_return_mean"]), statistics.fmean(finals), delta=1e-9)
+            self.assertAlmostEqual(float(row["final_return_std"]), statistics.stdev(finals), delta=1e-9)
+            middle = sorted(finals)[1:-1]  # 5 seeds: one dropped at each end
+            self.assertAlmostEqual(float(row["final_return_iqm"]), statistics.fmean(middle), delta=1e-9)
+            lo, hi = float(row["ci95_low"]), float(row["ci95_high"])
+            self.assertLessEqual(min(finals), lo)
+            self.assertLess(lo, statistics.fmean(finals))
+            self.assertLess(statistics.fmean(finals), hi)
+            self.assertLessEqual(hi, max(finals))
+            ilo, ihi = independent_bootstrap(finals)
+            spread = max(finals) - min(finals)
+            self.assertAlmostEqual(lo, ilo, delta=0.03 * spread)
+            self.assertAlmostEqual(hi, ihi, delta=0.03 * spread)
+            frames = {synth.read_csv(d / "metrics.csv")[-1]["learning_frames"] for d in dirs}
+            self.assertEqual(row["learning_frames"], "/".join(sorted(frames)))
+
+    def test_paper_values_beside_ours(self):
+        lines = [l for l in (synth.SOURCE / "scripts/lans_tools/paper_table1.csv").read_text().splitlines()
+                 if l and not l.startswith("#")]
+        ref = {tuple(l.split(",")[:2]): tuple(float(x) for x in l.split(",")[2:]) for l in lines[1:]}
+        for row in self.table:
+            self.assertEqual((float(row["paper_mean"]), float(row["paper_spread"])),
+                             ref[(row["task"], row["method"])])
+        self.assertIn("| Async-Hopper | LANS | 5 |", (self.out / "table1.md").read_text())
+
+    def test_deterministic(self):
+        again = pathlib.Path(self.tmp.name) / "again"
+        synth.run([synth.REPORT, str(self.root), "--out", str(again)])
+        for name in ("table1.csv", "table1.md", "fig3.csv"):
+            self.assertEqual((again / name).read_bytes(), (self.out / name).read_bytes(), name)
+
+    def test_problems_reported(self):
+        for rel, word in (("async-hopper/lans/seed-9", "incomplete"), ("async-hopper/gru_sac/seed-8", "corrupt"),
+                          ("async-reacher/dae/seed-7", "corrupt"), ("async-reacher/lans/seed-6", "excluded")):
+            self.assertIn(rel, self.md, rel)
+            self.assertRegex(self.result.stderr, rf"{word}.*{re.escape(rel)}")
+        self.assertRegex(self.md, r"async-reacher/lans/seed-6: differs in lans_c")
+        self.assertIn("last evaluation at rollout 6 of 8", self.md)
+
+    def test_curvature_normalised_by_gru_sac(self):
+        rows = synth.read_csv(self.out / "fig3.csv")
+        self.assertEqual(len(rows), 2 * len(TASKS))
+        pattern = re.compile(r"_F = (\S+) \(")
+        for row in rows:
+            def curv(method):
+                return [float(pattern.search((self.root / row["task"] / method / f"seed-{s}" /
+                                              "diagnostics.txt").read_text()).group(1)) for s in SEEDS]
+            base = statistics.fmean(curv("gru_sac"))
+            mine = curv(row["method"])
+            self.assertAlmostEqual(float(row["normalised_mean"]), statistics.fmean(mine) / base, delta=1e-12)
+            self.assertAlmostEqual(float(row["normalised_std"]), statistics.stdev(mine) / base, delta=1e-12)
+            if row["method"] == "gru_sac":
+                self.assertAlmostEqual(float(row["normalised_mean"]), 1.0, delta=1e-12)
+
+    def test_pictures(self):
+        names = [f"fig2-{t}.png" for t in TASKS] + ["fig3.png"] + [f"robustness-{t}.png" for t in TASKS]
+        for name in names:
+            path = self.out / name
+            self.assertGreater(path.stat().st_size, 15000, name)
+            h, w, colours, flat = synth.png_stats(path)
+            self.assertGreaterEqual((h, w), (400, 500), name)
+            self.assertGreater(colours, 50, name)
+            self.assertIn(f"({name})", self.md)
+            # LANS (tab:blue) and GRU+SAC (tab:orange) are drawn in every picture.
+            self.assertGreater(synth.fraction_near(flat, (31, 119, 180), 20), 1e-4, name)
+            self.assertGreater(synth.fraction_near(flat, (255, 127, 14), 20), 1e-4, name)
+            if not name.startswith("fig3"):
+                self.assertGreater(synth.fraction_near(flat, (44, 160, 44), 20), 1e-4, name)  # DAE
+
+    def test_missing_diagnostics_listed(self):
+        tmp = pathlib.Path(self.tmp.name)
+        synth.write_run(tmp / "few/async-ant/lans/seed-1", env="async-ant", method="lans", seed=1)
+        synth.write_run(tmp / "few/async-ant/gru_sac/seed-1", env="async-ant", method="gru_sac", seed=1, curvature=0.2)
+        r = synth.run([synth.REPORT, str(tmp / "few"), "--out", str(tmp / "few-out")])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = (tmp / "few-out/report.md").read_text()
+        self.assertIn("async-ant/lans/seed-1: no diagnostics.txt", md)
+        self.assertIn("async-ant/gru_sac/seed-1: no robustness.csv", md)
+        row = synth.read_csv(tmp / "few-out/table1.csv")[0]
+        self.assertTrue(math.isnan(float(row["final_return_std"])))  # one seed: no std
+
+    def test_no_runs_is_an_error(self):
+        empty = pathlib.Path(self.tmp.name) / "empty"
+        empty.mkdir()
+        r = synth.run([synth.REPORT, str(empty), "--out", str(empty / "out")])
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("no run directory", r.stderr)
+        r = synth.run([synth.REPORT, str(empty / "nope"), "--out", str(empty / "out")])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("nope", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
