@@ -36,7 +36,7 @@ function(lans_add_compile_test name source mode)
 endfunction()
 
 # One folder per include domain; each folder's CMakeLists.txt registers its own tests.
-foreach(dir core space env renewal amdp noise nn sac analysis mujoco compile_fail consumer)
+foreach(dir core space env renewal amdp noise nn sac analysis mujoco compile_fail consumer tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

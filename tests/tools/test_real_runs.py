@@ -1,0 +1,168 @@
+"""lans-sweep and lans-report on tiny real point-mass runs of lans-train (LANS_TRAIN, passed by ctest)."""
+
+import os
+import pathlib
+import re
+import signal
+import statistics
+import subprocess
+import tempfile
+import time
+import unittest
+
+import synth
+
+TINY = """\
+root = "{root}"
+methods = ["lans", "gru_sac"]
+seeds = [{seeds}]
+[budget]
+rollouts = {rollouts}
+grad_steps = 5
+[set]
+eval_every = 5
+eval_episodes = 2
+{extra}
+[tasks."point-mass"]
+"""
+
+
+def metrics_without_wall_time(path):
+    return [line.rsplit(",", 1)[0] for line in pathlib.Path(path).read_text().splitlines()]
+
+
+class RealRuns(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.lans_train = synth.lans_train()
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.dir = pathlib.Path(cls.tmp.name)
+        # lans-train, except that `evaluate` fails (exit 3): a step failing after a finished training.
+        cls.wrapper = cls.dir / "lans-train-no-evaluate"
+        cls.wrapper.write_text(f'#!/bin/sh\n[ "$1" = evaluate ] && {{ echo "no evaluate here" >&2; exit 3; }}\n'
+                               f'exec {cls.lans_train} "$@"\n')
+        cls.wrapper.chmod(0o755)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def sweep(self, name, rollouts=3, seeds="1, 2", extra=""):
+        path = self.dir / f"{name}.toml"
+        path.write_text(TINY.format(root=self.dir / name, rollouts=rollouts, seeds=seeds, extra=extra))
+        return path
+
+    def run_sweep(self, path, lans_train=None, *more):
+        return synth.run([synth.SWEEP, "run", str(path), "--lans-train", str(lans_train or self.lans_train), *more])
+
+    def status(self, path):
+        r = synth.run([synth.SWEEP, "status", str(path)])
+        return {l.split()[0]: l.split(None, 1)[1] for l in r.stdout.splitlines()[:-1]}
+
+    def test_sweep_then_report(self):
+        path = self.sweep("full", extra='[evaluate]\nomegas = [0.3]\n[diagnose]\nobservations = 50\n')
+        first = self.run_sweep(path, self.wrapper)
+        # evaluate fails in every cell: reported with cell, status and log; diagnose still runs.
+        self.assertEqual(first.returncode, 1, first.stderr)
+        for cell in ("point-mass/lans/seed-1", "point-mass/gru_sac/seed-2"):
+            self.assertRegex(first.stderr, rf"{cell} evaluate failed with exit status 3; log \S+stderr.log")
+            log = re.search(rf"{cell} evaluate failed with exit status 3; log (\S+)", first.stderr).group(1)
+            self.assertIn("no evaluate here", pathlib.Path(log).read_text())
+        st = self.status(path)
+        self.assertEqual(len(st), 4)
+        for cell, line in st.items():
+            self.assertTrue(line.startswith("failed"), line)
+            self.assertIn("evaluate exited 3", line)
+        root = self.dir / "full" / "point-mass"
+        for d in root.glob("*/seed-*"):
+            self.assertTrue((d / "diagnostics.txt").exists(), d)
+            self.assertIn("==== ", (d / "lans-train.stdout.log").read_text())
+        # The report: Table 1 from the last metrics rows, recomputed here with the csv module.
+        out = self.dir / "full-report"
+        r = synth.run([synth.REPORT, str(self.dir / "full"), "--out", str(out)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = {row["method"]: row for row in synth.read_csv(out / "table1.csv")}
+        self.assertEqual(set(rows), {"lans", "gru_sac"})
+        for method, row in rows.items():
+            finals = [synth.final_return(root / method / f"seed-{s}") for s in (1, 2)]
+            self.assertAlmostEqual(float(row["final_return_mean"]), statistics.fmean(finals), delta=1e-9)
+            self.assertAlmostEqual(float(row["final_return_std"]), statistics.stdev(finals), delta=1e-9)
+            self.assertEqual(row["learning_frames"], synth.read_csv(root / method / "seed-1/metrics.csv")[-1]
+                             ["learning_frames"])
+            self.assertEqual(row["rollouts"], "3")
+        for name in ("fig2-point-mass.png", "fig3.png"):
+            h, w, colours, flat = synth.png_stats(out / name)
+            self.assertGreater(colours, 50, name)
+            self.assertGreater(synth.fraction_near(flat, (31, 119, 180), 20), 1e-4, name)
+        self.assertIn("no robustness.csv", (out / "report.md").read_text())
+
+    def test_rerun_is_a_no_op(self):
+        path = self.sweep("noop", seeds="1")
+        self.assertEqual(self.run_sweep(path).returncode, 0)
+        before = {p: p.stat().st_mtime_ns for p in (self.dir / "noop").rglob("*") if p.is_file()}
+        marker = self.dir / "called"
+        stub = self.dir / "stub"
+        stub.write_text(f"#!/bin/sh\ntouch {marker}\nexit 1\n")
+        stub.chmod(0o755)
+        again = self.run_sweep(path, stub)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn("nothing to do", again.stderr)
+        self.assertFalse(marker.exists(), "a finished sweep ran lans-train")
+        after = {p: p.stat().st_mtime_ns for p in (self.dir / "noop").rglob("*") if p.is_file()}
+        self.assertEqual(before, after)
+        self.assertTrue(all(l.startswith("done") for l in self.status(path).values()))
+
+    def test_killed_sweep_resumes_to_the_same_csv(self):
+        path = self.sweep("killed", rollouts=60, seeds="1")
+        cell = self.dir / "killed/point-mass/lans/seed-1"
+        p = subprocess.Popen([synth.PYTHON, synth.SWEEP, "run", str(path), "--lans-train", self.lans_train],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if (cell / "checkpoint.bin").exists() and len(metrics_without_wall_time(cell / "metrics.csv")) > 4:
+                break
+            time.sleep(0.01)
+        os.killpg(p.pid, signal.SIGKILL)  # the sweep and its lans-train, mid-run
+        p.wait()
+        self.assertTrue(self.status(path)["point-mass/lans/seed-1"].startswith("partial"))
+        r = self.run_sweep(path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(self.status(path)["point-mass/lans/seed-1"].startswith("done"))
+        ref = self.dir / "killed-reference"
+        subprocess.run([self.lans_train, "--env", "point-mass", "--method", "lans", "--seed", "1", "--out", str(ref),
+                        "--rollouts", "60", "--grad-steps", "5", "--set", "eval_every=5", "--set", "eval_episodes=2",
+                        "--quiet"], check=True, capture_output=True, timeout=120)
+        self.assertEqual(metrics_without_wall_time(cell / "metrics.csv"), metrics_without_wall_time(ref / "metrics.csv"))
+        self.assertEqual((cell / "config.txt").read_text(), (ref / "config.txt").read_text())
+        log = (cell / "lans-train.stdout.log").read_text()
+        self.assertEqual(log.count(" train: "), 2, log)  # the killed attempt's log was kept
+        self.assertIn("resuming", (cell / "lans-train.stderr.log").read_text())
+
+    def test_run_dead_before_first_checkpoint_restarts(self):
+        path = self.sweep("stale", seeds="1")
+        cell = self.dir / "stale/point-mass/lans/seed-1"
+        cell.mkdir(parents=True)
+        (cell / "config.txt").write_text("env = point-mass\nmethod = lans\nseed = 1\nrollouts = 3\n")
+        (cell / "metrics.csv").write_text(synth.HEADER + "\n")
+        (cell / "lans-train.stdout.log").write_text("old attempt\n")
+        r = self.run_sweep(path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(all(l.startswith("done") for l in self.status(path).values()))
+        self.assertTrue((cell / "lans-train.stdout.log").read_text().startswith("old attempt\n"))
+
+    def test_failed_training_is_reported_and_the_sweep_goes_on(self):
+        path = self.sweep("bad", seeds="1", extra="")
+        text = path.read_text().replace('[tasks."point-mass"]', '[tasks."point-mass"]\n[tasks."point-mass".set]\n'
+                                        'no_such_key = 1')
+        path.write_text(text)
+        r = self.run_sweep(path)
+        self.assertEqual(r.returncode, 1)
+        for cell in ("point-mass/lans/seed-1", "point-mass/gru_sac/seed-1"):
+            self.assertRegex(r.stderr, rf"{cell} train failed with exit status 2; log \S+")
+            self.assertTrue(self.status(path)[cell].startswith("failed"))
+        log = re.search(r"lans/seed-1 train failed with exit status 2; log (\S+)", r.stderr).group(1)
+        self.assertIn("no_such_key", pathlib.Path(log).read_text())
+
+
+if __name__ == "__main__":
+    unittest.main()

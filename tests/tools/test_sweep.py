@@ -1,0 +1,166 @@
+"""lans-sweep without lans-train: sweep-file validation, status of synthetic cells, the Slurm script."""
+
+import pathlib
+import subprocess
+import tempfile
+import textwrap
+import unittest
+
+import synth
+
+GOOD = """\
+root = "{root}"
+methods = ["lans", "gru_sac"]
+seeds = [1, 2]
+renewal = "gamma"
+[budget]
+rollouts = 8
+grad_steps = 10
+[set]
+eval_every = 20
+[tasks."async-hopper"]
+[tasks."async-hopper".set]
+lans_c = 0.1
+[tasks."point-mass"]
+renewal = "bernoulli(0.5)"
+[evaluate]
+omegas = [0.39, 0.1]
+sync = true
+[slurm]
+max_parallel = 3
+"""
+
+
+class SweepFiles(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = pathlib.Path(self.tmp.name)
+        self.root = self.dir / "runs"
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def sweep_file(self, text, name="s.toml"):
+        path = self.dir / name
+        path.write_text(text.format(root=self.root))
+        return path
+
+    def status(self, path):
+        r = synth.run([synth.SWEEP, "status", str(path)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return {line.split()[0]: line.split(None, 1)[1] for line in r.stdout.splitlines()[:-1]}
+
+    def test_bad_files_name_file_key_and_value(self):
+        def swap(old, new):
+            return lambda t: t.replace(old, new, 1)
+
+        def add(line):
+            return lambda t: line + "\n" + t
+
+        cases = [
+            (swap('"gru_sac"]', '"sac"]'), "methods", "'sac'"),
+            (swap("seeds = [1, 2]", "seeds = [1, -2]"), "seeds", "-2"),
+            (swap("seeds = [1, 2]", "seeds = [1, 1]"), "seeds", "twice"),
+            (swap("rollouts = 8", "rollouts = 0"), "budget.rollouts", "0"),
+            (swap("rollouts = 8", 'rollouts = "8"'), "budget.rollouts", "'8'"),
+            (swap("rollouts = 8", "rolouts = 8"), "budget.rolouts", "not a known key"),
+            (swap("eval_every = 20", "rollouts = 3"), "set.rollouts", "[budget] rollouts"),
+            (swap("lans_c = 0.1", "lans_c = [0.1]"), "tasks.async-hopper.set.lans_c", "[0.1]"),
+            (swap('[tasks."point-mass"]', '[tasks."async-hoper"]'), "tasks.async-hoper", "not a task"),
+            (swap("omegas = [0.39, 0.1]", "omegas = [0.39, 1.5]"), "evaluate.omegas", "1.5"),
+            (lambda t: t + '[diagnose]\nwhat = "all"\n', "diagnose.what", "'all'"),
+            (swap("max_parallel = 3", 'time = "soon"'), "slurm.time", "'soon'"),
+            (swap("max_parallel = 3", "max_parallel = 0"), "slurm.max_parallel", "0"),
+            (add("colour = 3"), "colour", "not a known key"),
+            (swap('root = "{root}"', 'root = 5'), "root", "5"),
+        ]
+        for mutate, key, value in cases:
+            with self.subTest(key=key, value=value):
+                text = mutate(GOOD)
+                self.assertNotEqual(text, GOOD)
+                path = self.sweep_file(text)
+                r = synth.run([synth.SWEEP, "status", str(path)])
+                self.assertEqual(r.returncode, 2, (text, r.stdout, r.stderr))
+                self.assertIn(str(path), r.stderr)
+                self.assertIn(f"`{key}`", r.stderr)
+                self.assertIn(value, r.stderr)
+        self.assertEqual(synth.run([synth.SWEEP, "status", str(self.sweep_file(GOOD))]).returncode, 0)
+
+    def test_not_toml_and_missing(self):
+        r = synth.run([synth.SWEEP, "status", str(self.sweep_file("root = [", "broken.toml"))])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("broken.toml: is not valid TOML", r.stderr)
+        r = synth.run([synth.SWEEP, "status", str(self.dir / "absent.toml")])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("absent.toml: cannot be read", r.stderr)
+
+    def test_status_of_done_partial_not_started_failed(self):
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", ""))
+        hop = self.root / "async-hopper"
+        synth.write_run(hop / "lans/seed-1", env="async-hopper", seed=1, rollouts=8)
+        synth.write_run(hop / "lans/seed-2", env="async-hopper", seed=2, rollouts=8, finished=False)
+        synth.write_run(hop / "gru_sac/seed-1", env="async-hopper", method="gru_sac", seed=1, rollouts=8)
+        (hop / "gru_sac/seed-1/metrics.csv").unlink()  # killed before its first evaluation was written
+        failed = self.root / ".lans-sweep/failed/async-hopper/gru_sac/seed-2.train.txt"
+        failed.parent.mkdir(parents=True)
+        failed.write_text("step train\nexit 2\nlog somewhere.log\n")
+        corrupt = self.root / "point-mass/lans/seed-1"
+        synth.write_run(corrupt, env="point-mass", seed=1)
+        (corrupt / "metrics.csv").write_text("nonsense\n")
+        st = self.status(path)
+        self.assertTrue(st["async-hopper/lans/seed-1"].startswith("done"))
+        self.assertIn("complete", st["async-hopper/lans/seed-1"])
+        self.assertTrue(st["async-hopper/lans/seed-2"].startswith("partial"))
+        self.assertIn("rollout 6 of 8", st["async-hopper/lans/seed-2"])
+        self.assertTrue(st["async-hopper/gru_sac/seed-1"].startswith("partial"))
+        self.assertTrue(st["async-hopper/gru_sac/seed-2"].startswith("failed"))
+        self.assertIn("exited 2", st["async-hopper/gru_sac/seed-2"])
+        self.assertTrue(st["point-mass/lans/seed-1"].startswith("corrupt"))
+        self.assertTrue(st["point-mass/gru_sac/seed-2"].startswith("not started"))
+        self.assertEqual(len(st), 8)
+
+    def test_done_cell_waits_for_evaluation(self):
+        path = self.sweep_file(GOOD)
+        d = self.root / "async-hopper/lans/seed-1"
+        synth.write_run(d, env="async-hopper", seed=1, rollouts=8)
+        self.assertIn("to do: evaluate", self.status(path)["async-hopper/lans/seed-1"])
+        synth.write_run(self.dir / "tmp-rob", robustness=[(0.39, 1.0), (1, 2.0)])
+        (d / "robustness.csv").write_bytes((self.dir / "tmp-rob/robustness.csv").read_bytes())
+        self.assertIn("complete", self.status(path)["async-hopper/lans/seed-1"])
+
+    def test_slurm_script_holds_only_unfinished_cells(self):
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", ""))
+        synth.write_run(self.root / "async-hopper/lans/seed-1", env="async-hopper", seed=1, rollouts=8)
+        stub = self.dir / "lans-train"
+        stub.write_text("#!/bin/sh\nexit 0\n")
+        stub.chmod(0o755)
+        r = synth.run([synth.SWEEP, "run", str(path), "--backend", "slurm", "--dry-run", "--lans-train", str(stub)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        script = r.stdout
+        self.assertIn("#SBATCH --array=0-6%3", script)
+        self.assertNotIn("name=async-hopper/lans/seed-1\n", script)
+        self.assertIn("name=async-hopper/lans/seed-2\n", script)
+        self.assertIn("--set lans_c=0.1", script)
+        self.assertIn("--renewal 'bernoulli(0.5)'", script)
+        self.assertIn("#SBATCH --requeue", script)
+        self.assertIn(f"#SBATCH --output={self.root.resolve()}/.lans-sweep/slurm/%x-%A_%a.out", script)
+        self.assertEqual(subprocess.run(["bash", "-n"], input=script, text=True).returncode, 0)
+        r = synth.run([synth.SWEEP, "run", str(path), "--backend", "slurm", "--dry-run", "--max-parallel", "1",
+                       "--lans-train", str(stub)])
+        self.assertIn("#SBATCH --array=0-6%1", r.stdout)
+
+    def test_root_override_and_help(self):
+        path = self.sweep_file(GOOD)
+        other = self.dir / "elsewhere"
+        synth.write_run(other / "async-hopper/lans/seed-1", env="async-hopper", seed=1, rollouts=8)
+        r = synth.run([synth.SWEEP, "status", str(path), "--root", str(other)])
+        self.assertIn(f"cells under {other}", r.stdout)
+        self.assertRegex(r.stdout, r"async-hopper/lans/seed-1\s+done")
+        for tool in (synth.SWEEP, synth.REPORT):
+            h = synth.run([tool, "--help"])
+            self.assertEqual(h.returncode, 0)
+            self.assertIn("usage:", h.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
