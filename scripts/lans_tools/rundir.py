@@ -2,8 +2,9 @@
 
 A run is *done* when the last row of metrics.csv has `rollouts` equal to config.txt's `rollouts`
 (lans-train evaluates after the last rollout). It is *partial* when checkpoint.bin or metrics.csv
-exists but it is not done, and *not started* when neither exists. A directory whose config.txt or
-metrics.csv cannot be parsed is *corrupt*; `RunDir.problem` says why.
+exists but it is not done, and *not started* when neither exists. A directory whose config.txt is
+missing (lans-train could not resume it) or whose config.txt or metrics.csv cannot be parsed is
+*corrupt*; `RunDir.problem` says why.
 """
 
 from __future__ import annotations

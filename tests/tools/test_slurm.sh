@@ -48,6 +48,8 @@ wait_for() {  # seconds description command...
   local end=$(( $(date +%s) + limit ))
   until "$@" >/dev/null 2>&1; do
     [ "$(date +%s)" -lt "$end" ] || die "timed out after ${limit}s waiting for $what"
+    local p
+    for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null || die "a daemon (pid $p) exited while waiting for $what"; done
     sleep 0.2
   done
 }
