@@ -7,6 +7,7 @@ import signal
 import statistics
 import subprocess
 import tempfile
+import textwrap
 import time
 import unittest
 
@@ -95,6 +96,38 @@ class RealRuns(unittest.TestCase):
             self.assertGreater(colours, 50, name)
             self.assertGreater(synth.fraction_near(flat, (31, 119, 180), 20), 1e-4, name)
         self.assertIn("no robustness.csv", (out / "report.md").read_text())
+
+    def test_evaluate_step_and_robustness_figure(self):
+        # A stand-in for `lans-train evaluate` (not in lans-train yet): records its arguments and writes
+        # robustness.csv in the agreed format; everything else is the real lans-train.
+        calls = self.dir / "evaluate-calls"
+        fake = self.dir / "lans-train-fake-evaluate"
+        fake.write_text(textwrap.dedent(f"""\
+            #!/bin/sh
+            if [ "$1" = evaluate ]; then
+              echo "$@" >>{calls}
+              run=$3
+              printf 'kind,omega,mean,std,stderr,episodes\\nomega,0.3,-20.5,3,1,4\\nomega,0.1,-40.25,5,2,4\\nsync,1,-10,1,0.5,4\\n' >"$run/robustness.csv"
+              exit 0
+            fi
+            exec {self.lans_train} "$@"
+            """))
+        fake.chmod(0o755)
+        path = self.sweep("rob", extra="[evaluate]\nomegas = [0.3, 0.1]\nsync = true\nepisodes = 4\n")
+        r = self.run_sweep(path, fake)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = calls.read_text().splitlines()
+        self.assertEqual(len(lines), 4)
+        for line in lines:
+            self.assertRegex(line, r"^evaluate --run \S+/point-mass/\w+/seed-\d --episodes 4 --omega 0.3,0.1 --sync$")
+        self.assertTrue(all("complete" in l for l in self.status(path).values()))
+        self.assertEqual(self.run_sweep(path, fake).returncode, 0)
+        self.assertEqual(len(calls.read_text().splitlines()), 4)  # evaluated cells are not evaluated again
+        out = self.dir / "rob-report"
+        self.assertEqual(synth.run([synth.REPORT, str(self.dir / "rob"), "--out", str(out)]).returncode, 0)
+        h, w, colours, flat = synth.png_stats(out / "robustness-point-mass.png")
+        self.assertGreater(colours, 50)
+        self.assertGreater(synth.fraction_near(flat, (255, 127, 14), 20), 1e-4)
 
     def test_rerun_is_a_no_op(self):
         path = self.sweep("noop", seeds="1")
