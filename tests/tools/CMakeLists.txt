@@ -3,8 +3,8 @@
 set(LANS_TOOLS_PYTHON /usr/bin/python3)
 set(_tools_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_test(NAME tools_sweep COMMAND ${LANS_TOOLS_PYTHON} -m unittest -v test_sweep WORKING_DIRECTORY ${_tools_dir})
-add_test(NAME tools_report COMMAND ${LANS_TOOLS_PYTHON} -m unittest -v test_report WORKING_DIRECTORY ${_tools_dir})
+add_test(NAME tools_sweep COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_sweep WORKING_DIRECTORY ${_tools_dir})
+add_test(NAME tools_report COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_report WORKING_DIRECTORY ${_tools_dir})
 set_tests_properties(tools_sweep PROPERTIES LABELS "tools" TIMEOUT 120)
 set_tests_properties(tools_report PROPERTIES LABELS "tools" TIMEOUT 180)
 
@@ -14,7 +14,7 @@ function(lans_tools_add_program_tests python tools_dir source_dir)
   if(NOT TARGET lans-train)
     return()
   endif()
-  add_test(NAME tools_real_runs COMMAND ${python} -m unittest -v test_real_runs
+  add_test(NAME tools_real_runs COMMAND ${python} -B -m unittest -v test_real_runs
            WORKING_DIRECTORY ${tools_dir})
   set_tests_properties(tools_real_runs PROPERTIES LABELS "tools" TIMEOUT 300
                        ENVIRONMENT "LANS_TRAIN=$<TARGET_FILE:lans-train>")

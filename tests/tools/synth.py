@@ -27,7 +27,7 @@ def lans_train() -> str:
 
 def run(argv, **kw) -> subprocess.CompletedProcess:
     """Runs a tool with Debian's interpreter, capturing text output."""
-    return subprocess.run([PYTHON, *argv], capture_output=True, text=True, timeout=kw.pop("timeout", 120), **kw)
+    return subprocess.run([PYTHON, "-B", *argv], capture_output=True, text=True, timeout=kw.pop("timeout", 120), **kw)
 
 
 def write_run(d, env="async-hopper", method="lans", seed=1, rollouts=8, evals_every=2, grad_steps=10,
