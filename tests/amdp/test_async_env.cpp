@@ -26,7 +26,7 @@ TEST_CASE_TEMPLATE("async_env: the paper's setting, exact and measured ω (Prop.
     const auto r = amdp.step(u);
     for (int i = 0; i < 2; ++i) {
       hits[static_cast<std::size_t>(i)] += r.observation.received[i];
-      // The cap bounds δ (NOTES item 2).
+      // The cap bounds δ (docs/paper-readings.md §2).
       CHECK(r.observation.delta[i] <= 4);
     }
   }

@@ -249,7 +249,7 @@ TEST_CASE_TEMPLATE("linear policy: (a) equals sampled (b) exactly and Eq. 39/40 
     // π(o*) − E π = W (Δ − E Δ) exactly: the two sides coincide draw by draw (float: rounding of π and J).
     const double tol_same = std::is_same_v<T, float> ? 2e-4 : 1e-9;
     CHECK(e.variance == doctest::Approx(e.trace_sampled).epsilon(tol_same));
-    // Model side: Eq. 40 with the squared Δ (NOTES item 8), and the exact enumeration equals it.
+    // Model side: Eq. 40 with the squared Δ (docs/paper-readings.md §8), and the exact enumeration equals it.
     const Eigen::VectorXd delta = (prev - o).template cast<double>();
     const double model = eq40(weights(), delta, p);
     CHECK(e.trace_model == doctest::Approx(model).epsilon(tol_same));

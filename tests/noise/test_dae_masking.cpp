@@ -17,7 +17,7 @@ TEST_CASE_TEMPLATE("dae_masking: zeroes a fraction ν of value coordinates, time
   const auto recorded = lans_test::cut_batch(ep, 32, 64, g);
   auto batch = recorded;
   lans::dae_masking(0.5).apply(batch, g);
-  // δ and the received mask are untouched (NOTES item 7).
+  // δ and the received mask are untouched (docs/paper-readings.md §7).
   CHECK((batch.delta == recorded.delta).all());
   CHECK((batch.received == recorded.received).all());
   long zeroed = 0, changed_nonzero = 0;

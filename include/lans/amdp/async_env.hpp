@@ -24,7 +24,7 @@
 
 namespace lans {
 
-/// @brief What a channel shows at t = 0 (NOTES item 3).
+/// @brief What a channel shows at t = 0 (docs/paper-readings.md §3).
 enum class episode_start {
   all_read,    ///< every channel is read at reset (default: sensors initialise)
   stationary,  ///< each channel starts in its renewal equilibrium: P(reading at t) = λ for every t

@@ -28,7 +28,7 @@ template <AsyncMdp A>
   if (omega > omega_target * (1.0 + 1e-12)) {
     throw_invalid(where, "omega", omega,
                   "exceeds the target's omega = " + detail::format_value(omega_target) +
-                      ": noisier-than-target only (NOTES item 6)");
+                      ": noisier-than-target only (docs/paper-readings.md §6)");
   }
   if (!(omega > 0.0)) throw_invalid(where, "omega", omega, "must be positive (omega = 0 is never observed)");
   return std::min(1.0, omega / omega_target);

@@ -1,13 +1,13 @@
 /// @file jacobian_penalty.hpp
 /// @brief Prop. 2 / Prop. 5 as a measurement: the variance of the policy under a noise process G versus the
-/// Jacobian penalty tr(J Σ_G Jᵀ), both estimated on recorded observations (NOTES item 9).
+/// Jacobian penalty tr(J Σ_G Jᵀ), both estimated on recorded observations (docs/paper-readings.md §9).
 ///
 /// For an observation o and a perturbation o* ~ G(o), Δ = o* − o:
 ///
 ///  (a) L_LANS(o) = E ‖π(o*) − E π(o*)‖² (Eq. 29), by Monte Carlo over N draws (divisor N − 1);
 ///  (b) tr(J_π(o) Σ_G(o) J_π(o)ᵀ) (Eq. 30) with J the central-difference Jacobian at o, and Σ_G either
 ///      the sample covariance of the same N draws of Δ ("sampled") or the covariance the noise model
-///      states ("model"; Eq. 39 with the squared Δ_i of NOTES item 8 for hold_last_perturbation).
+///      states ("model"; Eq. 39 with the squared Δ_i of docs/paper-readings.md §8 for hold_last_perturbation).
 ///
 /// Prop. 5 says (a) = (b) + o(‖Δ‖²) for C¹ policies; for C² policies the relative gap is O(‖Δ‖), from the
 /// covariance of JΔ with the quadratic term ½ ΔᵀHΔ. For a linear policy (a) equals the sampled (b) exactly
@@ -184,7 +184,7 @@ class hold_last_perturbation {
   mutable std::vector<char> flips_;
 };
 
-/// @brief One LANS step (Eq. 6, NOTES item 5): draw c_b ~ U[c, 1] once, then each group falls back to õ with
+/// @brief One LANS step (Eq. 6, docs/paper-readings.md §5): draw c_b ~ U[c, 1] once, then each group falls back to õ with
 /// probability 1 − c_b.
 ///
 /// The shared c_b correlates the groups: with q = 1 − c_b ~ U[0, 1 − c], Σ_G(o)_ij = Δ_i Δ_j q̄ (1 − q̄) within

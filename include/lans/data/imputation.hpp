@@ -1,5 +1,5 @@
 /// @file imputation.hpp
-/// @brief Hold-last imputation (Sec. 3.2, Algorithm 1, NOTES item 4): ⊥ ← s_{t−δ}, recomputing δ.
+/// @brief Hold-last imputation (Sec. 3.2, Algorithm 1, docs/paper-readings.md §4): ⊥ ← s_{t−δ}, recomputing δ.
 #pragma once
 
 #include "lans/data/sequence_batch.hpp"

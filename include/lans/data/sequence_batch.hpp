@@ -14,7 +14,7 @@ namespace lans {
 /// Every matrix has one column per (t, b) at index t·B + b, so the time slice t is the contiguous
 /// block `cols(t*B, B)`; this is the layout of `lans::nn` sequence batches. `prefix_*` hold each
 /// sub-trajectory's state just before its first step (t = −1): its hold-last values and δ, so that
-/// imputation can be recomputed after masking (NOTES item 5). For a sub-trajectory starting at an
+/// imputation can be recomputed after masking (docs/paper-readings.md §5). For a sub-trajectory starting at an
 /// episode's first step the prefix is ⊥ = 0 with δ = 0.
 template <class Scalar, SignaledSpace Space>
 struct sequence_batch {

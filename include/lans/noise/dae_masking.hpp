@@ -1,5 +1,5 @@
 /// @file dae_masking.hpp
-/// @brief DAE baseline (Sec. 5.2, NOTES item 7): time-unaware masking of input coordinates.
+/// @brief DAE baseline (Sec. 5.2, docs/paper-readings.md §7): time-unaware masking of input coordinates.
 #pragma once
 
 #include <string_view>

@@ -1,5 +1,5 @@
 /// @file gaussian_noise.hpp
-/// @brief GAUSSNOISE baseline (Sec. 5.2, NOTES item 7): additive Gaussian shifts of the inputs.
+/// @brief GAUSSNOISE baseline (Sec. 5.2, docs/paper-readings.md §7): additive Gaussian shifts of the inputs.
 #pragma once
 
 #include <string_view>

@@ -11,11 +11,11 @@
 
 namespace lans {
 
-/// @brief Eq. 6 with NOTES item 5: per sub-trajectory draw ω_b ~ U[c·ω̃, ω̃] and mask each received
+/// @brief Eq. 6 with docs/paper-readings.md §5: per sub-trajectory draw ω_b ~ U[c·ω̃, ω̃] and mask each received
 /// reading with probability (ω̃ − ω_b)/ω̃; then recompute δ and the hold-last values.
 ///
 /// Since ω_b/ω̃ ~ U[c, 1], ω̃ itself is not needed: the keep probability c_b is drawn from U[c, 1].
-/// Masking a renewal process is thinning, so sub-trajectory b is a sample of A[ω_b] (NOTES item 6).
+/// Masking a renewal process is thinning, so sub-trajectory b is a sample of A[ω_b] (docs/paper-readings.md §6).
 /// c = 1 changes nothing; smaller c simulates heavier loss. Already-null readings stay null.
 class lans_masking {
  public:
