@@ -30,7 +30,7 @@ void check_exact_identities(const R& r) {
   for (int k = 1; k <= kmax; ++k) {
     const double p = r.pmf(k);
     CHECK(p >= 0.0);
-    // Product form of Eq. 11 (NOTES item 1).
+    // Product form of Eq. 11 (docs/paper-readings.md §1).
     CHECK(lans::renewal::pmf_from_hazard(r, k) == doctest::Approx(p).epsilon(1e-9));
     CHECK(r.survival(k) == doctest::Approx(r.survival(k - 1) - p).epsilon(1e-9).scale(1.0));
     total += p;
@@ -111,7 +111,7 @@ void check_long_run_rate(const R& r, int steps, std::uint64_t seed) {
   CHECK(std::abs(frac - r.rate()) < 5.0 * sd + 1.0 / steps);
 }
 
-// Stationary start (NOTES item 3): P(reading at t) = λ for every t, not only asymptotically. Each of
+// Stationary start (docs/paper-readings.md §3): P(reading at t) = λ for every t, not only asymptotically. Each of
 // `episodes` independent starts gives one Bernoulli(λ) per t; 5 binomial standard deviations.
 template <class R>
 void check_stationary_start(const R& r, int episodes, int horizon, std::uint64_t seed) {

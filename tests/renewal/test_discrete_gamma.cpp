@@ -10,7 +10,7 @@
 using lans::renewal::discrete_gamma;
 using lans::renewal::truncation;
 
-TEST_CASE("discrete_gamma: the paper's setting gives the NOTES item 2 rates") {
+TEST_CASE("discrete_gamma: the paper's setting gives the docs/paper-readings.md §2 rates") {
   const auto capped = discrete_gamma::paper();
   // E[Δ] = 2 + e^-1 + e^-2 + e^-3 exactly for Gamma(1,1) = Exp(1).
   const double mu = 2.0 + std::exp(-1.0) + std::exp(-2.0) + std::exp(-3.0);

@@ -11,14 +11,14 @@
 
 namespace lans::renewal {
 
-/// @brief How the Gamma variable is truncated to `cap` null steps (NOTES item 2).
+/// @brief How the Gamma variable is truncated to `cap` null steps (docs/paper-readings.md §2).
 enum class truncation {
   cap,        ///< N = min(cap, ceil(X)): the paper's default, λ = 0.39170 for Gamma(1,1), cap 4
   condition,  ///< N = ceil(X) conditioned on X < cap: λ = 0.39883 for Gamma(1,1), cap 4
 };
 
 /// @brief Renewal process whose null run after each reading is N = ceil(X), X ~ Gamma(shape, scale),
-/// truncated to at most `cap` steps; the interval is Δ = 1 + N ∈ {2, …, cap + 1} (NOTES item 2).
+/// truncated to at most `cap` steps; the interval is Δ = 1 + N ∈ {2, …, cap + 1} (docs/paper-readings.md §2).
 ///
 /// This is the reading of "Gamma(1,1), truncated to δ ≤ 4, ω ≈ 0.39" that matches the paper's ω:
 /// δ never exceeds `cap`, and λ = 1/E[Δ] is computed exactly from the incomplete gamma function.

@@ -1,5 +1,5 @@
 /// @file thinned.hpp
-/// @brief Thinning: keep each reading of a renewal process with probability c (NOTES item 6, Eq. 5).
+/// @brief Thinning: keep each reading of a renewal process with probability c (docs/paper-readings.md §6, Eq. 5).
 #pragma once
 
 #include <algorithm>
@@ -26,7 +26,7 @@ struct thinning_options {
 };
 
 /// @brief The renewal process obtained from `R` by keeping each reading independently with
-/// probability c ∈ (0, 1]: again a renewal process, with rate exactly c·λ (NOTES item 6).
+/// probability c ∈ (0, 1]: again a renewal process, with rate exactly c·λ (docs/paper-readings.md §6).
 ///
 /// A kept interval is the sum of a Geometric(c) number of intervals of `R`, so μ_c = μ / c (Wald);
 /// `rate()` and `mean_interval()` are exact. Sampling draws intervals of `R` until one is kept and

@@ -92,7 +92,7 @@ inline std::string within(double expected, double tol) {
 /// Checked for k = 1 … K (K = max_interval() when bounded; otherwise the first k with P(Δ > k) ≤
 /// `tail` and (k + 1)·P(Δ > k) ≤ mean_tolerance·μ, at most `max_k`): pmf(k) ≥ 0; hazard(k) ∈ [0, 1];
 /// survival(k) = survival(k − 1) − pmf(k) and = 1 − Σ_{j≤k} pmf(j); the product form of Eq. 11,
-/// pmf(k) = hazard(k) ∏_{j<k} (1 − hazard(j)) (NOTES item 1); Σ pmf + P(Δ > K) = 1. Then
+/// pmf(k) = hazard(k) ∏_{j<k} (1 − hazard(j)) (docs/paper-readings.md §1); Σ pmf + P(Δ > K) = 1. Then
 /// mean_interval() against Σ_{k=0}^{K} P(Δ > k) (an unbounded law may exceed that by the unscanned
 /// tail, taken to be at most (K + 1)·P(Δ > K), true for tails decaying at least like k⁻²),
 /// rate()·mean_interval() = 1, max_interval() bounds the support (pmf and survival vanish past it);
@@ -144,7 +144,7 @@ template <RenewalProcess R>
       log.add("survival-sum", detail::at("survival", k), s, 1.0 - cdf.value(),
               "disagrees with 1 − Σ_{j≤k} pmf(j) = " + detail::within(1.0 - cdf.value(), tol));
     }
-    // Eq. 11 in the product form of NOTES item 1.
+    // Eq. 11 in the product form of docs/paper-readings.md §1.
     if (!(std::abs(p - h * alive) <= tol)) {
       log.add("eq11", detail::at("pmf", k), p, h * alive,
               "disagrees with hazard(k)·∏_{j<k}(1 − hazard(j)) = " + detail::within(h * alive, tol) +
