@@ -19,8 +19,8 @@ expect_error 'env = "moon-lander" is unknown' --env moon-lander --out "$work/a"
 expect_error 'method = "ppo" is unknown' --method ppo --out "$work/a"
 expect_error 'rollouts = -5 must be at least 0' --rollouts -5 --out "$work/a"
 expect_error 'grad_steps_per_rollout = -1' --grad-steps -1 --out "$work/a"
-expect_error 'lans_c (c) = 1.5 must lie in (0, 1]' --set lans_c=1.5 --out "$work/a"
-expect_error 'lans_c (c) = 0 must lie in (0, 1]' --set lans_c=0 --out "$work/a"
+expect_error 'lans_c = 1.5 must lie in (0, 1]' --set lans_c=1.5 --out "$work/a"
+expect_error 'lans_c = 0 must lie in (0, 1]' --set lans_c=0 --out "$work/a"
 expect_error 'unknown hyperparameter "gama"' --set gama=0.9 --out "$work/a"
 printf 'gamma = 0.9\nthis line is wrong\n' > "$work/bad.cfg"
 expect_error 'bad.cfg:2: expected key = value' --config "$work/bad.cfg" --out "$work/a"
@@ -47,4 +47,15 @@ out=$("$bin" diagnose --run "$work/run2" --what hessian 2>&1); rc=$?
 { [ $rc -ne 0 ] && grep -q 'what = "hessian" is unknown' <<< "$out"; } || { echo "FAIL: bad --what: $rc $out"; fail=1; }
 out=$("$bin" diagnose --run "$work/none" 2>&1); rc=$?
 { [ $rc -ne 0 ] && grep -q 'has no config.txt' <<< "$out"; } || { echo "FAIL: missing run: $rc $out"; fail=1; }
+# Evaluation across the noise spectrum: an omega above the target's is refused naming it; a valid call
+# writes one row per omega plus the synchronous task, the same numbers every time.
+out=$("$bin" evaluate --run "$work/run2" --omega 0.5 2>&1); rc=$?
+{ [ $rc -eq 2 ] && grep -q 'omega = 0.5 exceeds the target' <<< "$out"; } || { echo "FAIL: omega above target: $rc $out"; fail=1; }
+[ -e "$work/run2/robustness.csv" ] && { echo "FAIL: robustness.csv written for bad input"; fail=1; }
+ev=$("$bin" evaluate --run "$work/run2" --omega 0.3,0.1 --sync --episodes 2 2>&1) || { echo "FAIL: evaluate: $ev"; fail=1; }
+first=$(cat "$work/run2/robustness.csv" 2>/dev/null)
+"$bin" evaluate --run "$work/run2" --omega 0.3,0.1 --sync --episodes 2 > /dev/null 2>&1
+[ "$(head -1 <<< "$first")" = "kind,omega,mean,std,stderr,episodes" ] || { echo "FAIL: robustness.csv header: $first"; fail=1; }
+[ "$(grep -c '^omega,' <<< "$first")" -eq 2 ] && [ "$(grep -c '^sync,1,' <<< "$first")" -eq 1 ] || { echo "FAIL: robustness.csv rows: $first"; fail=1; }
+[ "$first" = "$(cat "$work/run2/robustness.csv")" ] || { echo "FAIL: evaluate is not reproducible"; fail=1; }
 exit $fail
