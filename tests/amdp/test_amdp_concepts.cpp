@@ -29,6 +29,8 @@ struct minimal {
   [[nodiscard]] const observation_type& observation() const { return a.observation(); }
   [[nodiscard]] const encoding_type& encoding() const { return a.encoding(); }
   [[nodiscard]] double omega() const { return a.omega(); }
+  [[nodiscard]] lans::episode_start start_mode() const { return a.start_mode(); }
+  [[nodiscard]] int sample_interval(int i, lans::rng& g) const { return a.sample_interval(i, g); }
   [[nodiscard]] action_type action_low() const { return a.action_low(); }
   [[nodiscard]] action_type action_high() const { return a.action_high(); }
 };

@@ -2,6 +2,7 @@
 // a sequence replay does, so noise-policy tests run on real AMDP data.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "lans/amdp/async_env.hpp"
@@ -56,6 +57,61 @@ lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_batch(
       batch.imputed.col(c) = o.imputed;
     }
   }
+  return batch;
+}
+
+// The recorded episodes of a batch's windows, as a noise policy reads them (lans::window_history).
+template <class A>
+class episode_history final : public lans::window_history<typename A::scalar_type> {
+ public:
+  using S = typename A::scalar_type;
+  std::vector<const recorded_episode<A>*> sources;  // one per window
+  lans::episode_start mode = lans::episode_start::all_read;
+  [[nodiscard]] int delta(int b, int channel, int frame) const override {
+    return at(b, frame).delta[channel];
+  }
+  [[nodiscard]] S value(int b, int coordinate, int frame) const override { return at(b, frame).imputed[coordinate]; }
+  [[nodiscard]] lans::episode_start start(int) const override { return mode; }
+
+ private:
+  const typename A::observation_type& at(int b, int frame) const {
+    return sources[static_cast<std::size_t>(b)]->obs[static_cast<std::size_t>(frame)];
+  }
+};
+
+// Window b of `eps[b]` starting at frame `starts[b]` (length L), with its history and prefix as a
+// replay cuts it; the prefix before frame 0 is ⊥ with δ_0 − 1 for a channel unread at a stationary start.
+template <class A>
+lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_windows(
+    const std::vector<recorded_episode<A>>& eps, const std::vector<int>& starts, int L, const A& amdp) {
+  const int B = static_cast<int>(eps.size());
+  lans::sequence_batch<typename A::scalar_type, typename A::space_type> batch;
+  batch.resize(B, L);
+  auto h = std::make_shared<episode_history<A>>();
+  h->mode = amdp.start_mode();
+  batch.window_start = starts;
+  for (int b = 0; b < B; ++b) {
+    const auto& ep = eps[static_cast<std::size_t>(b)];
+    const int w = starts[static_cast<std::size_t>(b)];
+    h->sources.push_back(&ep);
+    if (w == 0) {
+      batch.prefix_imputed.col(b).setZero();
+      batch.prefix_delta.col(b) = (ep.obs[0].delta - 1).max(0);
+    } else {
+      batch.prefix_imputed.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].imputed;
+      batch.prefix_delta.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].delta;
+    }
+    for (int t = 0; t < L; ++t) {
+      const auto& o = ep.obs[static_cast<std::size_t>(w + t)];
+      const auto c = batch.column(t, b);
+      batch.values.col(c) = o.values;
+      batch.received.col(c) = o.received;
+      batch.delta.col(c) = o.delta;
+      batch.imputed.col(c) = o.imputed;
+    }
+  }
+  batch.history = h;
+  batch.pre_episode_interval = [&amdp](int i, lans::rng& g) { return amdp.sample_interval(i, g); };
   return batch;
 }
 

@@ -26,3 +26,39 @@ TEST_CASE_TEMPLATE("recompute_imputation: equals the hold-last definition after 
   lans::recompute_imputation(batch);
   lans_test::check_against_brute_force(recorded, batch);
 }
+
+TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix; missing inputs are named") {
+  for (auto start : {lans::episode_start::all_read, lans::episode_start::stationary}) {
+    using env_t = lans::point_mass<double>;
+    using amdp_t = lans::async_env<env_t, lans::renewal::bernoulli>;
+    const amdp_t a(env_t(50), lans::renewal::bernoulli(0.4), {start});
+    lans::rng g(3);
+    std::vector<lans_test::recorded_episode<amdp_t>> eps;
+    for (int k = 0; k < 12; ++k) {
+      amdp_t copy = a;
+      eps.push_back(lans_test::record_episode(copy, g));
+    }
+    const std::vector<int> starts{0, 0, 0, 1, 2, 3, 5, 8, 13, 21, 30, 40};
+    const auto recorded = lans_test::cut_windows(eps, starts, 5, a);
+    auto thinned = recorded;
+    for (int b = 0; b < 12; ++b) lans::thin_prefix(thinned, b, 1.0, g);
+    CHECK((thinned.prefix_delta == recorded.prefix_delta).all());
+    CHECK(thinned.prefix_imputed == recorded.prefix_imputed);
+    // Recomputing from that prefix gives the recording back.
+    auto again = recorded;
+    lans::recompute_imputation(again);
+    CHECK((again.delta == recorded.delta).all());
+    CHECK(again.imputed == recorded.imputed);
+
+    auto no_history = recorded;
+    no_history.history.reset();
+    CHECK_THROWS_WITH_AS(lans::thin_prefix(no_history, 0, 0.5, g), doctest::Contains("has no history"),
+                         std::invalid_argument);
+    if (start == lans::episode_start::stationary) {
+      auto no_law = recorded;
+      no_law.pre_episode_interval = nullptr;
+      CHECK_THROWS_WITH_AS(lans::thin_prefix(no_law, 0, 1e-9, g), doctest::Contains("set the batch's pre_episode_interval"),
+                           std::invalid_argument);
+    }
+  }
+}

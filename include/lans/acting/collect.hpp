@@ -39,6 +39,7 @@ template <AsyncMdp A, StochasticPolicy P>
   const auto& enc = amdp.encoding();
   const int T = max_frames;
   rollout_of<A> r;
+  r.start = amdp.start_mode();
   r.imputed.resize(sd, T + 1);
   r.received.resize(nc, T + 1);
   r.delta.resize(nc, T + 1);

@@ -5,6 +5,7 @@
 #include <concepts>
 
 #include "lans/core/random.hpp"
+#include "lans/data/observation.hpp"
 #include "lans/space/space_concepts.hpp"
 
 namespace lans {
@@ -16,7 +17,8 @@ namespace lans {
 /// `encoding_type` (an `input_encoding` that reads `observation_type`) and `step_type` (with
 /// `observation`, `reward`, `terminated`, `truncated`); the constants `action_dim`, `history` and
 /// `input_dim`; `reset(lans::rng&)` and `step(action)`, `observation()`, `encoding()`, `omega()`,
-/// `action_low()` and `action_high()`. Nothing else: a user type with these members can be trained and
+/// `start_mode()` (what channels show at t = 0), `sample_interval(i, g)` (an interval of channel i's
+/// renewal process), `action_low()` and `action_high()`. Nothing else: a user type with these members can be trained and
 /// evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that `lans::at_omega`
 /// returns.
 template <class A>
@@ -44,6 +46,8 @@ concept AsyncMdp = requires {
   { ca.observation() } -> std::convertible_to<const typename A::observation_type&>;
   { ca.encoding() } -> std::convertible_to<const typename A::encoding_type&>;
   { ca.omega() } -> std::convertible_to<double>;
+  { ca.start_mode() } -> std::convertible_to<episode_start>;
+  { ca.sample_interval(0, g) } -> std::convertible_to<int>;
   { ca.action_low() } -> std::convertible_to<typename A::action_type>;
   { ca.action_high() } -> std::convertible_to<typename A::action_type>;
 };

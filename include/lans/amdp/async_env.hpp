@@ -24,12 +24,6 @@
 
 namespace lans {
 
-/// @brief What a channel shows at t = 0 (docs/paper-readings.md §3).
-enum class episode_start {
-  all_read,    ///< every channel is read at reset (default: sensors initialise)
-  stationary,  ///< each channel starts in its renewal equilibrium: P(reading at t) = λ for every t
-};
-
 /// @brief Run-time options of `async_env`.
 struct async_options {
   episode_start start = episode_start::all_read;  ///< see `episode_start`
@@ -149,6 +143,22 @@ class async_env {
 
   /// @brief How observations become network inputs (its δ scale is `options().delta_scale`).
   [[nodiscard]] const encoding_type& encoding() const noexcept { return encoding_; }
+
+  /// @brief How channels start an episode (`options().start`).
+  [[nodiscard]] episode_start start_mode() const noexcept { return options_.start; }
+
+  /// @brief Draws one inter-reading interval of channel i's renewal process from `g` (what came before
+  /// an episode with a stationary start, when masking must look past its first step).
+  [[nodiscard]] int sample_interval(int i, rng& g) const {
+    if (i < 0 || i >= n_channels)
+      throw_invalid("lans::async_env::sample_interval", "channel", i,
+                    "must lie in [0, " + std::to_string(n_channels) + ")");
+    int d = 0;
+    for_each_renewal([&](int c, const auto& r) {
+      if (c == i) d = r.sample_interval(g);
+    });
+    return d;
+  }
 
   /// @brief λ_i of every channel, exact.
   [[nodiscard]] std::array<double, static_cast<std::size_t>(n_channels)> rates() const {

@@ -6,6 +6,12 @@
 
 namespace lans {
 
+/// @brief What a channel shows at t = 0 (docs/paper-readings.md §3).
+enum class episode_start {
+  all_read,    ///< every channel is read at reset (default: sensors initialise)
+  stationary,  ///< each channel starts in its renewal equilibrium: P(reading at t) = λ for every t
+};
+
 /// @brief What the agent sees at one step of an AMDP (Def. 2).
 ///
 /// ⊥ is represented by `received[i] == false`; `values` holds 0 there (⊥ = 0, App. A.2).

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "lans/data/observation.hpp"
+
 namespace lans {
 
 /// @brief One recorded rollout: observations o_0 … o_T, actions a_0 … a_{T−1}, rewards, end flags.
@@ -19,6 +21,7 @@ struct rollout {
   Eigen::Matrix<float, ActionDim, Eigen::Dynamic> actions;             ///< a_t, network space
   Eigen::Matrix<float, 1, Eigen::Dynamic> rewards;                     ///< r_t, unscaled
   bool terminated = false;                                             ///< the last transition is absorbing
+  episode_start start = episode_start::all_read;                       ///< what channels showed at t = 0
   /// @brief Number of transitions T.
   [[nodiscard]] int transitions() const noexcept { return static_cast<int>(actions.cols()); }
 };

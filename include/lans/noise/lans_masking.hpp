@@ -11,12 +11,15 @@
 
 namespace lans {
 
-/// @brief Eq. 6 with docs/paper-readings.md §5: per sub-trajectory draw ω_b ~ U[c·ω̃, ω̃] and mask each received
-/// reading with probability (ω̃ − ω_b)/ω̃; then recompute δ and the hold-last values.
+/// @brief Eq. 6 with docs/paper-readings.md §5: per sub-trajectory draw ω_b ~ U[c·ω̃, ω̃] and mask each
+/// received reading with probability (ω̃ − ω_b)/ω̃; then recompute δ and the hold-last values.
 ///
 /// Since ω_b/ω̃ ~ U[c, 1], ω̃ itself is not needed: the keep probability c_b is drawn from U[c, 1].
-/// Masking a renewal process is thinning, so sub-trajectory b is a sample of A[ω_b] (docs/paper-readings.md §6).
-/// c = 1 changes nothing; smaller c simulates heavier loss. Already-null readings stay null.
+/// Masking a renewal process is thinning (docs/paper-readings.md §6). When the batch carries the
+/// history of its recordings (`sequence_batch::history`, as `sac::sequence_replay` provides) the
+/// readings before each window are thinned with the same c_b (`thin_prefix`) and an all-read reset
+/// reading is kept, so sub-trajectory b is an exact sample of A[ω_b] from its first step on; without a
+/// history the prefix is used as recorded. c = 1 changes nothing. Already-null readings stay null.
 class lans_masking {
  public:
   static constexpr std::string_view name = "lans";  ///< method name
@@ -29,11 +32,12 @@ class lans_masking {
   /// @brief Masks `batch` in place (Eq. 6) and recomputes its imputation.
   template <class Scalar, class Space>
   void apply(sequence_batch<Scalar, Space>& batch, rng& g) const {
-    if (c_ == 1.0) return;
     for (int b = 0; b < batch.batch; ++b) {
-      const double keep = random::uniform<double>(g, c_, 1.0);
+      const double keep = c_ == 1.0 ? 1.0 : random::uniform<double>(g, c_, 1.0);
+      if (batch.history != nullptr) thin_prefix(batch, b, keep, g);
       for (int t = 0; t < batch.length; ++t) {
         const Eigen::Index col = batch.column(t, b);
+        if (is_reset_reading(batch, b, t)) continue;
         for (int i = 0; i < Space::n_channels; ++i) {
           if (batch.received(i, col) && !random::bernoulli(g, keep)) batch.received(i, col) = false;
         }

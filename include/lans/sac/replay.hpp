@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <istream>
 #include <ostream>
 #include <sstream>
@@ -21,6 +22,22 @@
 
 namespace lans::sac {
 
+namespace detail {
+// The rollouts a batch's windows come from, as the noise policies read them (lans::window_history).
+template <class Rollout>
+class rollout_history final : public window_history<float> {
+ public:
+  std::vector<const Rollout*> sources;  // one per window; valid until those rollouts are evicted
+  [[nodiscard]] int delta(int b, int channel, int frame) const override {
+    return sources[static_cast<std::size_t>(b)]->delta(channel, frame);
+  }
+  [[nodiscard]] float value(int b, int coordinate, int frame) const override {
+    return sources[static_cast<std::size_t>(b)]->imputed(coordinate, frame);
+  }
+  [[nodiscard]] episode_start start(int b) const override { return sources[static_cast<std::size_t>(b)]->start; }
+};
+}  // namespace detail
+
 /// @brief A sampled training batch: L_w = burn_in + L + 1 observation steps per window, time-major.
 template <class Space, int ActionDim, int HistoryK>
 struct replay_batch {
@@ -30,6 +47,8 @@ struct replay_batch {
   Eigen::Array<float, 1, Eigen::Dynamic> rewards;     ///< r_t per column
   Eigen::Array<float, 1, Eigen::Dynamic> terminated;  ///< 1 where the transition at t is absorbing
   Eigen::Array<float, 1, Eigen::Dynamic> mask;        ///< 1 where a transition t → t+1 is in the loss
+  /// The rollouts the windows were cut from (`obs.history` points here).
+  std::shared_ptr<detail::rollout_history<rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>>> sources;
 };
 
 /// @brief Whole rollouts in arrival order, bounded by a capacity in frames (oldest leave first), and
@@ -89,6 +108,12 @@ class sequence_replay {
     out.obs.imputed.setZero();
     out.obs.received.setConstant(false);
     out.obs.delta.setZero();
+    // A fresh view when someone else still holds the previous batch's.
+    if (!out.sources || out.sources.use_count() > 2)
+      out.sources = std::make_shared<detail::rollout_history<rollout_type>>();
+    out.sources->sources.resize(static_cast<std::size_t>(B));
+    out.obs.history = out.sources;
+    out.obs.window_start.resize(static_cast<std::size_t>(B));
     for (int b = 0; b < B; ++b) {
       const auto pick = static_cast<std::int64_t>(
           lans::random::uniform_index(g, static_cast<std::uint64_t>(transitions())));
@@ -98,9 +123,12 @@ class sequence_replay {
       const int s = static_cast<int>(pick - (ri == 0 ? 0 : cumulative_[ri - 1]));
       const int w = std::max(0, s - burn_in);  // window start; steps before s only warm the hidden state
       const int T = r.transitions();
+      out.sources->sources[static_cast<std::size_t>(b)] = &r;
+      out.obs.window_start[static_cast<std::size_t>(b)] = w;
       if (w == 0) {
+        // Before the episode: ⊥ = 0, and δ_0 − 1 where a stationary start found the channel unread.
         out.obs.prefix_imputed.col(b).setZero();
-        out.obs.prefix_delta.col(b).setZero();
+        out.obs.prefix_delta.col(b) = (r.delta.col(0) - 1).max(0);
       } else {
         out.obs.prefix_imputed.col(b) = r.imputed.col(w - 1);
         out.obs.prefix_delta.col(b) = r.delta.col(w - 1);
@@ -132,7 +160,7 @@ class sequence_replay {
   }
 
   /// @brief Version of the RPLY record.
-  static constexpr std::uint32_t record_version = 1;
+  static constexpr std::uint32_t record_version = 2;
 
   /// @brief Writes every rollout as one RPLY record (for checkpoints).
   void save(std::ostream& out) const {
@@ -142,6 +170,7 @@ class sequence_replay {
     for (const auto& r : rollouts_) {
       write(os, static_cast<std::int64_t>(r.transitions()));
       write(os, static_cast<std::uint8_t>(r.terminated));
+      write(os, static_cast<std::uint8_t>(r.start));
       write_block(os, r.imputed);
       write_block(os, r.received);
       write_block(os, r.delta);
@@ -168,6 +197,10 @@ class sequence_replay {
       std::uint8_t term = 0;
       read(is, T);
       read(is, term);
+      std::uint8_t start = 0;
+      read(is, start);
+      if (start > 1) throw std::runtime_error("lans::sac::sequence_replay::load: corrupt episode start");
+      r.start = start == 0 ? episode_start::all_read : episode_start::stationary;
       if (T < 1 || T > (std::int64_t{1} << 31))
         throw std::runtime_error("lans::sac::sequence_replay::load: corrupt rollout length");
       r.terminated = term != 0;

@@ -192,6 +192,8 @@ class trainer {
 
   void gradient_step() {
     replay_.sample(cfg_.batch, cfg_.seq_len, cfg_.burn_in, train_rng_, batch_);
+    // What preceded a stationary episode start follows the target's renewal laws.
+    batch_.obs.pre_episode_interval = [this](int i, rng& g) { return env_.sample_interval(i, g); };
     noise_.apply(batch_.obs, train_rng_);  // NOISESIMULATION, then imputation (Algorithm 1)
     input_.resize(input_dim, batch_.obs.imputed.cols());
     env_.encoding().encode(batch_.obs, batch_.history, input_);
