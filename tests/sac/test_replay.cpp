@@ -145,3 +145,49 @@ TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-t
   std::stringstream truncated(full.str().substr(0, full.str().size() / 2));
   CHECK_THROWS_AS(back.load(truncated), std::runtime_error);
 }
+
+TEST_CASE("sequence_replay: windows carry their recordings; a stationary start's ages survive recomputation") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper(), {lans::episode_start::stationary});
+  lans::rng g(9);
+  replay_t rep(100000);
+  for (int k = 0; k < 30; ++k) {
+    auto r = record(a, g, 20);
+    r.start = a.start_mode();
+    rep.add(std::move(r));
+  }
+  replay_t::batch_type b;
+  rep.sample(64, 6, 0, g, b);
+  REQUIRE(b.obs.history != nullptr);
+  REQUIRE(b.obs.window_start.size() == 64);
+  int from_start = 0, aged = 0;
+  for (int w = 0; w < 64; ++w) {
+    const int s = b.obs.window_start[static_cast<std::size_t>(w)];
+    CHECK(b.obs.history->start(w) == lans::episode_start::stationary);
+    // The history is the window's own recording: its first step agrees with the batch.
+    for (int i = 0; i < 2; ++i) CHECK(b.obs.history->delta(w, i, s) == b.obs.delta(i, b.obs.column(0, w)));
+    CHECK(b.obs.history->value(w, 0, s) == b.obs.imputed(0, b.obs.column(0, w)));
+    if (s == 0) {
+      ++from_start;
+      aged += (b.obs.delta.col(b.obs.column(0, w)) > 0).any();
+    }
+  }
+  CHECK(from_start > 0);
+  CHECK(aged > 0);
+  // Recomputing from the replay's prefixes reproduces every recorded step (padding past an episode's
+  // end aside), frame-0 windows' ages included.
+  auto copy = b.obs;
+  lans::recompute_imputation(copy);
+  int mismatches = 0;
+  for (int w = 0; w < 64; ++w)
+    for (int t = 0; t < 7 && b.obs.window_start[static_cast<std::size_t>(w)] + t <= 20; ++t) {
+      const auto c = b.obs.column(t, w);
+      mismatches += !(copy.delta.col(c) == b.obs.delta.col(c)).all() || copy.imputed.col(c) != b.obs.imputed.col(c);
+    }
+  CHECK(mismatches == 0);
+  // The episode start survives save/load.
+  std::stringstream ss;
+  rep.save(ss);
+  replay_t back(1);
+  back.load(ss);
+  CHECK(back.at(0).start == lans::episode_start::stationary);
+}
