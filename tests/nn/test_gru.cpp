@@ -1,6 +1,7 @@
 #include "lans/nn/gru.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <doctest/doctest.h>
 
@@ -100,4 +101,39 @@ TEST_CASE("gru rejects bad shapes, naming the value") {
   CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, &m, nullptr, tp, out),
                        doctest::Contains("mask.size() = 7"), std::invalid_argument);
   CHECK_THROWS_AS(gru<float>(0, 4), std::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("gru branch from a kept tape reproduces forward's states and steps", T, float, double) {
+  const Eigen::Index in = 3, hid = 4, L = 5, B = 3, n = L * B;
+  gru<T> cell(in, hid);
+  vector<T> p(cell.param_count());
+  lans::rng g(12);
+  cell.init(p.data(), g);
+  const matrix<T> x = matrix<T>::Random(in, n), x2 = matrix<T>::Random(in, n), h0 = matrix<T>::Random(hid, B);
+  const row_mask<T> mask = lans_test::test_mask(L, B).template cast<T>();
+  typename gru<T>::tape tp;
+  typename gru<T>::branch_tape bt;
+  matrix<T> out(hid, n), hb(hid, n);
+  cell.forward(p.data(), x, B, &mask, &h0, tp, out);
+  CHECK_THROWS_WITH_AS(cell.branch_begin(tp, bt), doctest::Contains("tp.keep_recurrent = 0"),
+                       std::invalid_argument);
+  tp.keep_recurrent = true;
+  cell.forward(p.data(), x, B, &mask, &h0, tp, out);
+  cell.branch_begin(tp, bt);
+  // Two column ranges, one of them straddling the end of the first step.
+  cell.branch_project(p.data(), x, bt, 0, n);
+  cell.branch_cell(tp, out, bt, hb, 0, B + 1);
+  cell.branch_cell(tp, out, bt, hb, B + 1, n - B - 1);
+  CHECK((hb - out).cwiseAbs().maxCoeff() <= T(8) * std::numeric_limits<T>::epsilon());
+  // A different input at one column: that column's state is one step of step() from h_{t-1}.
+  cell.branch_project(p.data(), x2, bt, 0, n);
+  cell.branch_cell(tp, out, bt, hb, 0, n);
+  const Eigen::Index t = 2, b = 0, c = t * B + b;
+  matrix<T> h = out.col(c - B);
+  typename gru<T>::step_buffers buf;
+  buf.resize(hid, 1);
+  cell.step(p.data(), x2.col(c), h, buf);
+  CHECK((hb.col(c) - h).cwiseAbs().maxCoeff() <= T(16) * std::numeric_limits<T>::epsilon());
+  // Padded columns carry h_{t-1} whatever the input.
+  CHECK(hb.col(3 * B + 1) == out.col(2 * B + 1));
 }

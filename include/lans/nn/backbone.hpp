@@ -133,23 +133,7 @@ class backbone {
   /// @return the outputs, out x L*B (valid until the next forward())
   const matrix<T>& forward(const Eigen::Ref<const matrix<T>>& x, index batch,
                            const row_mask<T>* mask = nullptr, const matrix<T>* h0 = nullptr) {
-    if (x.rows() != in_dim()) {
-      throw_invalid("lans::nn::backbone::forward", "x.rows()", x.rows(),
-                    "must equal in_dim " + std::to_string(in_dim()));
-    }
-    if (batch <= 0) throw_invalid("lans::nn::backbone::forward", "batch", batch, "must be positive");
-    if (x.cols() % batch != 0 || x.cols() == 0) {
-      throw_invalid("lans::nn::backbone::forward", "x.cols()", x.cols(),
-                    "must be a positive multiple of batch " + std::to_string(batch));
-    }
-    if (mask != nullptr && mask->size() != x.cols()) {
-      throw_invalid("lans::nn::backbone::forward", "mask.size()", mask->size(),
-                    "must equal x.cols() " + std::to_string(x.cols()));
-    }
-    if (h0 != nullptr && (h0->rows() != hidden || h0->cols() != batch)) {
-      throw_invalid("lans::nn::backbone::forward", "h0.rows()", h0->rows(),
-                    "and h0.cols() must be hidden x batch");
-    }
+    check_sequence("lans::nn::backbone::forward", x, batch, mask, h0);
     batch_ = batch;
     shards_ = batch % 2 == 0 ? 2 : 1;
     gru_out_valid_ = false;
@@ -216,6 +200,104 @@ class backbone {
     }
     return gru_out_;
   }
+
+  /// @brief The memory pass: embedding 1 and the GRU over the inputs actually lived, states kept for
+  /// branches.
+  ///
+  /// The paper's critic is phi(o_t, a_t, h_t) = (Q(o_t, a_t, h_t), h_{t+1}) (Sec. 3.2): the state summarises
+  /// the replayed history. This pass builds those states (no embedding 2, no MLP) and keeps W_hh h_{t-1} +
+  /// b_hh of every step, so that forward_branch() can evaluate other inputs at each step from them.
+  /// Independent of the tape of forward(); the same batch halves and shapes checks as forward().
+  /// @param x replayed inputs, in x L*B, time-major
+  /// @param batch B
+  /// @param mask null (all steps valid) or 1 x L*B mask; padded steps carry the GRU state
+  /// @param h0 null (zero state) or hidden x B initial state
+  void forward_memory(const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask = nullptr,
+                      const matrix<T>* h0 = nullptr) {
+    check_sequence("lans::nn::backbone::forward_memory", x, batch, mask, h0);
+    mem_batch_ = batch;
+    mem_cols_ = x.cols();
+    mem_shards_ = batch % 2 == 0 ? 2 : 1;
+    mem_states_valid_ = false;
+    branch_ready_ = false;
+    if (mem_shards_ == 1) {
+      memory_shard(mem_[0], x, batch, mask, h0);
+      return;
+    }
+    parallel_invoke([&] { memory_half(0, x, mask, h0); }, [&] { memory_half(1, x, mask, h0); });
+  }
+
+  /// @brief GRU states h_t of the last forward_memory(), hidden x L*B (assembled on demand, hence not const).
+  [[nodiscard]] const matrix<T>& memory_states() {
+    if (mem_batch_ == 0) {
+      throw_invalid("lans::nn::backbone::memory_states", "forward_memory calls", 0, "must be at least one");
+    }
+    if (!mem_states_valid_) {
+      mem_states_.resize(hidden, mem_cols_);
+      gather(
+          mem_states_, [&](int s) -> const matrix<T>& { return mem_[s].h; }, mem_batch_, mem_shards_);
+      mem_states_valid_ = true;
+    }
+    return mem_states_;
+  }
+
+  /// @brief The branch: y'_c for every column c = t*B + b from input x'_c and the memory state h_{t-1}.
+  ///
+  /// One GRU cell step from the stored state before step t (h0 at t = 0), reusing the memory pass's
+  /// W_hh h_{t-1} + b_hh, then embedding 2 and the MLP, for all L*B columns at once (no recurrence). The
+  /// memory states are not changed, so x'_c affects y'_c only. With x' equal to the replayed inputs the
+  /// outputs are those of forward() (the same kernels on the same column ranges).
+  /// @param x branch inputs, in x L*B (the columns of the last forward_memory())
+  /// @return the outputs, out x L*B (valid until the next forward_branch())
+  const matrix<T>& forward_branch(const Eigen::Ref<const matrix<T>>& x) {
+    constexpr const char* where = "lans::nn::backbone::forward_branch";
+    if (mem_batch_ == 0) throw_invalid(where, "forward_memory calls", 0, "must be at least one");
+    if (x.rows() != in_dim()) {
+      throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_dim()));
+    }
+    if (x.cols() != mem_cols_) {
+      throw_invalid(where, "x.cols()", x.cols(),
+                    "must equal the memory pass's columns " + std::to_string(mem_cols_));
+    }
+    yb_.resize(out_dim(), x.cols());
+    if (mem_shards_ == 1) {
+      mem_[0].xb = x;
+      branch_shard(mem_[0]);
+      yb_ = mem_[0].ws.act[mlp_type::size - 1];
+    } else {
+      parallel_invoke([&] { branch_half(0, x); }, [&] { branch_half(1, x); });
+    }
+    branch_ready_ = true;
+    return yb_;
+  }
+
+  /// @brief Backward of the last forward_branch() given dy = dL/dy' (out x L*B).
+  ///
+  /// With grad_mode::input (or both) branch_input_grad() holds dL/dx' afterwards: the gradient of each
+  /// column's own output only, since x' enters nothing else. With params (or both) the full parameter
+  /// gradient of the branch outputs is added to grads(): the branch step, and BPTT through the memory
+  /// pass for the dependence of h_{t-1} on the parameters.
+  void backward_branch(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::input) {
+    if (!branch_ready_ || dy.rows() != out_dim() || dy.cols() != yb_.cols()) {
+      throw_invalid("lans::nn::backbone::backward_branch", "dy.cols()", dy.cols(),
+                    "must match the output of the last forward_branch()");
+    }
+    if (wants_input(mode)) dxb_.resize(in_dim(), dy.cols());
+    if (mem_shards_ == 1) {
+      branch_backward_shard(mem_[0], dy, mode, wants_params(mode) ? grads_.data() : nullptr);
+      if (wants_input(mode)) dxb_ = mem_[0].dx;
+      return;
+    }
+    if (wants_params(mode)) grads_half_.setZero(grads_.size());
+    parallel_invoke([&] { branch_backward_half(0, dy, mode, grads_.data()); },
+                    [&] { branch_backward_half(1, dy, mode, grads_half_.data()); });
+    if (wants_params(mode)) grads_ += grads_half_;
+  }
+
+  /// @brief dL/dx' of the last backward_branch() that included grad_mode::input (in x L*B).
+  [[nodiscard]] const matrix<T>& branch_input_grad() const noexcept { return dxb_; }
+  /// @brief The outputs of the last forward_branch().
+  [[nodiscard]] const matrix<T>& branch_output() const noexcept { return yb_; }
 
   /// @brief A step_state for `batch` parallel streams, hidden state zero; allocate it once, before acting.
   [[nodiscard]] step_state make_step_state(index batch = 1) const {
@@ -348,6 +430,173 @@ class backbone {
     }
   }
 
+  // The memory pass and the branch of one half of the batch (or the whole batch).
+  struct mem_shard {
+    matrix<T> x, e1, h;  // replayed inputs, their embedding 1, the GRU states h_t
+    typename gru<T>::tape tape;
+    row_mask<T> mask;
+    matrix<T> h0;
+    matrix<T> xb, e1b, c;  // branch inputs, their embedding 1, [h'; e2']
+    typename gru<T>::branch_tape bt;
+    typename mlp_type::workspace ws;
+    matrix<T> dy, dc, de1, de2, dx, dh, de1m;
+  };
+
+  void check_sequence(const char* where, const Eigen::Ref<const matrix<T>>& x, index batch,
+                      const row_mask<T>* mask, const matrix<T>* h0) const {
+    if (x.rows() != in_dim()) {
+      throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_dim()));
+    }
+    if (batch <= 0) throw_invalid(where, "batch", batch, "must be positive");
+    if (x.cols() % batch != 0 || x.cols() == 0) {
+      throw_invalid(where, "x.cols()", x.cols(),
+                    "must be a positive multiple of batch " + std::to_string(batch));
+    }
+    if (mask != nullptr && mask->size() != x.cols()) {
+      throw_invalid(where, "mask.size()", mask->size(), "must equal x.cols() " + std::to_string(x.cols()));
+    }
+    if (h0 != nullptr && (h0->rows() != hidden || h0->cols() != batch)) {
+      throw_invalid(where, "h0.rows()", h0->rows(), "and h0.cols() must be hidden x batch");
+    }
+  }
+
+  // dst (time-major, all B columns per step) from the shards' own column order.
+  template <class Part>
+  static void gather(matrix<T>& dst, Part&& part, index batch, int shards) {
+    if (shards == 1) {
+      dst = part(0);
+      return;
+    }
+    const index hb = batch / 2;
+    for (index t = 0; t < dst.cols() / batch; ++t) {
+      for (int s = 0; s < 2; ++s) dst.middleCols(t * batch + s * hb, hb) = part(s).middleCols(t * hb, hb);
+    }
+  }
+
+  // Columns of half s of a time-major matrix, in the shard's order.
+  static void split_half(int s, const Eigen::Ref<const matrix<T>>& src, index batch, matrix<T>& dst) {
+    const index hb = batch / 2, steps = src.cols() / batch, c0 = s * hb;
+    dst.resize(src.rows(), steps * hb);
+    for (index t = 0; t < steps; ++t) dst.middleCols(t * hb, hb) = src.middleCols(t * batch + c0, hb);
+  }
+
+  // The shard's columns back into half s of a time-major matrix.
+  static void merge_half(int s, const matrix<T>& src, index batch, matrix<T>& dst) {
+    const index hb = batch / 2, steps = src.cols() / hb, c0 = s * hb;
+    for (index t = 0; t < steps; ++t) dst.middleCols(t * batch + c0, hb) = src.middleCols(t * hb, hb);
+  }
+
+  void memory_half(int s, const Eigen::Ref<const matrix<T>>& x, const row_mask<T>* mask,
+                   const matrix<T>* h0) {
+    mem_shard& ms = mem_[s];
+    const index hb = mem_batch_ / 2, steps = x.cols() / mem_batch_, c0 = s * hb;
+    split_half(s, x, mem_batch_, ms.x);
+    if (mask != nullptr) {
+      ms.mask.resize(steps * hb);
+      for (index t = 0; t < steps; ++t) ms.mask.segment(t * hb, hb) = mask->segment(t * mem_batch_ + c0, hb);
+    }
+    if (h0 != nullptr) ms.h0 = h0->middleCols(c0, hb);
+    memory_shard(ms, ms.x, hb, mask != nullptr ? &ms.mask : nullptr, h0 != nullptr ? &ms.h0 : nullptr);
+  }
+
+  void memory_shard(mem_shard& ms, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
+                    const matrix<T>* h0) {
+    const index n = x.cols();
+    const T* p = params_.data();
+    if (x.data() != ms.x.data()) ms.x = x;
+    ms.e1.resize(embed, n);
+    ms.h.resize(hidden, n);
+    ms.tape.keep_recurrent = true;
+    gru_.forward_begin(ms.e1, batch, mask, h0, ms.tape, hidden, n);
+    parallel_cols(n, [&](index c0, index nc) {
+      auto e1 = ms.e1.middleCols(c0, nc);
+      emb1_.forward(p, ms.x.middleCols(c0, nc), e1);
+      e1 = e1.cwiseMax(T(0));
+      gru_.project_input(p + off_gru_, ms.e1, ms.tape, c0, nc);
+    });
+    gru_.forward_recurrent(p + off_gru_, ms.tape, ms.h);
+  }
+
+  void branch_half(int s, const Eigen::Ref<const matrix<T>>& x) {
+    mem_shard& ms = mem_[s];
+    split_half(s, x, mem_batch_, ms.xb);
+    branch_shard(ms);
+    merge_half(s, ms.ws.act[mlp_type::size - 1], mem_batch_, yb_);
+  }
+
+  void branch_shard(mem_shard& ms) {
+    const index n = ms.xb.cols();
+    const T* p = params_.data();
+    const T* pg = p + off_gru_;
+    ms.e1b.resize(embed, n);
+    ms.c.resize(concat_dim, n);
+    gru_.branch_begin(ms.tape, ms.bt);
+    mlp_.reserve(ms.ws, n);
+    // Every column is independent here: the cell step reads stored states and never writes them.
+    parallel_cols(n, [&](index c0, index nc) {
+      auto e1 = ms.e1b.middleCols(c0, nc);
+      emb1_.forward(p, ms.xb.middleCols(c0, nc), e1);
+      e1 = e1.cwiseMax(T(0));
+      gru_.branch_project(pg, ms.e1b, ms.bt, c0, nc);
+      auto e2 = ms.c.bottomRows(embed).middleCols(c0, nc);
+      emb2_.forward(p + off_emb2_, ms.xb.middleCols(c0, nc), e2);
+      e2 = e2.cwiseMax(T(0));
+      gru_.branch_cell(ms.tape, ms.h, ms.bt, ms.c.topRows(hidden), c0, nc);
+      mlp_.forward_cols(p + off_mlp_, ms.c, ms.ws, c0, nc);
+    });
+  }
+
+  void branch_backward_half(int s, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    mem_shard& ms = mem_[s];
+    split_half(s, dy, mem_batch_, ms.dy);
+    branch_backward_shard(ms, ms.dy, mode, wants_params(mode) ? g : nullptr);
+    if (wants_input(mode)) merge_half(s, ms.dx, mem_batch_, dxb_);
+  }
+
+  void branch_backward_shard(mem_shard& ms, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    const index n = ms.xb.cols(), b = ms.tape.batch;
+    const T* p = params_.data();
+    const T* pg = p + off_gru_;
+    const bool params = g != nullptr, input = wants_input(mode);
+    ms.dc.resize(concat_dim, n);
+    ms.de1.resize(embed, n);
+    ms.de2.resize(embed, n);
+    if (input) ms.dx.resize(in_dim(), n);
+    gru_.branch_backward_begin(ms.bt, params);
+    parallel_cols(n, [&](index c0, index nc) {
+      mlp_.backward_input_cols(p + off_mlp_, ms.c, dy, ms.ws, ms.dc, c0, nc);
+      auto de2 = ms.de2.middleCols(c0, nc);
+      de2 = (ms.c.bottomRows(embed).middleCols(c0, nc).array() > T(0))
+                .select(ms.dc.bottomRows(embed).middleCols(c0, nc), T(0));
+      gru_.branch_backward_gates(ms.tape, ms.h, ms.dc.topRows(hidden), ms.bt, params, c0, nc);
+      gru_.branch_backward_input(pg, ms.bt, ms.de1, c0, nc);
+      auto de1 = ms.de1.middleCols(c0, nc);
+      de1 = (ms.e1b.middleCols(c0, nc).array() > T(0)).select(de1, T(0));
+      if (input) {
+        emb1_.backward_input(p, de1, ms.dx.middleCols(c0, nc));
+        emb2_.backward_input_add(p + off_emb2_, de2, ms.dx.middleCols(c0, nc));
+      }
+    });
+    if (!params) return;
+    mlp_.backward_params(g + off_mlp_, ms.c, dy, ms.ws);
+    emb1_.backward_params(g, ms.xb, ms.de1);
+    emb2_.backward_params(g + off_emb2_, ms.xb, ms.de2);
+    gru_.branch_backward_params(g + off_gru_, ms.e1b, ms.tape, ms.h, ms.bt);
+    // h_{t-1} of column c is the memory pass's output B columns to the left (h0 at t = 0, a constant
+    // here): its gradient enters BPTT through the memory pass there.
+    gru_.branch_dh_prev(pg, ms.bt);
+    ms.dh.resize(hidden, n);
+    if (n > b) ms.dh.leftCols(n - b) = ms.bt.dh_prev.rightCols(n - b);
+    ms.dh.rightCols(b).setZero();
+    gru_.backward_recurrent(pg, ms.h, ms.dh, ms.tape);
+    gru_.backward_params_ih(g + off_gru_, ms.e1, ms.tape);
+    gru_.backward_params_hh(g + off_gru_, ms.h, ms.tape);
+    ms.de1m.resize(embed, n);
+    gru_.backward_input(pg, ms.tape, ms.de1m);
+    ms.de1m = (ms.e1.array() > T(0)).select(ms.de1m, T(0));
+    emb1_.backward_params(g, ms.x, ms.de1m);
+  }
+
   dense<T> emb1_;
   gru<T> gru_;
   dense<T> emb2_;
@@ -361,6 +610,12 @@ class backbone {
   matrix<T> y_, dx_, dh0_;
   matrix<T> gru_out_;
   bool gru_out_valid_ = false;
+  // The last forward_memory() and forward_branch().
+  std::array<mem_shard, 2> mem_;
+  index mem_batch_ = 0, mem_cols_ = 0;
+  int mem_shards_ = 1;
+  bool mem_states_valid_ = false, branch_ready_ = false;
+  matrix<T> mem_states_, yb_, dxb_;
 };
 
 }  // namespace lans::nn

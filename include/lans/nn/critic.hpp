@@ -59,13 +59,7 @@ class critic {
   const row_vector<T>& forward(const Eigen::Ref<const matrix<T>>& obs, const Eigen::Ref<const matrix<T>>& act,
                                index batch, const row_mask<T>* mask = nullptr,
                                const matrix<T>* h0 = nullptr) {
-    if (obs.rows() != obs_ || act.rows() != act_ || act.cols() != obs.cols()) {
-      throw_invalid("lans::nn::critic::forward", "act.cols()", act.cols(),
-                    "must equal obs.cols() with obs_dim x N observations and act_dim x N actions");
-    }
-    x_.resize(obs_ + act_, obs.cols());
-    x_.topRows(obs_) = obs;
-    x_.bottomRows(act_) = act;
+    stack("lans::nn::critic::forward", obs, act, x_);
     q_ = net_.forward(x_, batch, mask, h0);
     return q_;
   }
@@ -76,6 +70,45 @@ class critic {
   void backward(const Eigen::Ref<const row_vector<T>>& dq, grad_mode mode = grad_mode::params) {
     net_.backward(Eigen::Map<const matrix<T>>(dq.data(), 1, dq.cols()), mode);
   }
+
+  /// @brief The memory pass over the replayed (observation, action) sequence: the states h_t the
+  /// branch evaluations start from (Sec. 3.2: the critic's state summarises the history lived).
+  /// @param obs observations, obs_dim x L*B, time-major
+  /// @param act replayed actions, act_dim x L*B
+  /// @param batch B
+  /// @param mask null or 1 x L*B validity mask
+  /// @param h0 null or hidden x B initial state
+  void forward_memory(const Eigen::Ref<const matrix<T>>& obs, const Eigen::Ref<const matrix<T>>& act,
+                      index batch, const row_mask<T>* mask = nullptr, const matrix<T>* h0 = nullptr) {
+    stack("lans::nn::critic::forward_memory", obs, act, xm_);
+    net_.forward_memory(xm_, batch, mask, h0);
+  }
+
+  /// @brief Q_t(o_t, a'_t, h_{t-1}) at every column, h_{t-1} from the last forward_memory(); 1 x L*B.
+  ///
+  /// The evaluated action a'_t enters only its own step's Q: one GRU cell step from the replayed state
+  /// plus the head, batched over all columns. With a' the replayed actions this is forward()'s Q.
+  /// @param obs the observations of the memory pass, obs_dim x L*B
+  /// @param act evaluated actions, act_dim x L*B
+  const row_vector<T>& forward_branch(const Eigen::Ref<const matrix<T>>& obs,
+                                      const Eigen::Ref<const matrix<T>>& act) {
+    stack("lans::nn::critic::forward_branch", obs, act, xb_);
+    qb_ = net_.forward_branch(xb_);
+    return qb_;
+  }
+
+  /// @brief Backward of the last forward_branch() from dL/dQ (1 x L*B); input mode gives
+  /// branch_action_grad().
+  void backward_branch(const Eigen::Ref<const row_vector<T>>& dq, grad_mode mode = grad_mode::input) {
+    net_.backward_branch(Eigen::Map<const matrix<T>>(dq.data(), 1, dq.cols()), mode);
+  }
+
+  /// @brief dL/d evaluated action of the last backward_branch() with input or both (act_dim x L*B).
+  [[nodiscard]] auto branch_action_grad() const { return net_.branch_input_grad().bottomRows(act_); }
+  /// @brief dL/d obs through the branch step alone (the memory pass's use of obs excluded), obs_dim x L*B.
+  [[nodiscard]] auto branch_obs_grad() const { return net_.branch_input_grad().topRows(obs_); }
+  /// @brief The Q values of the last forward_branch().
+  [[nodiscard]] const row_vector<T>& branch_q() const noexcept { return qb_; }
 
   /// @brief dL/d action of the last backward with grad_mode::input or both (act_dim x L*B).
   [[nodiscard]] auto action_grad() const { return net_.input_grad().bottomRows(act_); }
@@ -90,10 +123,21 @@ class critic {
     return v;
   }
 
+  void stack(const char* where, const Eigen::Ref<const matrix<T>>& obs,
+             const Eigen::Ref<const matrix<T>>& act, matrix<T>& x) const {
+    if (obs.rows() != obs_ || act.rows() != act_ || act.cols() != obs.cols()) {
+      throw_invalid(where, "act.cols()", act.cols(),
+                    "must equal obs.cols() with obs_dim x N observations and act_dim x N actions");
+    }
+    x.resize(obs_ + act_, obs.cols());
+    x.topRows(obs_) = obs;
+    x.bottomRows(act_) = act;
+  }
+
   backbone_type net_;
   index obs_, act_;
-  matrix<T> x_;
-  row_vector<T> q_;
+  matrix<T> x_, xm_, xb_;
+  row_vector<T> q_, qb_;
 };
 
 }  // namespace lans::nn

@@ -2,6 +2,7 @@
 /// @brief One-layer GRU over a time-major sequence batch, with BPTT, validity masks and a single-step form.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "lans/core/error.hpp"
@@ -33,7 +34,7 @@ class gru {
     matrix<T> gates;    ///< r, z, n after their nonlinearities, 3H x N
     matrix<T> ghn;      ///< W_hn h + b_hn, H x N (needed for dL/dr)
     matrix<T> h0;       ///< initial state, H x B
-    matrix<T> gh;       ///< per-step scratch, 3H x B
+    matrix<T> gh;       ///< W_hh h_{t-1} + b_hh: per-step scratch 3H x B, or 3H x N with keep_recurrent
     matrix<T> dgx;      ///< dL/d(W_ih x + b_ih), 3H x N
     matrix<T> dgh;      ///< dL/d(W_hh h + b_hh), 3H x N
     matrix<T> dh;       ///< running dL/dh, H x B; after backward it holds dL/dh0
@@ -41,6 +42,17 @@ class gru {
     matrix<T> whh_t;    ///< W_hh^T, H x 3H, for the per-step products of BPTT
     row_mask<T> mask;   ///< copy of the mask (empty: all valid)
     index batch = 0;
+    /// @brief Set before forward_begin() to keep W_hh h_{t-1} + b_hh of every step in gh (for branch_cell()).
+    bool keep_recurrent = false;
+  };
+
+  /// @brief What a branch (one step from every stored state h_{t-1}) keeps for its backward pass.
+  struct branch_tape {
+    matrix<T> gx;       ///< W_ih x + b_ih of the branch inputs, 3H x N
+    matrix<T> gates;    ///< r, z, n after their nonlinearities, 3H x N
+    matrix<T> dgx;      ///< dL/d(W_ih x + b_ih), 3H x N
+    matrix<T> dgh;      ///< dL/d(W_hh h_{t-1} + b_hh), 3H x N
+    matrix<T> dh_prev;  ///< dL/dh_{t-1} of every column, H x N (only when asked for)
   };
 
   /// @brief Buffers of the single-step form; a preallocated instance makes step() allocation-free.
@@ -124,7 +136,7 @@ class gru {
     tp.gx.resize(3 * h_, n);
     tp.gates.resize(3 * h_, n);
     tp.ghn.resize(h_, n);
-    tp.gh.resize(3 * h_, batch);
+    tp.gh.resize(3 * h_, tp.keep_recurrent ? n : batch);
     tp.h0.resize(h_, batch);
     if (h0 != nullptr) {
       tp.h0 = *h0;
@@ -160,10 +172,11 @@ class gru {
       const index c0 = t * batch;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - batch, batch));
-      tp.gh.colwise() = b_hh(p);
-      detail::gemm<T>(tp.gh, w_hh(p), hprev, true);
-      cell(tp.gx.middleCols(c0, batch), tp.gh, hprev, tp.gates.middleCols(c0, batch),
-           tp.ghn.middleCols(c0, batch), out.middleCols(c0, batch));
+      auto gh = tp.keep_recurrent ? tp.gh.middleCols(c0, batch) : tp.gh.leftCols(batch);
+      gh.colwise() = b_hh(p);
+      detail::gemm<T>(gh, w_hh(p), hprev, true);
+      tp.ghn.middleCols(c0, batch) = gh.bottomRows(h_);
+      cell(tp.gx.middleCols(c0, batch), gh, hprev, tp.gates.middleCols(c0, batch), out.middleCols(c0, batch));
       if (tp.mask.size() != 0) carry_masked(tp.mask.segment(c0, batch), hprev, out.middleCols(c0, batch));
     }
   }
@@ -262,6 +275,113 @@ class gru {
     detail::gemm_at<T>(dx, w_ih(p), tp.dgx, false);
   }
 
+  /// @brief Sizes a branch tape for the columns of a forward() whose tape kept the recurrent products.
+  ///
+  /// A branch evaluates, for every column c = t*B + b of that forward, one GRU step from the stored
+  /// state before step t (h0 for t = 0) with a new input x'_c; the stored W_hh h_{t-1} + b_hh is reused,
+  /// so the branch costs an input projection and the gate arithmetic, with no recurrence.
+  void branch_begin(const tape& tp, branch_tape& bt) const {
+    if (!tp.keep_recurrent || tp.gh.cols() != tp.gx.cols() || tp.gx.cols() == 0) {
+      throw_invalid("lans::nn::gru::branch_begin", "tp.keep_recurrent", tp.keep_recurrent,
+                    "must have been set for the forward() the branch starts from");
+    }
+    bt.gx.resize(3 * h_, tp.gx.cols());
+    bt.gates.resize(3 * h_, tp.gx.cols());
+  }
+
+  /// @brief The branch's input projection W_ih x' + b_ih of columns [c0, c0 + nc) (x' is in x N).
+  void branch_project(const T* p, const Eigen::Ref<const matrix<T>>& x, branch_tape& bt, index c0,
+                      index nc) const {
+    auto gx = bt.gx.middleCols(c0, nc);
+    gx.colwise() = b_ih(p);
+    detail::gemm<T>(gx, w_ih(p), x.middleCols(c0, nc), true);
+  }
+
+  /// @brief The branch's gates and new states of columns [c0, c0 + nc), after branch_project().
+  /// @param tp tape of the forward() with keep_recurrent
+  /// @param states that forward's outputs h_t (H x N)
+  /// @param bt branch tape
+  /// @param out H x N branch states h'_c (padded columns carry h_{t-1}, as in forward())
+  /// @param c0 first column
+  /// @param nc number of columns
+  void branch_cell(const tape& tp, const Eigen::Ref<const matrix<T>>& states, branch_tape& bt,
+                   Eigen::Ref<matrix<T>> out, index c0, index nc) const {
+    for_prev_ranges(tp, states, c0, nc, [&](index a, index m, const auto& hprev) {
+      cell(bt.gx.middleCols(a, m), tp.gh.middleCols(a, m), hprev, bt.gates.middleCols(a, m),
+           out.middleCols(a, m));
+      if (tp.mask.size() != 0) carry_masked(tp.mask.segment(a, m), hprev, out.middleCols(a, m));
+    });
+  }
+
+  /// @brief Gate gradients of the branch for columns [c0, c0 + nc) from dL/dh' (dout, H x N).
+  ///
+  /// Fills bt.dgx and bt.dgh; with `with_dh_prev` also bt.dh_prev = z * dL/dh' (the direct path to
+  /// h_{t-1}; branch_dh_prev() adds the path through W_hh). bt.dgx, bt.dgh (and bt.dh_prev) must be
+  /// sized 3H x N (H x N) beforehand, e.g. by branch_backward_begin().
+  void branch_backward_gates(const tape& tp, const Eigen::Ref<const matrix<T>>& states,
+                             const Eigen::Ref<const matrix<T>>& dout, branch_tape& bt, bool with_dh_prev,
+                             index c0, index nc) const {
+    const bool masked = tp.mask.size() != 0;
+    for_prev_ranges(tp, states, c0, nc, [&](index a, index m, const auto& hprev) {
+      for (index j = 0; j < m; ++j) {
+        const index c = a + j;
+        auto gx = bt.dgx.col(c);
+        auto gh = bt.dgh.col(c);
+        const auto d = dout.col(c).array();
+        if (masked && tp.mask(c) == T(0)) {
+          gx.setZero();
+          gh.setZero();
+          if (with_dh_prev) bt.dh_prev.col(c) = dout.col(c);
+          continue;
+        }
+        const auto g = bt.gates.col(c);
+        const auto r = g.head(h_).array();
+        const auto z = g.segment(h_, h_).array();
+        const auto nn = g.tail(h_).array();
+        // The same terms as one step of backward_recurrent(), with no running dL/dh.
+        gx.tail(h_).array() = d * (T(1) - z) * (T(1) - nn * nn);
+        gh.tail(h_).array() = gx.tail(h_).array() * r;
+        gh.head(h_).array() = gx.tail(h_).array() * tp.gh.col(c).tail(h_).array() * r * (T(1) - r);
+        gh.segment(h_, h_).array() = d * (hprev.col(j).array() - nn) * z * (T(1) - z);
+        gx.head(2 * h_) = gh.head(2 * h_);
+        if (with_dh_prev) bt.dh_prev.col(c).array() = d * z;
+      }
+    });
+  }
+
+  /// @brief Sizes the gradient buffers of a branch tape (dh_prev only with `with_dh_prev`).
+  void branch_backward_begin(branch_tape& bt, bool with_dh_prev) const {
+    bt.dgx.resize(3 * h_, bt.gx.cols());
+    bt.dgh.resize(3 * h_, bt.gx.cols());
+    if (with_dh_prev) bt.dh_prev.resize(h_, bt.gx.cols());
+  }
+
+  /// @brief The branch's input gradient of columns [c0, c0 + nc): dx = W_ih^T dgx.
+  void branch_backward_input(const T* p, const branch_tape& bt, Eigen::Ref<matrix<T>> dx, index c0,
+                             index nc) const {
+    detail::gemm_at<T>(dx.middleCols(c0, nc), w_ih(p), bt.dgx.middleCols(c0, nc), false);
+  }
+
+  /// @brief Adds the path through W_hh h_{t-1} to bt.dh_prev: dh_prev += W_hh^T dgh.
+  void branch_dh_prev(const T* p, branch_tape& bt) const {
+    detail::gemm_at<T>(bt.dh_prev, w_hh(p), bt.dgh, true);
+  }
+
+  /// @brief Accumulates the branch's own parameter gradients into g (x: the branch inputs, in x N).
+  void branch_backward_params(T* g, const Eigen::Ref<const matrix<T>>& x, const tape& tp,
+                              const Eigen::Ref<const matrix<T>>& states, const branch_tape& bt) const {
+    const index n = bt.dgx.cols(), b = tp.batch;
+    Eigen::Map<matrix<T>> gwih(g, 3 * h_, in_);
+    Eigen::Map<matrix<T>> gwhh(g + 3 * h_ * in_, 3 * h_, h_);
+    Eigen::Map<vector<T>> gbih(g + 3 * h_ * (in_ + h_), 3 * h_);
+    Eigen::Map<vector<T>> gbhh(g + 3 * h_ * (in_ + h_) + 3 * h_, 3 * h_);
+    detail::gemm_bt<T>(gwih, bt.dgx, x, true);
+    gbih.noalias() += bt.dgx.rowwise().sum();
+    if (n > b) detail::gemm_bt<T>(gwhh, bt.dgh.rightCols(n - b), states.leftCols(n - b), true);
+    detail::gemm_bt<T>(gwhh, bt.dgh.leftCols(b), tp.h0, true);
+    gbhh.noalias() += bt.dgh.rowwise().sum();
+  }
+
   /// @brief One time step for acting: h (H x B) is replaced by the next state; x is in x B.
   void step(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> h,
             step_buffers& buf) const {
@@ -269,20 +389,35 @@ class gru {
     buf.gx.noalias() += w_ih(p) * x;
     buf.gh.colwise() = b_hh(p);
     buf.gh.noalias() += w_hh(p) * h;
-    cell(buf.gx, buf.gh, h, buf.gates, buf.ghn, buf.h_new);
+    buf.ghn = buf.gh.bottomRows(h_);
+    cell(buf.gx, buf.gh, h, buf.gates, buf.h_new);
     h = buf.h_new;
   }
 
  private:
-  // One expression per gate so that step() and forward() round identically.
-  template <class Gx, class Gh, class Hp, class Gates, class Ghn, class Out>
-  void cell(const Gx& gx, const Gh& gh, const Hp& hprev, Gates&& gates, Ghn&& ghn, Out&& out) const {
+  // One expression per gate so that step(), forward() and branch_cell() round identically.
+  template <class Gx, class Gh, class Hp, class Gates, class Out>
+  void cell(const Gx& gx, const Gh& gh, const Hp& hprev, Gates&& gates, Out&& out) const {
     gates.topRows(2 * h_).array() = (gx.topRows(2 * h_) + gh.topRows(2 * h_)).array().logistic();
-    ghn = gh.bottomRows(h_);
     gates.bottomRows(h_).array() =
         (gx.bottomRows(h_).array() + gates.topRows(h_).array() * gh.bottomRows(h_).array()).tanh();
     out.array() = gates.bottomRows(h_).array() +
                   gates.middleRows(h_, h_).array() * (hprev.array() - gates.bottomRows(h_).array());
+  }
+
+  // Splits columns [c0, c0 + nc) at the end of the first step: there h_{t-1} is h0, later the
+  // forward's output B columns to the left.
+  template <class F>
+  static void for_prev_ranges(const tape& tp, const Eigen::Ref<const matrix<T>>& states, index c0, index nc,
+                              F&& f) {
+    const index b = tp.batch;
+    if (c0 < b) {
+      const index m = std::min(nc, b - c0);
+      f(c0, m, tp.h0.middleCols(c0, m));
+      c0 += m;
+      nc -= m;
+    }
+    if (nc > 0) f(c0, nc, states.middleCols(c0 - b, nc));
   }
 
   template <class M, class Hp, class Out>
