@@ -11,6 +11,7 @@
 
 #include "lans/core/random.hpp"
 #include "lans/nn/nn.hpp"
+#include "lans/sac/critic_memory.hpp"
 #include "lans/sac/sac_spec.hpp"
 
 namespace lans::sac {
@@ -68,10 +69,19 @@ class agent {
     const nn::matrix<float>& a_pi = actor_.action();
     const nn::row_vector<float>& logp = actor_.log_prob();
 
-    // 2. Targets y_t = rs r_t + γ (1 − d_t)(min Q'(o_{t+1}, ã_{t+1}) − α log π(ã_{t+1})), next = column + B.
+    // 2. Targets y_t = rs r_t + γ (1 − d_t)(min Q'(o_{t+1}, ã_{t+1}, h_{t+1}) − α log π(ã_{t+1})), next =
+    // column + B. `replayed`: h_{t+1} from the replayed a_0 … a_t (Sec. 3.2), ã_{t+1} only in its own step.
     nn::row_vector<float> qt1, qt2;
-    nn::parallel_invoke([&] { qt1 = q1_target_.forward(obs, a_pi, batch); },
-                        [&] { qt2 = q2_target_.forward(obs, a_pi, batch); });
+    const bool replayed = cfg_.critic_memory == critic_memory_mode::replayed;
+    auto soft_q = [&](critic_type& q, nn::row_vector<float>& out) {
+      if (replayed) {
+        q.forward_memory(obs, actions, batch);
+        out = q.forward_branch(obs, a_pi);
+      } else {
+        out = q.forward(obs, a_pi, batch);
+      }
+    };
+    nn::parallel_invoke([&] { soft_q(q1_target_, qt1); }, [&] { soft_q(q2_target_, qt2); });
     y_.setZero(n);
     for (Eigen::Index c = 0; c + batch < n; ++c) {
       if (mask(c) == 0.f) continue;
@@ -94,9 +104,9 @@ class agent {
     nn::parallel_invoke([&] { critic_step(q1_, q1_opt_, l1); }, [&] { critic_step(q2_, q2_opt_, l2); });
 
     // 4. Actor: mean(α log π − min(Q1, Q2)) through the frozen, updated critics (input gradients only).
+    // `replayed`: ∂Q/∂ã_t reaches the actor only through Q_t, whose state is the replayed h_t.
     nn::row_vector<float> qa1, qa2;
-    nn::parallel_invoke([&] { qa1 = q1_.forward(obs, a_pi, batch); },
-                        [&] { qa2 = q2_.forward(obs, a_pi, batch); });
+    nn::parallel_invoke([&] { soft_q(q1_, qa1); }, [&] { soft_q(q2_, qa2); });
     nn::row_vector<float> d1 = nn::row_vector<float>::Zero(n), d2 = nn::row_vector<float>::Zero(n);
     double actor_loss = 0, logp_sum = 0;
     for (Eigen::Index c = 0; c < n; ++c) {
@@ -106,9 +116,16 @@ class agent {
       logp_sum += logp(c);
       (first ? d1 : d2)(c) = static_cast<float>(-1.0 / valid);
     }
-    nn::parallel_invoke([&] { q1_.backward(d1, nn::grad_mode::input); },
-                        [&] { q2_.backward(d2, nn::grad_mode::input); });
-    const nn::matrix<float> d_action = q1_.action_grad() + q2_.action_grad();
+    nn::matrix<float> d_action;
+    if (replayed) {
+      nn::parallel_invoke([&] { q1_.backward_branch(d1, nn::grad_mode::input); },
+                          [&] { q2_.backward_branch(d2, nn::grad_mode::input); });
+      d_action = q1_.branch_action_grad() + q2_.branch_action_grad();
+    } else {
+      nn::parallel_invoke([&] { q1_.backward(d1, nn::grad_mode::input); },
+                          [&] { q2_.backward(d2, nn::grad_mode::input); });
+      d_action = q1_.action_grad() + q2_.action_grad();
+    }
     const nn::row_vector<float> d_logp = (mask * static_cast<float>(alpha / valid)).matrix();
     actor_.zero_grad();
     actor_.backward(d_action, d_logp);

@@ -16,6 +16,7 @@
 #include "lans/core/error.hpp"
 #include "lans/nn/actor.hpp"
 #include "lans/nn/critic.hpp"
+#include "lans/sac/critic_memory.hpp"
 
 namespace lans::sac {
 
@@ -93,6 +94,7 @@ struct train_config {
   double lans_c = default_spec::lans_c;                               ///< see default_spec
   double dae_nu = default_spec::dae_nu;                               ///< see default_spec
   double gauss_sigma = default_spec::gauss_sigma;                     ///< see default_spec
+  critic_memory_mode critic_memory = critic_memory_mode::replayed;    ///< see critic_memory.hpp
 
   /// @brief The values of spec S.
   template <class S>
@@ -207,9 +209,13 @@ public:
     f("lans_c", lans_c);
     f("dae_nu", dae_nu);
     f("gauss_sigma", gauss_sigma);
+    f("critic_memory", critic_memory);
   }
 
  private:
+  static void parse_into(std::string_view, std::string_view text, critic_memory_mode& out) {
+    out = parse_critic_memory(text);
+  }
   template <class V>
   static void parse_into(std::string_view name, std::string_view text, V& out) {
     while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
