@@ -1,8 +1,11 @@
 // lans::sac::agent::update at the paper's shape (B = 32 windows of 64 steps, obs 40, act 6, App. B
 // networks): actor forward, target critics, twin critic regression with Adam, actor update through the
-// frozen critics, α update, Polyak. Also the data path of a gradient step (replay sampling, LANS
+// frozen critics, α update, Polyak; with critic_memory = replayed (default) against sampled, as a ratio
+// (target: replayed at most 1.15x sampled). Also the data path of a gradient step (replay sampling, LANS
 // masking, input building) on an Ant-sized AMDP batch, and the step's share of it.
 #include <benchmark/benchmark.h>
+
+#include <chrono>
 
 #include "lans/amdp/input_builder.hpp"
 #include "lans/noise/lans_masking.hpp"
@@ -33,10 +36,15 @@ struct batch_data {
   }
 };
 
-void sac_update(benchmark::State& state) {
+lans::sac::train_config config(lans::sac::critic_memory_mode m) {
+  auto cfg = lans::sac::train_config::from_spec<lans::sac::default_spec>();
+  cfg.critic_memory = m;
+  return cfg;
+}
+
+void run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
   const batch_data d;
-  const auto cfg = lans::sac::train_config::from_spec<lans::sac::default_spec>();
-  lans::sac::agent<> a(obs_dim, act_dim, 7, cfg);
+  lans::sac::agent<> a(obs_dim, act_dim, 7, config(m));
   lans::rng g(3);
   for (int k = 0; k < 2; ++k) a.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, g);  // warm-up
   for (auto _ : state) {
@@ -44,9 +52,48 @@ void sac_update(benchmark::State& state) {
     benchmark::DoNotOptimize(s);
   }
   state.counters["steps_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// The default, critic_memory = replayed (the paper's critics: states from the replayed actions).
+void sac_update(benchmark::State& state) { run_updates(state, lans::sac::critic_memory_mode::replayed); }
+BENCHMARK(sac_update)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+
+// critic_memory = sampled: the critics rerun over the sampled window (the earlier update; the work the
+// PyTorch reference of compare_torch.sh does). The GFLOP figure counts this step's matrix work.
+void sac_update_sampled(benchmark::State& state) {
+  run_updates(state, lans::sac::critic_memory_mode::sampled);
   state.counters["GFLOP_per_s"] = benchmark::Counter(10.54, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(sac_update)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+BENCHMARK(sac_update_sampled)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+
+// Both options step by step in alternation, so that load from other processes falls on both alike;
+// the time reported is that of one pair, the counters split it.
+void sac_update_alternating(benchmark::State& state) {
+  const batch_data d;
+  lans::sac::agent<> r(obs_dim, act_dim, 7, config(lans::sac::critic_memory_mode::replayed));
+  lans::sac::agent<> s(obs_dim, act_dim, 7, config(lans::sac::critic_memory_mode::sampled));
+  lans::rng gr(3), gs(3);
+  for (int k = 0; k < 2; ++k) {
+    r.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, gr);
+    s.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, gs);
+  }
+  using clock = std::chrono::steady_clock;
+  double tr = 0, ts = 0;
+  for (auto _ : state) {
+    const auto t0 = clock::now();
+    benchmark::DoNotOptimize(r.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, gr));
+    const auto t1 = clock::now();
+    benchmark::DoNotOptimize(s.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, gs));
+    const auto t2 = clock::now();
+    tr += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    ts += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  }
+  const auto it = static_cast<double>(state.iterations());
+  state.counters["replayed_ms"] = tr / it;
+  state.counters["sampled_ms"] = ts / it;
+  state.counters["replayed_over_sampled"] = tr / ts;
+}
+BENCHMARK(sac_update_alternating)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(10.0);
 
 // The data path: 105 values in 22 channels (Ant), 8 actions, history 1.
 using ant_space = lans::signaled_space<11, 2, 2, 2, 2, 2, 2, 2, 2, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6>;
@@ -82,5 +129,6 @@ BENCHMARK(data_path)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   lans::nn::use_network_level_threading();
   lans::nn::keep_freed_memory();
-  return lans_bench::ratio_main(argc, argv, {{"data_path", "sac_update"}});
+  return lans_bench::ratio_main(argc, argv,
+                                {{"sac_update", "sac_update_sampled"}, {"data_path", "sac_update"}});
 }

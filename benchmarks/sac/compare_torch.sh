@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Times one full SAC gradient step of lans (bench_sac_update) and of the PyTorch reference back to back,
 # and prints the ratio. Usage: compare_torch.sh <build-dir> <dir of gru_sac_step.py> [OpenBLAS lib dir]
+# The reference reruns its critics over the sampled window, so the lans side is critic_memory = sampled
+# (sac_update_sampled: the same work).
 # The reference needs `apt-get install python3-torch python3-numpy`; give the OpenBLAS folder that its
 # setup_openblas.sh unpacks (…/usr/lib/x86_64-linux-gnu/openblas-openmp) to run it as its README does.
 set -euo pipefail
@@ -11,7 +13,7 @@ bench="$build/benchmarks/sac/bench_sac_update"
 out=$(mktemp -d)
 lib=${3:-$ref/openblas-openmp/usr/lib/x86_64-linux-gnu/openblas-openmp}
 for round in 1 2; do
-  OMP_WAIT_POLICY=passive "$bench" --benchmark_filter=sac_update --benchmark_out="$out/cpp_$round.json" --benchmark_out_format=json > /dev/null
+  OMP_WAIT_POLICY=passive "$bench" --benchmark_filter=sac_update_sampled --benchmark_out="$out/cpp_$round.json" --benchmark_out_format=json > /dev/null
   if [ -d "$lib" ]; then
     env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE LD_LIBRARY_PATH="$lib" /usr/bin/python3 "$ref/gru_sac_step.py" \
       --threads 1,2 --reps 9 --no-breakdown --json "$out/torch_$round.json" > /dev/null
@@ -23,7 +25,7 @@ done
 import json, sys, glob, os
 d = sys.argv[1]
 cpp = [b["real_time"] for f in sorted(glob.glob(os.path.join(d, "cpp_*.json")))
-       for b in json.load(open(f))["benchmarks"] if b["name"].startswith("sac_update")]
+       for b in json.load(open(f))["benchmarks"] if b["name"].startswith("sac_update_sampled")]
 torch = []
 for f in sorted(glob.glob(os.path.join(d, "torch_*.json"))):
     for run in json.load(open(f))["runs"]:
