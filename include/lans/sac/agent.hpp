@@ -73,7 +73,7 @@ class agent {
     // column + B. `replayed`: h_{t+1} from the replayed a_0 … a_t (Sec. 3.2), ã_{t+1} only in its own step.
     nn::row_vector<float> qt1, qt2;
     const bool replayed = cfg_.critic_memory == critic_memory_mode::replayed;
-    auto soft_q = [&](critic_type& q, nn::row_vector<float>& out) {
+    auto q_sampled = [&](critic_type& q, nn::row_vector<float>& out) {
       if (replayed) {
         q.forward_memory(obs, actions, batch);
         out = q.forward_branch(obs, a_pi);
@@ -81,7 +81,7 @@ class agent {
         out = q.forward(obs, a_pi, batch);
       }
     };
-    nn::parallel_invoke([&] { soft_q(q1_target_, qt1); }, [&] { soft_q(q2_target_, qt2); });
+    nn::parallel_invoke([&] { q_sampled(q1_target_, qt1); }, [&] { q_sampled(q2_target_, qt2); });
     y_.setZero(n);
     for (Eigen::Index c = 0; c + batch < n; ++c) {
       if (mask(c) == 0.f) continue;
@@ -106,7 +106,7 @@ class agent {
     // 4. Actor: mean(α log π − min(Q1, Q2)) through the frozen, updated critics (input gradients only).
     // `replayed`: ∂Q/∂ã_t reaches the actor only through Q_t, whose state is the replayed h_t.
     nn::row_vector<float> qa1, qa2;
-    nn::parallel_invoke([&] { soft_q(q1_, qa1); }, [&] { soft_q(q2_, qa2); });
+    nn::parallel_invoke([&] { q_sampled(q1_, qa1); }, [&] { q_sampled(q2_, qa2); });
     nn::row_vector<float> d1 = nn::row_vector<float>::Zero(n), d2 = nn::row_vector<float>::Zero(n);
     double actor_loss = 0, logp_sum = 0;
     for (Eigen::Index c = 0; c < n; ++c) {
