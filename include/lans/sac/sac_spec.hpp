@@ -13,6 +13,7 @@
 #include "lans/core/error.hpp"
 #include "lans/nn/actor.hpp"
 #include "lans/nn/critic.hpp"
+#include "lans/sac/critic_memory.hpp"
 
 namespace lans::sac {
 
@@ -74,6 +75,7 @@ struct train_config {
   int eval_every = default_spec::eval_every;                          ///< see default_spec
   int eval_episodes = default_spec::eval_episodes;                    ///< see default_spec
   std::int64_t replay_capacity = default_spec::replay_capacity;       ///< see default_spec
+  critic_memory_mode critic_memory = critic_memory_mode::replayed;    ///< see critic_memory.hpp
 
   /// @brief True when this configuration was made by `from_spec<S>()` (default-constructed: S =
   /// default_spec); the trainer checks it, so that a spec and a configuration cannot disagree.
@@ -108,6 +110,7 @@ struct train_config {
       field("grad_steps_per_rollout", &c::grad_steps_per_rollout, [](auto s) { return decltype(s)::type::grad_steps_per_rollout; }, "K, gradient steps after each rollout", 0, b::closed),
       field("eval_every", &c::eval_every, [](auto s) { return decltype(s)::type::eval_every; }, "gradient steps between evaluations", 1, b::closed),
       field("eval_episodes", &c::eval_episodes, [](auto s) { return decltype(s)::type::eval_episodes; }, "deterministic episodes per evaluation", 1, b::closed),
+      field("critic_memory", &c::critic_memory, [](auto) { return critic_memory_mode::replayed; }, "replayed (the paper: the critics' memory follows the replayed actions) or sampled (the critics' memory rolls through sampled actions)"),
       field("replay_capacity", &c::replay_capacity, [](auto s) { return decltype(s)::type::replay_capacity; }, "frames the replay keeps (at least one rollout)", 1, b::closed),
     };
     // clang-format on
