@@ -14,4 +14,5 @@ root=${2:?runs root}
 export OMP_WAIT_POLICY=passive
 scripts/lans-sweep run scripts/studies/halfcheetah.toml --lans-train "$train" --root "$root/halfcheetah"
 scripts/lans-sweep run scripts/studies/halfcheetah_sampled.toml --lans-train "$train" --root "$root/halfcheetah-sampled"
-scripts/lans-report "$root/halfcheetah" --out results/halfcheetah/report --lans-train "$train"
+bash scripts/studies/collect.sh "$root/halfcheetah" results/halfcheetah
+bash scripts/studies/collect.sh "$root/halfcheetah-sampled" results/halfcheetah-sampled

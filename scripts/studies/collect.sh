@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Copies what a study's run directories hold besides checkpoints (config.txt, metrics.csv,
+# robustness.csv, diagnostics.txt) into the repository and draws the report from those copies alone,
+# so that the committed tables and figures can be redrawn from the committed metrics.
+#   bash scripts/studies/collect.sh RUNS_ROOT/STUDY results/STUDY
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+src=${1:?run root of a study}
+dst=${2:?destination under results/}
+mkdir -p "$dst/runs"
+find "$src" -name config.txt -not -path '*/.lans-sweep/*' | while read -r conf; do
+  cell=$(dirname "$conf")
+  rel=${cell#"$src"/}
+  mkdir -p "$dst/runs/$rel"
+  for f in config.txt metrics.csv robustness.csv diagnostics.txt; do
+    [ -f "$cell/$f" ] && cp "$cell/$f" "$dst/runs/$rel/$f"
+  done
+done
+scripts/lans-report "$dst/runs" --out "$dst/report" || true
