@@ -59,7 +59,7 @@ void data_path(benchmark::State& state) {
     const int T = 1000;
     r.imputed = Eigen::MatrixXf::Random(ant_space::dim, T + 1);
     r.received = (Eigen::ArrayXXf::Random(ant_space::n_channels, T + 1) > 0.2f);
-    r.delta = Eigen::ArrayXXi::Zero(ant_space::n_channels, T + 1);
+    r.delta.setZero(ant_space::n_channels, T + 1);
     r.history = Eigen::MatrixXf::Random(8, T + 1);
     r.actions = Eigen::MatrixXf::Random(8, T);
     r.rewards = Eigen::RowVectorXf::Random(T);

@@ -26,7 +26,7 @@ replay_t::rollout_type record(amdp_t& a, lans::rng& g, int T) {
   auto rec = [&](int f, const auto& o) {
     r.imputed.col(f) = o.imputed.template cast<float>();
     r.received.col(f) = o.received;
-    r.delta.col(f) = o.delta;
+    r.store_delta(f, o.delta);
     r.history.col(f) = Eigen::Map<const Eigen::Vector2d>(o.actions.data()).cast<float>();
   };
   rec(0, a.reset(g));
@@ -88,7 +88,7 @@ TEST_CASE("sequence_replay: windows, padding, masks and prefixes are those of th
           }
           real[static_cast<std::size_t>(c)] = true;
           CHECK(b.obs.imputed.col(c) == r.imputed.col(f));
-          CHECK((b.obs.delta.col(c) == r.delta.col(f)).all());
+          CHECK((b.obs.delta.col(c) == r.delta.col(f).cast<int>()).all());
           CHECK(b.history.col(c) == r.history.col(f));
           const bool transition = f < r.transitions() && t < L;
           CHECK(b.mask(c) == (transition ? 1.f : 0.f));

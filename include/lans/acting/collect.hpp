@@ -48,7 +48,7 @@ template <AsyncMdp A, StochasticPolicy P>
   auto record = [&](int f, const typename A::observation_type& o) {
     r.imputed.col(f) = o.imputed.template cast<float>();
     r.received.col(f) = o.received;
-    r.delta.col(f) = o.delta;
+    r.store_delta(f, o.delta);
     enc.encode_history(o, r.history.col(f));
   };
   record(0, amdp.reset(g));

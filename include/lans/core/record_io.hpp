@@ -8,7 +8,7 @@
 ///     u32      record version
 ///     u64      payload size n
 ///     u8[n]    payload
-///     u64      FNV-1a 64 of the payload
+///     u64      XXH64 of the payload (core/checksum.hpp)
 ///
 /// in x86-64 byte order. Readers verify the tag, version, size and checksum before they hand out a
 /// payload, and can skip a record without reading it.
@@ -28,6 +28,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
 #if __has_include(<fcntl.h>) && __has_include(<unistd.h>)
 #include <fcntl.h>
@@ -55,17 +57,57 @@ using record_tag = std::array<char, 4>;
 /// @brief Printable form of a tag.
 [[nodiscard]] inline std::string tag_string(const record_tag& t) { return std::string(t.data(), t.size()); }
 
+/// @brief Writes one record whose payload of exactly `size` bytes is streamed in pieces by `add`, so
+/// that a large payload (a replay segment) is never assembled in memory; `finish` checks the size and
+/// appends the checksum.
+class record_writer {
+ public:
+  /// @brief Writes the header of a record of `size` payload bytes to `os`.
+  record_writer(std::ostream& os, const record_tag& tag, std::uint32_t version, std::uint64_t size)
+      : os_(os), tag_(tag), size_(size) {
+    os_.write(tag.data(), 4);
+    os_.write(reinterpret_cast<const char*>(&version), sizeof version);
+    os_.write(reinterpret_cast<const char*>(&size), sizeof size);
+  }
+  /// @brief Appends `n` payload bytes.
+  void add(const void* data, std::size_t n) {
+    if (n > size_ - done_) fail("more payload than the announced " + std::to_string(size_) + " bytes");
+    sum_.add(data, n);
+    os_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+    done_ += n;
+  }
+  /// @brief Appends the bytes of a trivially copyable value.
+  template <class V>
+    requires std::is_trivially_copyable_v<V>
+  void add_value(const V& v) {
+    add(&v, sizeof v);
+  }
+  /// @brief Appends the checksum; throws `record_error` if the payload is short or the stream failed.
+  void finish() {
+    if (done_ != size_)
+      fail(std::to_string(done_) + " payload bytes written, " + std::to_string(size_) + " announced");
+    const std::uint64_t h = sum_.value();
+    os_.write(reinterpret_cast<const char*>(&h), sizeof h);
+    if (!os_) fail("the output stream failed");
+  }
+  /// @brief The checksum written by finish().
+  [[nodiscard]] std::uint64_t checksum() const noexcept { return sum_.value(); }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw record_error("lans::record_writer: record " + tag_string(tag_) + ": " + what);
+  }
+  std::ostream& os_;
+  record_tag tag_;
+  std::uint64_t size_, done_ = 0;
+  detail::checksum64 sum_;
+};
+
 /// @brief Writes one record with `payload`.
 inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t version, std::string_view payload) {
-  const std::uint64_t n = payload.size();
-  detail::fnv1a sum;
-  sum.add(payload);
-  os.write(tag.data(), 4);
-  os.write(reinterpret_cast<const char*>(&version), sizeof version);
-  os.write(reinterpret_cast<const char*>(&n), sizeof n);
-  os.write(payload.data(), static_cast<std::streamsize>(n));
-  os.write(reinterpret_cast<const char*>(&sum.h), sizeof sum.h);
-  if (!os) throw record_error("lans::write_record: the output stream failed writing record " + tag_string(tag));
+  record_writer w(os, tag, version, payload.size());
+  w.add(payload.data(), payload.size());
+  w.finish();
 }
 
 /// @brief The header of a record, read by `read_record_header`.
@@ -87,8 +129,10 @@ inline record_header read_record_header(std::istream& is, std::string_view where
 
 /// @brief Reads the payload of a record whose header was just read, verifying its checksum and
 /// `max_size`; throws `record_error` naming `where` and the record.
+/// If `sum` is given it receives the (verified) checksum.
 inline std::string read_record_payload(std::istream& is, const record_header& h, std::string_view where,
-                                       std::uint64_t max_size = std::uint64_t{1} << 40) {
+                                       std::uint64_t max_size = std::uint64_t{1} << 40,
+                                       std::uint64_t* sum_out = nullptr) {
   const std::string what = std::string(where) + ": record " + tag_string(h.tag);
   if (h.size > max_size) {
     throw record_error(what + " announces " + std::to_string(h.size) + " bytes, more than the " +
@@ -110,14 +154,17 @@ inline std::string read_record_payload(std::istream& is, const record_header& h,
   std::uint64_t stored = 0;
   is.read(reinterpret_cast<char*>(&stored), sizeof stored);
   if (!is) throw record_error(what + " is truncated: its checksum is missing");
-  detail::fnv1a sum;
+  detail::checksum64 sum;
   sum.add(payload);
-  if (sum.h != stored) throw record_error(what + ": checksum mismatch (the data is corrupt)");
+  if (sum.value() != stored) throw record_error(what + ": checksum mismatch (the data is corrupt)");
+  if (sum_out != nullptr) *sum_out = stored;
   return payload;
 }
 
-/// @brief Reads the next record, which must carry `tag` and `version`; returns its verified payload.
-inline std::string read_record(std::istream& is, const record_tag& tag, std::uint32_t version, std::string_view where) {
+/// @brief Reads the next record, which must carry `tag` and `version`; returns its verified payload
+/// (and its checksum in `sum`, if given).
+inline std::string read_record(std::istream& is, const record_tag& tag, std::uint32_t version, std::string_view where,
+                               std::uint64_t* sum = nullptr) {
   const record_header h = read_record_header(is, where);
   if (h.tag != tag) {
     throw record_error(std::string(where) + ": expected record " + tag_string(tag) + ", found " + tag_string(h.tag) +
@@ -127,13 +174,21 @@ inline std::string read_record(std::istream& is, const record_tag& tag, std::uin
     throw record_error(std::string(where) + ": record " + tag_string(tag) + " has version " +
                        std::to_string(h.version) + "; this build reads version " + std::to_string(version));
   }
-  return read_record_payload(is, h, where);
+  return read_record_payload(is, h, where, std::uint64_t{1} << 40, sum);
 }
 
-/// @brief Skips the payload and checksum of a record whose header was just read.
-inline void skip_record(std::istream& is, const record_header& h, std::string_view where) {
-  is.seekg(static_cast<std::streamoff>(h.size + sizeof(std::uint64_t)), std::ios::cur);
+/// @brief Skips the payload of a record whose header was just read (unverified) and returns its
+/// stored checksum.
+inline std::uint64_t skip_record(std::istream& is, const record_header& h, std::string_view where) {
+  // A corrupt size beyond any real record would wrap the signed seek offset.
+  if (h.size > (std::uint64_t{1} << 40))
+    throw record_error(std::string(where) + ": record " + tag_string(h.tag) + " announces " + std::to_string(h.size) +
+                       " bytes (corrupt header)");
+  is.seekg(static_cast<std::streamoff>(h.size), std::ios::cur);
+  std::uint64_t stored = 0;
+  is.read(reinterpret_cast<char*>(&stored), sizeof stored);
   if (!is) throw record_error(std::string(where) + ": truncated inside record " + tag_string(h.tag));
+  return stored;
 }
 
 /// @brief Reads a whole file; throws `record_error` naming it if it cannot be opened.
@@ -168,7 +223,11 @@ template <class Writer>
 void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    // A 1 MiB buffer: a replay segment goes out in large writes rather than the default 8 KiB ones.
+    std::vector<char> buffer(std::size_t{1} << 20);
+    std::ofstream os;
+    os.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    os.open(tmp, std::ios::binary | std::ios::trunc);
     if (!os) throw record_error("cannot write " + tmp.string());
     write(os);
     os.flush();

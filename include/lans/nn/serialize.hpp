@@ -12,7 +12,7 @@
 ///     i64[n]   shape signature (Network::shape())
 ///     u64      parameter count P
 ///     u64      Adam step count (0 without Adam state)
-///     u64      FNV-1a 64 checksum of everything from the shape to the end of the payload
+///     u64      XXH64 checksum (core/checksum.hpp) of everything from the shape to the end of the payload
 ///     T[P]     parameters, then (with Adam) T[P] first moments and T[P] second moments
 ///
 /// load() reads the whole record and validates it before it writes anything, so a failed load leaves
@@ -50,13 +50,13 @@ class serialize_error : public std::runtime_error {
 };
 
 /// @brief Format version written by save().
-inline constexpr std::uint32_t serialize_version = 1;
+inline constexpr std::uint32_t serialize_version = 2;
 
 namespace detail {
 
 inline constexpr std::array<char, 8> serialize_magic = {'L', 'A', 'N', 'S', 'N', 'E', 'T', '\0'};
 
-using lans::detail::fnv1a;
+using lans::detail::checksum64;
 
 inline std::string shape_string(const std::vector<std::int64_t>& s) {
   std::string out = "{";
@@ -65,7 +65,7 @@ inline std::string shape_string(const std::vector<std::int64_t>& s) {
 }
 
 template <class V>
-void write_pod(std::ostream& os, const V& v, fnv1a* sum = nullptr) {
+void write_pod(std::ostream& os, const V& v, checksum64* sum = nullptr) {
   os.write(reinterpret_cast<const char*>(&v), sizeof(V));
   if (sum != nullptr) sum->add(&v, sizeof(V));
 }
@@ -97,7 +97,7 @@ void save_impl(std::ostream& os, const N& net, const adam<typename N::scalar>* o
   const std::vector<std::int64_t> shape = net.shape();
   const auto np = static_cast<std::uint64_t>(net.param_count());
   const std::uint64_t steps = opt != nullptr ? opt->steps() : 0;
-  fnv1a sum;
+  checksum64 sum;
   sum.add(shape.data(), shape.size() * sizeof(std::int64_t));
   sum.add(&np, sizeof np);
   sum.add(&steps, sizeof steps);
@@ -115,7 +115,7 @@ void save_impl(std::ostream& os, const N& net, const adam<typename N::scalar>* o
            static_cast<std::streamsize>(shape.size() * sizeof(std::int64_t)));
   write_pod(os, np);
   write_pod(os, steps);
-  write_pod(os, sum.h);
+  write_pod(os, sum.value());
   os.write(reinterpret_cast<const char*>(net.params().data()), static_cast<std::streamsize>(np * sizeof(T)));
   if (opt != nullptr) {
     os.write(reinterpret_cast<const char*>(opt->m().data()), static_cast<std::streamsize>(np * sizeof(T)));
@@ -175,7 +175,7 @@ void load_impl(std::istream& is, N& net, adam<typename N::scalar>* opt) {
     read_bytes(is, m.data(), np * sizeof(T), "the optimiser first moments");
     read_bytes(is, v.data(), np * sizeof(T), "the optimiser second moments");
   }
-  fnv1a sum;
+  checksum64 sum;
   sum.add(shape.data(), shape.size() * sizeof(std::int64_t));
   sum.add(&np, sizeof np);
   sum.add(&steps, sizeof steps);
@@ -184,10 +184,10 @@ void load_impl(std::istream& is, N& net, adam<typename N::scalar>* opt) {
     sum.add(m.data(), np * sizeof(T));
     sum.add(v.data(), np * sizeof(T));
   }
-  if (sum.h != checksum) {
+  if (sum.value() != checksum) {
     throw serialize_error(serialize_errc::bad_checksum, "lans::nn::load: checksum mismatch: stored " +
                                                             std::to_string(checksum) + ", computed " +
-                                                            std::to_string(sum.h) + " (corrupt record)");
+                                                            std::to_string(sum.value()) + " (corrupt record)");
   }
   if (opt != nullptr && opt->size() != n) {
     throw serialize_error(serialize_errc::shape_mismatch, "lans::nn::load: optimiser size " +

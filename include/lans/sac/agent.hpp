@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -135,8 +136,20 @@ class agent {
   /// @brief Current α.
   [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
 
+  /// @brief Name of the first network (or "log alpha") holding a non-finite parameter, or "" when every
+  /// parameter is finite: the divergence check after each gradient step.
+  [[nodiscard]] std::string_view first_non_finite() const {
+    if (!log_alpha_.allFinite()) return "log alpha";
+    if (!actor_.params().allFinite()) return "actor parameters";
+    if (!q1_.params().allFinite()) return "critic 1 parameters";
+    if (!q2_.params().allFinite()) return "critic 2 parameters";
+    if (!q1_target_.params().allFinite()) return "target critic 1 parameters";
+    if (!q2_target_.params().allFinite()) return "target critic 2 parameters";
+    return {};
+  }
+
   /// @brief Version of the AGNT record.
-  static constexpr std::uint32_t record_version = 1;
+  static constexpr std::uint32_t record_version = 2;
 
   /// @brief Writes every network, optimiser and α as one AGNT record (for checkpoints).
   void save(std::ostream& os) const {

@@ -4,11 +4,12 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <deque>
 #include <istream>
 #include <ostream>
-#include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -58,6 +59,7 @@ class sequence_replay {
     while (frames_ > capacity_ && rollouts_.size() > 1) {
       frames_ -= rollouts_.front().transitions() + 1;
       rollouts_.pop_front();
+      ++first_id_;
     }
     rebuild_index();
   }
@@ -72,6 +74,15 @@ class sequence_replay {
   [[nodiscard]] std::size_t size() const noexcept { return rollouts_.size(); }
   /// @brief Rollout i, oldest first.
   [[nodiscard]] const rollout_type& at(std::size_t i) const { return rollouts_.at(i); }
+  /// @brief Capacity in frames.
+  [[nodiscard]] std::int64_t capacity() const noexcept { return capacity_; }
+  /// @brief Identity of at(0): the number of rollouts evicted so far (rollouts are numbered 0, 1, …
+  /// in the order they were added, which is what checkpoint segments record).
+  [[nodiscard]] std::int64_t first_id() const noexcept { return first_id_; }
+  /// @brief Identity the next added rollout gets: rollouts added so far.
+  [[nodiscard]] std::int64_t next_id() const noexcept {
+    return first_id_ + static_cast<std::int64_t>(rollouts_.size());
+  }
 
   /// @brief Fills `out` with B windows of L transitions (plus `burn_in` warm-up steps) drawn with `g`.
   void sample(int B, int L, int burn_in, rng& g, batch_type& out) const {
@@ -103,7 +114,7 @@ class sequence_replay {
         out.obs.prefix_delta.col(b).setZero();
       } else {
         out.obs.prefix_imputed.col(b) = r.imputed.col(w - 1);
-        out.obs.prefix_delta.col(b) = r.delta.col(w - 1);
+        out.obs.prefix_delta.col(b) = r.delta.col(w - 1).template cast<int>();
       }
       for (int t = 0; t < Lw; ++t) {
         const int f = w + t;  // frame in the rollout
@@ -111,7 +122,7 @@ class sequence_replay {
         const Eigen::Index c = out.obs.column(t, b);
         out.obs.imputed.col(c) = r.imputed.col(f);
         out.obs.received.col(c) = r.received.col(f);
-        out.obs.delta.col(c) = r.delta.col(f);
+        out.obs.delta.col(c) = r.delta.col(f).template cast<int>();
         for (int i = 0; i < Space::n_channels; ++i) {
           if (out.obs.received(i, c)) {
             out.obs.values.col(c).segment(Space::offset(i), Space::channel_dim(i)) =
@@ -131,61 +142,118 @@ class sequence_replay {
     }
   }
 
-  /// @brief Version of the RPLY record.
-  static constexpr std::uint32_t record_version = 1;
+  /// @brief Version of the RPLY record (capacity, first identity, count; the ROLL records follow it).
+  static constexpr std::uint32_t record_version = 2;
+  /// @brief Version of a ROLL record (one rollout).
+  static constexpr std::uint32_t rollout_record_version = 1;
 
-  /// @brief Writes every rollout as one RPLY record (for checkpoints).
-  void save(std::ostream& out) const {
-    std::ostringstream os;
-    write(os, capacity_);
-    write(os, static_cast<std::uint64_t>(rollouts_.size()));
-    for (const auto& r : rollouts_) {
-      write(os, static_cast<std::int64_t>(r.transitions()));
-      write(os, static_cast<std::uint8_t>(r.terminated));
-      write_block(os, r.imputed);
-      write_block(os, r.received);
-      write_block(os, r.delta);
-      write_block(os, r.history);
-      write_block(os, r.actions);
-      write_block(os, r.rewards);
-    }
-    write_record(out, make_tag("RPLY"), record_version, os.str());
+  /// @brief Payload bytes of the ROLL record of `r`.
+  [[nodiscard]] static std::uint64_t rollout_record_size(const rollout_type& r) {
+    const auto T = static_cast<std::uint64_t>(r.transitions());
+    return roll_head + (T + 1) * frame_bytes + T * step_bytes;
   }
-  /// @brief Replaces the contents with what save() wrote; throws `record_error` (or
-  /// `std::runtime_error`) on a corrupt or short record, and then leaves the replay unchanged.
-  void load(std::istream& in) {
-    std::istringstream is(read_record(in, make_tag("RPLY"), record_version, "lans::sac::sequence_replay::load"));
-    std::deque<rollout_type> loaded;
-    std::int64_t cap = 0;
-    std::uint64_t count = 0;
-    read(is, cap);
-    read(is, count);
-    if (cap < 1 || count > (std::uint64_t{1} << 32))
-      throw std::runtime_error("lans::sac::sequence_replay::load: corrupt header");
-    for (std::uint64_t k = 0; k < count; ++k) {
-      rollout_type r;
-      std::int64_t T = 0;
-      std::uint8_t term = 0;
-      read(is, T);
-      read(is, term);
-      if (T < 1 || T > (std::int64_t{1} << 31))
-        throw std::runtime_error("lans::sac::sequence_replay::load: corrupt rollout length");
-      r.terminated = term != 0;
-      read_block(is, r.imputed, T + 1);
-      read_block(is, r.received, T + 1);
-      read_block(is, r.delta, T + 1);
-      read_block(is, r.history, T + 1);
-      read_block(is, r.actions, T);
-      read_block(is, r.rewards, T);
-      loaded.push_back(std::move(r));
+
+  /// @brief Writes `r` as one ROLL record carrying its identity `id`, streamed from the rollout's own
+  /// storage (no copy); returns the record's checksum.
+  static std::uint64_t write_rollout(std::ostream& os, const rollout_type& r, std::int64_t id) {
+    record_writer w(os, make_tag("ROLL"), rollout_record_version, rollout_record_size(r));
+    w.add_value(id);
+    w.add_value(static_cast<std::int32_t>(r.transitions()));
+    w.add_value(static_cast<std::uint8_t>(r.terminated));
+    add_block(w, r.imputed);
+    add_block(w, r.received);
+    add_block(w, r.delta);
+    add_block(w, r.history);
+    add_block(w, r.actions);
+    add_block(w, r.rewards);
+    w.finish();
+    return w.checksum();
+  }
+
+  /// @brief Reads one ROLL record, which must carry identity `id`; throws `record_error` naming
+  /// `where` on a corrupt, short or foreign record. If `sum` is given it receives the stored checksum.
+  [[nodiscard]] static rollout_type read_rollout(std::istream& is, std::int64_t id, std::string_view where,
+                                                 std::uint64_t* sum = nullptr) {
+    const std::string w(where);
+    const std::string p = read_record(is, make_tag("ROLL"), rollout_record_version, where, sum);
+    const auto fail = [&](const std::string& what) -> void {
+      throw record_error(w + ": rollout " + std::to_string(id) + ": " + what);
+    };
+    if (p.size() < roll_head) fail("record shorter than its header");
+    std::int64_t got = 0;
+    std::int32_t T = 0;
+    std::uint8_t term = 0;
+    std::memcpy(&got, p.data(), 8);
+    std::memcpy(&T, p.data() + 8, 4);
+    std::memcpy(&term, p.data() + 12, 1);
+    if (got != id) fail("the record is rollout " + std::to_string(got) + " (segment out of order or foreign)");
+    if (T < 1 || term > 1) fail("corrupt header (T = " + std::to_string(T) + ")");
+    const auto Tu = static_cast<std::uint64_t>(T);
+    if (p.size() != roll_head + (Tu + 1) * frame_bytes + Tu * step_bytes)
+      fail(std::to_string(p.size()) + " payload bytes do not match T = " + std::to_string(T));
+    // A byte other than 0 or 1 is not a bool: refuse it rather than hold an invalid value.
+    const auto* flags = reinterpret_cast<const unsigned char*>(p.data() + roll_head + (Tu + 1) * float_frame);
+    for (std::uint64_t k = 0; k < (Tu + 1) * Space::n_channels; ++k)
+      if (flags[k] > 1) fail("corrupt received flag");
+    rollout_type r;
+    r.terminated = term != 0;
+    std::size_t at = roll_head;
+    take_block(p, at, r.imputed, T + 1);
+    take_block(p, at, r.received, T + 1);
+    take_block(p, at, r.delta, T + 1);
+    take_block(p, at, r.history, T + 1);
+    take_block(p, at, r.actions, T);
+    take_block(p, at, r.rewards, T);
+    return r;
+  }
+
+  /// @brief Replaces the contents by `rollouts`, the first of which has identity `first_id` (what a
+  /// checkpoint's segments hold); throws `record_error` if they exceed the capacity as `add` would
+  /// never leave them.
+  void restore(std::int64_t first_id, std::deque<rollout_type> rollouts) {
+    std::int64_t frames = 0;
+    for (const auto& r : rollouts) frames += r.transitions() + 1;
+    if (first_id < 0 || (frames > capacity_ && rollouts.size() > 1)) {
+      throw record_error("lans::sac::sequence_replay::restore: " + std::to_string(rollouts.size()) + " rollouts of " +
+                         std::to_string(frames) + " frames from rollout " + std::to_string(first_id) +
+                         " do not fit a replay of capacity " + std::to_string(capacity_) +
+                         " (a checkpoint of another configuration?)");
     }
-    if (is.peek() != std::char_traits<char>::eof())
-      throw std::runtime_error("lans::sac::sequence_replay::load: trailing bytes after the last rollout");
-    capacity_ = cap;
-    rollouts_ = std::move(loaded);
-    frames_ = 0;
-    for (const auto& r : rollouts_) frames_ += r.transitions() + 1;
+    first_id_ = first_id;
+    rollouts_ = std::move(rollouts);
+    frames_ = frames;
     rebuild_index();
+  }
+
+  /// @brief Writes the whole replay: an RPLY record (capacity, first identity, count), then one ROLL
+  /// record per rollout, streamed without copying the replay.
+  void save(std::ostream& out) const {
+    record_writer w(out, make_tag("RPLY"), record_version, 24);
+    w.add_value(capacity_);
+    w.add_value(first_id_);
+    w.add_value(static_cast<std::uint64_t>(rollouts_.size()));
+    w.finish();
+    for (std::size_t i = 0; i < rollouts_.size(); ++i)
+      write_rollout(out, rollouts_[i], first_id_ + static_cast<std::int64_t>(i));
+  }
+  /// @brief Replaces the contents with what save() wrote; throws `record_error` on a corrupt or short
+  /// record, and then leaves the replay unchanged.
+  void load(std::istream& in) {
+    constexpr const char* where = "lans::sac::sequence_replay::load";
+    const std::string h = read_record(in, make_tag("RPLY"), record_version, where);
+    if (h.size() != 24) throw record_error(std::string(where) + ": record RPLY has " + std::to_string(h.size()) + " bytes, expected 24");
+    std::int64_t cap = 0, first = 0;
+    std::uint64_t count = 0;
+    std::memcpy(&cap, h.data(), 8);
+    std::memcpy(&first, h.data() + 8, 8);
+    std::memcpy(&count, h.data() + 16, 8);
+    if (cap < 1 || first < 0 || count > (std::uint64_t{1} << 32))
+      throw record_error(std::string(where) + ": corrupt RPLY header");
+    std::deque<rollout_type> loaded;
+    for (std::uint64_t k = 0; k < count; ++k) loaded.push_back(read_rollout(in, first + static_cast<std::int64_t>(k), where));
+    sequence_replay next(cap);
+    next.restore(first, std::move(loaded));
+    *this = std::move(next);
   }
 
  private:
@@ -194,31 +262,31 @@ class sequence_replay {
     std::int64_t acc = 0;
     for (std::size_t i = 0; i < rollouts_.size(); ++i) cumulative_[i] = acc += rollouts_[i].transitions();
   }
-  template <class V>
-  static void write(std::ostream& os, const V& v) {
-    os.write(reinterpret_cast<const char*>(&v), sizeof(V));
-  }
-  template <class V>
-  static void read(std::istream& is, V& v) {
-    if (!is.read(reinterpret_cast<char*>(&v), sizeof(V)))
-      throw std::runtime_error("lans::sac::sequence_replay::load: truncated");
+  // Bytes of one observation's members and one transition's, as write_rollout lays them out.
+  static constexpr std::uint64_t roll_head = 8 + 4 + 1;
+  static constexpr std::uint64_t float_frame = sizeof(float) * Space::dim;
+  static constexpr std::uint64_t frame_bytes = float_frame + sizeof(bool) * Space::n_channels +
+                                               sizeof(typename rollout_type::delta_type) * Space::n_channels +
+                                               sizeof(float) * HistoryK * ActionDim;
+  static constexpr std::uint64_t step_bytes = sizeof(float) * ActionDim + sizeof(float);
+  static_assert(sizeof(bool) == 1, "received flags are stored as one byte each");
+
+  template <class M>
+  static void add_block(record_writer& w, const M& m) {
+    w.add(m.data(), sizeof(typename M::Scalar) * static_cast<std::size_t>(m.size()));
   }
   template <class M>
-  static void write_block(std::ostream& os, const M& m) {
-    os.write(reinterpret_cast<const char*>(m.data()),
-             static_cast<std::streamsize>(sizeof(typename M::Scalar) * m.size()));
-  }
-  template <class M>
-  static void read_block(std::istream& is, M& m, std::int64_t cols) {
+  static void take_block(const std::string& p, std::size_t& at, M& m, std::int64_t cols) {
     static_assert(M::RowsAtCompileTime != Eigen::Dynamic, "rollout blocks have fixed row counts");
     m.resize(M::RowsAtCompileTime, static_cast<Eigen::Index>(cols));
-    if (!is.read(reinterpret_cast<char*>(m.data()),
-                 static_cast<std::streamsize>(sizeof(typename M::Scalar) * m.size())))
-      throw std::runtime_error("lans::sac::sequence_replay::load: truncated rollout");
+    const std::size_t n = sizeof(typename M::Scalar) * static_cast<std::size_t>(m.size());
+    if (n > 0) std::memcpy(static_cast<void*>(m.data()), p.data() + at, n);
+    at += n;
   }
 
   std::int64_t capacity_;
   std::int64_t frames_ = 0;
+  std::int64_t first_id_ = 0;
   std::deque<rollout_type> rollouts_;
   std::vector<std::int64_t> cumulative_;
 };

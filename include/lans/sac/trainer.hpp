@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,6 +42,29 @@ struct eval_record {
   double wall_time = 0;              ///< seconds of training so far (not reproducible across runs)
 };
 
+/// @brief A gradient step produced a non-finite loss or parameter: the run diverged. what() names the
+/// gradient step and the quantity; the trainer must not be saved after it.
+class divergence_error : public std::runtime_error {
+ public:
+  /// @brief The error of gradient step `step` (1-based), whose `quantity` is not finite.
+  divergence_error(std::int64_t step, std::string_view quantity, double value)
+      : std::runtime_error("training diverged at gradient step " + std::to_string(step) + ": " +
+                           std::string(quantity) + (std::isnan(value) ? " is NaN" : " is not finite") +
+                           " (lower lr, or clip gradients with max_grad_norm)"),
+        step_(step) {}
+  /// @brief The gradient step that diverged.
+  [[nodiscard]] std::int64_t step() const noexcept { return step_; }
+
+ private:
+  std::int64_t step_;
+};
+
+/// @brief The stop condition of a run that never stops early.
+struct never_stop {
+  /// @brief Always false.
+  constexpr bool operator()() const noexcept { return false; }
+};
+
 /// @brief Trains recurrent SAC with noise policy `Noise` on the AMDP `A` (Algorithm 1, Sec. 3.2).
 ///
 /// Each rollout is collected with `collect_rollout`, each evaluation is `evaluate` on the evaluation
@@ -57,7 +82,7 @@ class trainer {
   static constexpr int history = A::history;                             ///< k
   static constexpr int input_dim = A::input_dim;                         ///< network input size
   using replay_type = sequence_replay<space_type, action_dim, history>;  ///< replay
-  static constexpr std::uint32_t state_version = 1;                      ///< version of the TRNR record
+  static constexpr std::uint32_t state_version = 2;                      ///< version of the TRNR record
 
   /// @brief A trainer with spec Spec's hyperparameters, collecting on `train_env` and evaluating on
   /// `eval_env` (two copies of the target).
@@ -78,22 +103,36 @@ class trainer {
         eval_rng_(seed, 3) {}
 
   /// @brief True once every rollout of the budget is collected and trained on.
-  [[nodiscard]] bool done() const noexcept { return rollouts_ >= cfg_.rollouts; }
+  [[nodiscard]] bool done() const noexcept { return rollouts_ >= cfg_.rollouts && pending_steps_ == 0; }
 
   /// @brief Collects one rollout, runs K gradient steps (evaluating every eval_every), returns the
   /// evaluations it produced. The first call also evaluates the untrained policy, the last one the
   /// final policy.
-  std::vector<eval_record> run_rollout() {
+  ///
+  /// `stop()` is asked before every gradient step; when it returns true the call returns at once with
+  /// the rest of the rollout's steps pending (`pending_steps()`): the state can then be saved, and the
+  /// next call, here or after a load, takes those steps before collecting again, so a stopped and
+  /// resumed run equals an uninterrupted one. Throws `divergence_error` on a non-finite loss or
+  /// parameter.
+  template <class Stop = never_stop>
+  std::vector<eval_record> run_rollout(Stop&& stop = {}) {
     rollout_start_ = std::chrono::steady_clock::now();
     std::vector<eval_record> out;
-    if (rollouts_ == 0 && evals_done_ == 0) out.push_back(evaluate_record());
-    const auto mode = rollouts_ < cfg_.random_rollouts ? collect_mode::random : collect_mode::policy;
-    auto r = collect_rollout(env_, agent_.actor(), collect_rng_, cfg_.max_rollout_frames, mode);
-    env_frames_ += r.transitions();
-    replay_.add(std::move(r));
-    ++rollouts_;
-    for (int k = 0; k < cfg_.grad_steps_per_rollout; ++k) {
-      gradient_step();
+    if (pending_steps_ == 0) {
+      if (rollouts_ == 0 && evals_done_ == 0) out.push_back(evaluate_record());
+      const auto mode = rollouts_ < cfg_.random_rollouts ? collect_mode::random : collect_mode::policy;
+      auto r = collect_rollout(env_, agent_.actor(), collect_rng_, cfg_.max_rollout_frames, mode);
+      env_frames_ += r.transitions();
+      replay_.add(std::move(r));
+      ++rollouts_;
+      pending_steps_ = cfg_.grad_steps_per_rollout;
+    }
+    for (; pending_steps_ > 0; --pending_steps_) {
+      if (stop()) {
+        wall_ += seconds_since(rollout_start_);
+        return out;
+      }
+      train_step();
       if (grad_steps_ % cfg_.eval_every == 0) out.push_back(evaluate_record());
     }
     if (done() && (cfg_.grad_steps_per_rollout == 0 || grad_steps_ % cfg_.eval_every != 0))
@@ -101,6 +140,30 @@ class trainer {
     wall_ += seconds_since(rollout_start_);
     return out;
   }
+
+  /// @brief One gradient step on the replay (one of run_rollout's K), with the divergence check:
+  /// throws `divergence_error` naming the step and the first non-finite loss or parameter.
+  void train_step() {
+    replay_.sample(cfg_.batch, cfg_.seq_len, cfg_.burn_in, train_rng_, batch_);
+    noise_.apply(batch_.obs, train_rng_);  // NOISESIMULATION, then imputation (Algorithm 1)
+    input_.resize(input_dim, batch_.obs.imputed.cols());
+    env_.encoding().encode(batch_.obs, batch_.history, input_);
+    const auto s = agent_.update(input_, batch_.actions, batch_.rewards, batch_.terminated, batch_.mask,
+                                 cfg_.batch, train_rng_);
+    const std::int64_t step = grad_steps_ + 1;
+    if (!std::isfinite(s.critic_loss)) throw divergence_error(step, "the critic loss", s.critic_loss);
+    if (!std::isfinite(s.actor_loss)) throw divergence_error(step, "the actor loss", s.actor_loss);
+    if (const std::string_view bad = agent_.first_non_finite(); !bad.empty())
+      throw divergence_error(step, "the " + std::string(bad), std::nan(""));
+    critic_sum_ += s.critic_loss;
+    actor_sum_ += s.actor_loss;
+    ++loss_count_;
+    ++grad_steps_;
+    learning_frames_ += static_cast<std::int64_t>(cfg_.batch) * cfg_.seq_len;
+  }
+
+  /// @brief Gradient steps of the current rollout not yet taken (non-zero after a stopped run_rollout).
+  [[nodiscard]] int pending_steps() const noexcept { return pending_steps_; }
 
   /// @brief `episodes` deterministic episodes on the evaluation copy, from the evaluation stream.
   eval_result evaluate(int episodes) {
@@ -124,55 +187,91 @@ class trainer {
   /// @brief The configuration.
   [[nodiscard]] const train_config& config() const noexcept { return cfg_; }
 
-  /// @brief Writes the complete training state as three records: TRNR (counters, loss sums, RNG
-  /// states), AGNT (networks, optimisers, α) and RPLY (the replay). Call between rollouts.
-  void save(std::ostream& os) const {
-    std::ostringstream st;
-    const std::int64_t counters[] = {rollouts_,        grad_steps_, env_frames_,
-                                     learning_frames_, evals_done_, loss_count_};
-    st.write(reinterpret_cast<const char*>(counters), sizeof counters);
+  /// @brief Writes the training state but the replay as two records: TRNR (counters, loss sums, RNG
+  /// states) and AGNT (networks, optimisers, α): a checkpoint's state file (sac/checkpoint.hpp).
+  void save_state(std::ostream& os) const {
+    std::string st(trnr_bytes, '\0');
+    const std::int64_t counters[] = {rollouts_,   grad_steps_,  env_frames_,    learning_frames_,
+                                     evals_done_, loss_count_, pending_steps_};
     const double sums[] = {critic_sum_, actor_sum_, wall_};
-    st.write(reinterpret_cast<const char*>(sums), sizeof sums);
-    for (const rng* g : {&collect_rng_, &train_rng_, &eval_rng_})
-      st.write(reinterpret_cast<const char*>(g->state().data()), sizeof(rng::state_type));
-    write_record(os, make_tag("TRNR"), state_version, st.str());
+    std::memcpy(st.data(), counters, sizeof counters);
+    std::memcpy(st.data() + sizeof counters, sums, sizeof sums);
+    std::size_t at = sizeof counters + sizeof sums;
+    for (const rng* g : {&collect_rng_, &train_rng_, &eval_rng_}) {
+      std::memcpy(st.data() + at, g->state().data(), sizeof(rng::state_type));
+      at += sizeof(rng::state_type);
+    }
+    write_record(os, make_tag("TRNR"), state_version, st);
     agent_.save(os);
-    replay_.save(os);
   }
 
-  /// @brief Restores what save() wrote. Everything is read and verified into temporaries first: on any
-  /// error (`record_error`, `nn::serialize_error`, `std::runtime_error`) the trainer is unchanged.
-  void load(std::istream& is) {
+  /// @brief Restores what save_state() wrote, with `replay` as the replay. Everything is read and
+  /// verified into temporaries first: on any error (`record_error`, `nn::serialize_error`,
+  /// `std::runtime_error`) the trainer is unchanged.
+  void load_state(std::istream& is, replay_type&& replay) {
     constexpr const char* where = "lans::sac::trainer::load";
     const std::string st = read_record(is, make_tag("TRNR"), state_version, where);
-    std::int64_t counters[6];
+    std::int64_t counters[7];
     double sums[3];
     rng::state_type rs[3];
-    if (st.size() != sizeof counters + sizeof sums + sizeof rs)
+    if (st.size() != trnr_bytes)
       throw record_error(std::string(where) + ": record TRNR has " + std::to_string(st.size()) + " bytes, expected " +
-                         std::to_string(sizeof counters + sizeof sums + sizeof rs));
+                         std::to_string(trnr_bytes));
     std::memcpy(counters, st.data(), sizeof counters);
     std::memcpy(sums, st.data() + sizeof counters, sizeof sums);
     std::memcpy(rs, st.data() + sizeof counters + sizeof sums, sizeof rs);
+    for (const std::int64_t c : counters)
+      if (c < 0) throw record_error(std::string(where) + ": record TRNR holds a negative counter (corrupt)");
+    if (counters[6] > cfg_.grad_steps_per_rollout)
+      throw record_error(std::string(where) + ": " + std::to_string(counters[6]) +
+                         " pending gradient steps, more than grad_steps_per_rollout = " +
+                         std::to_string(cfg_.grad_steps_per_rollout) + " (a checkpoint of another configuration?)");
+    if (replay.capacity() != cfg_.replay_capacity)
+      throw record_error(std::string(where) + ": the checkpoint's replay capacity is " +
+                         std::to_string(replay.capacity()) + " frames, the configuration's replay_capacity " +
+                         std::to_string(cfg_.replay_capacity));
+    if (replay.next_id() != counters[0])
+      throw record_error(std::string(where) + ": the replay holds rollouts up to " + std::to_string(replay.next_id()) +
+                         ", the counters say " + std::to_string(counters[0]) + " were collected");
     agent_type a = agent_;
     a.load(is);
-    replay_type r(cfg_.replay_capacity);
-    r.load(is);
     // Everything read cleanly: commit.
     agent_ = std::move(a);
-    replay_ = std::move(r);
+    replay_ = std::move(replay);
     rollouts_ = counters[0];
     grad_steps_ = counters[1];
     env_frames_ = counters[2];
     learning_frames_ = counters[3];
     evals_done_ = counters[4];
     loss_count_ = counters[5];
+    pending_steps_ = static_cast<int>(counters[6]);
     critic_sum_ = sums[0];
     actor_sum_ = sums[1];
     wall_ = sums[2];
     collect_rng_.set_state(rs[0]);
     train_rng_.set_state(rs[1]);
     eval_rng_.set_state(rs[2]);
+  }
+
+  /// @brief Writes the complete training state to one stream: save_state()'s records, then the replay
+  /// (RPLY and its ROLL records). Call between gradient steps.
+  void save(std::ostream& os) const {
+    save_state(os);
+    replay_.save(os);
+  }
+
+  /// @brief Restores what save() wrote; on any error the trainer is unchanged.
+  void load(std::istream& is) {
+    // The replay follows the state records: read past them first, keeping their bytes for load_state.
+    const std::string trnr = read_record(is, make_tag("TRNR"), state_version, "lans::sac::trainer::load");
+    const record_header ah = read_record_header(is, "lans::sac::trainer::load");
+    const std::string agnt = read_record_payload(is, ah, "lans::sac::trainer::load");
+    replay_type r(cfg_.replay_capacity);
+    r.load(is);
+    std::stringstream st;
+    write_record(st, make_tag("TRNR"), state_version, trnr);
+    write_record(st, ah.tag, ah.version, agnt);
+    load_state(st, std::move(r));
   }
 
  private:
@@ -188,20 +287,6 @@ class trainer {
           "train_config::from_spec<Spec>() so that the two cannot disagree");
     }
     return c;
-  }
-
-  void gradient_step() {
-    replay_.sample(cfg_.batch, cfg_.seq_len, cfg_.burn_in, train_rng_, batch_);
-    noise_.apply(batch_.obs, train_rng_);  // NOISESIMULATION, then imputation (Algorithm 1)
-    input_.resize(input_dim, batch_.obs.imputed.cols());
-    env_.encoding().encode(batch_.obs, batch_.history, input_);
-    const auto s = agent_.update(input_, batch_.actions, batch_.rewards, batch_.terminated, batch_.mask,
-                                 cfg_.batch, train_rng_);
-    critic_sum_ += s.critic_loss;
-    actor_sum_ += s.actor_loss;
-    ++loss_count_;
-    ++grad_steps_;
-    learning_frames_ += static_cast<std::int64_t>(cfg_.batch) * cfg_.seq_len;
   }
 
   eval_record evaluate_record() {
@@ -233,6 +318,8 @@ class trainer {
   nn::matrix<float> input_;
   std::int64_t rollouts_ = 0, grad_steps_ = 0, env_frames_ = 0, learning_frames_ = 0, evals_done_ = 0,
                loss_count_ = 0;
+  int pending_steps_ = 0;
+  static constexpr std::size_t trnr_bytes = 7 * sizeof(std::int64_t) + 3 * sizeof(double) + 3 * sizeof(rng::state_type);
   double critic_sum_ = 0, actor_sum_ = 0, wall_ = 0;
   std::chrono::steady_clock::time_point rollout_start_ = std::chrono::steady_clock::now();
 };
