@@ -31,7 +31,7 @@ TEST_CASE("collect_rollout: records the observations, actions and rewards the AM
   for (int t = 0; t <= 30; ++t) {
     CHECK(r.imputed.col(t) == o.imputed.cast<float>());
     CHECK((r.received.col(t) == o.received).all());
-    CHECK((r.delta.col(t) == o.delta).all());
+    CHECK((r.delta.col(t).cast<int>() == o.delta).all());
     Eigen::Matrix<float, 2, 1> hist;
     b.encoding().encode_history(o, hist);
     CHECK(r.history.col(t) == hist);

@@ -74,3 +74,38 @@ TEST_CASE("write_file_atomically: replaces the file whole and leaves no temporar
   CHECK_THROWS_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")), lans::record_error);
   fs::remove_all(dir);
 }
+
+TEST_CASE("record_writer: a streamed payload equals write_record's; a short or long one is refused") {
+  std::stringstream a, b;
+  lans::write_record(a, lans::make_tag("ABCD"), 3, "hello world");
+  {
+    lans::record_writer w(b, lans::make_tag("ABCD"), 3, 11);
+    w.add("hello", 5);
+    w.add_value(' ');
+    w.add("world", 5);
+    w.finish();
+    CHECK(w.checksum() == lans::detail::checksum64::of("hello world", 11));
+  }
+  CHECK(a.str() == b.str());
+  std::uint64_t sum = 0;
+  CHECK(lans::read_record(b, lans::make_tag("ABCD"), 3, "test", &sum) == "hello world");
+  CHECK(sum == lans::detail::checksum64::of("hello world", 11));
+  std::stringstream c;
+  lans::record_writer shorter(c, lans::make_tag("ABCD"), 3, 4);
+  shorter.add("abc", 3);
+  CHECK_THROWS_WITH_AS(shorter.finish(), doctest::Contains("3 payload bytes written, 4 announced"), lans::record_error);
+  lans::record_writer longer(c, lans::make_tag("ABCD"), 3, 2);
+  CHECK_THROWS_WITH_AS(longer.add("abc", 3), doctest::Contains("more payload than the announced 2 bytes"),
+                       lans::record_error);
+}
+
+TEST_CASE("skip_record: returns the stored checksum, refuses a size that would wrap the seek") {
+  std::stringstream s;
+  lans::write_record(s, lans::make_tag("ABCD"), 1, "xyz");
+  const auto h = lans::read_record_header(s, "test");
+  CHECK(lans::skip_record(s, h, "test") == lans::detail::checksum64::of("xyz", 3));
+  lans::record_header huge = h;
+  huge.size = ~std::uint64_t{0};
+  std::stringstream t("whatever");
+  CHECK_THROWS_WITH_AS(lans::skip_record(t, huge, "test"), doctest::Contains("corrupt header"), lans::record_error);
+}

@@ -117,3 +117,34 @@ TEST_CASE("trainer: the last rollout ends with an evaluation even off the eval_e
   CHECK(rows.back().rollouts == 3);
   CHECK(tr.evaluations() == 4);
 }
+
+TEST_CASE("trainer: a non-finite loss or parameter stops training with divergence_error naming the step") {
+  auto cfg = lans::sac::train_config::from_spec<quick>();
+  cfg.rollouts = 6;
+  cfg.random_rollouts = 1;
+  cfg.grad_steps_per_rollout = 10;
+  cfg.batch = 4;
+  cfg.seq_len = 8;
+  cfg.eval_every = 1000;
+  cfg.eval_episodes = 1;
+  cfg.lr = 1e30;  // the issue's reproduction: the networks reach NaN within a few steps
+  lans::sac::trainer<amdp_t, lans::no_noise, quick> tr(target(), target(), lans::no_noise{}, cfg, 3);
+  std::int64_t step = 0;
+  std::string what;
+  try {
+    while (!tr.done()) tr.run_rollout();
+  } catch (const lans::sac::divergence_error& e) {
+    step = e.step();
+    what = e.what();
+  }
+  REQUIRE(step > 0);
+  CHECK(step == tr.grad_steps() + 1);  // the diverged step is not counted
+  CHECK(what.find("training diverged at gradient step " + std::to_string(step) + ": the ") != std::string::npos);
+  CHECK((what.find("loss") != std::string::npos || what.find("parameters") != std::string::npos ||
+         what.find("log alpha") != std::string::npos));
+  // A sane learning rate never trips the check.
+  cfg.lr = 3e-4;
+  lans::sac::trainer<amdp_t, lans::no_noise, quick> ok(target(), target(), lans::no_noise{}, cfg, 3);
+  while (!ok.done()) ok.run_rollout();
+  CHECK(ok.grad_steps() == 60);
+}

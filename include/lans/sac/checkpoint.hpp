@@ -402,8 +402,9 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
     if (!n) throw record_error(f.path().string() + ": extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
     const bool listed = *n >= lo && *n < list.next_number;
     if (!listed && *n > list.next_number)
-      throw record_error(f.path().string() + ": extra segment: state.bin lists segments " + std::to_string(lo) + "–" +
-                         std::to_string(list.next_number) + " (minus one), and no save writes beyond the next one");
+      throw record_error(f.path().string() + ": extra segment: state.bin lists segments " + std::to_string(lo) +
+                         " to " + std::to_string(list.next_number) + " (exclusive) and a save writes only the next "
+                         "one, so no save of this checkpoint wrote this file; move it elsewhere");
   }
   std::deque<typename replay_t::rollout_type> rollouts;
   for (const auto& e : list.live) {
