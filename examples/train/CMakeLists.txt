@@ -9,12 +9,16 @@ endif()
 
 if(LANS_BUILD_TESTS)
   # The training program end to end: kill -9 and resume reproduces the uninterrupted run; bad input
-  # exits non-zero, names the value and writes nothing.
+  # and bad checkpoints exit non-zero, name the value or file and change nothing.
   set(_program_tests ${PROJECT_SOURCE_DIR}/tests/program)
   add_test(NAME program_resume COMMAND bash ${_program_tests}/program_resume.sh $<TARGET_FILE:lans-train>
                                        ${CMAKE_CURRENT_BINARY_DIR}/test_resume)
   add_test(NAME program_bad_input COMMAND bash ${_program_tests}/program_bad_input.sh $<TARGET_FILE:lans-train>
                                           ${CMAKE_CURRENT_BINARY_DIR}/test_bad_input)
+  # Clean stops (SIGTERM, SIGINT, --time-limit), divergence and extension.
+  add_test(NAME program_stop COMMAND bash ${_program_tests}/program_stop.sh $<TARGET_FILE:lans-train>
+                                     ${CMAKE_CURRENT_BINARY_DIR}/test_stop)
   set_tests_properties(program_resume PROPERTIES LABELS "slow;program" TIMEOUT 900)
+  set_tests_properties(program_stop PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_bad_input PROPERTIES LABELS "program" TIMEOUT 300)
 endif()

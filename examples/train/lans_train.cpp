@@ -1,6 +1,7 @@
 // lans-train: trains LANS or a baseline (Algorithm 1) on an asynchronous environment, writing a run
-// directory with the resolved config, a metrics CSV and checkpoints; a killed run resumes exactly. Its
-// subcommands evaluate a saved policy across the noise spectrum and diagnose it (curvature, Prop. 2).
+// directory with the resolved config, a metrics CSV and incremental checkpoints; a killed or stopped run
+// resumes exactly. Its subcommands evaluate a saved policy across the noise spectrum and diagnose it
+// (curvature, Prop. 2); --estimate projects the paper's budget on this machine.
 //
 //   lans-train --env point-mass --method lans --seed 1 --out runs/pm-lans
 //   lans-train --env async-halfcheetah --method gru_sac --set lans_c=0.1 --config my.cfg --out runs/hc
@@ -13,8 +14,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,7 +50,11 @@ struct options {
   int checkpoint_every = 1;
   std::string renewal = "gamma";
   bool quiet = false;
+  std::string time_limit;  // empty: none
 };
+
+// Exit statuses (README "The training program"; --help).
+constexpr int exit_ok = 0, exit_usage = 2, exit_bad_checkpoint = 3, exit_diverged = 4, exit_stopped = 75;
 
 // `lans-train diagnose`: the paper's diagnostics of a saved policy.
 struct diagnose_options {
@@ -154,21 +161,134 @@ lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std
   }
 }
 
+// Set by SIGTERM/SIGINT; the run stops after the gradient step it is in (sigaction, async-signal-safe).
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  // A second signal of the same kind takes the default action: Ctrl-C twice still kills at once.
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+// "3600", "90s", "45m", "2h", "1h30m", "1d": seconds.
+double parse_duration(const std::string& text) {
+  const auto bad = [&] {
+    return usage_error("--time-limit = \"" + text + "\" is not a positive duration (e.g. 3600, 90s, 45m, 2h30m, 1d)");
+  };
+  if (text.empty()) throw bad();
+  double total = 0;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t j = i;
+    while (j < text.size() && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.')) ++j;
+    if (j == i) throw bad();
+    double v = 0;
+    try {
+      v = std::stod(text.substr(i, j - i));
+    } catch (const std::exception&) {
+      throw bad();
+    }
+    double unit = 1;
+    if (j < text.size()) {
+      switch (text[j]) {
+        case 's': unit = 1; break;
+        case 'm': unit = 60; break;
+        case 'h': unit = 3600; break;
+        case 'd': unit = 86400; break;
+        default: throw bad();
+      }
+      ++j;
+    } else if (i != 0) {
+      throw bad();  // "1h30" is ambiguous
+    }
+    total += v * unit;
+    i = j;
+  }
+  if (!(total > 0) || !std::isfinite(total)) throw bad();
+  return total;
+}
+
+// When to stop early: on a signal, or when the time left before --time-limit no longer covers the
+// longest unit of work seen (a gradient step, a collection, an evaluation) plus a checkpoint.
+class stop_rule {
+ public:
+  explicit stop_rule(double limit_s) : limit_(limit_s) {}
+  bool operator()() {
+    const auto now = clock::now();
+    if (called_) longest_ = std::max(longest_, seconds(now - last_));
+    called_ = true;
+    last_ = now;
+    if (stop_signal != 0) {
+      reason_ = stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+      return true;
+    }
+    if (limit_ > 0 && seconds(now - start_) + 2 * longest_ + 2 * checkpoint_s_ + 1.0 >= limit_) {
+      reason_ = "the --time-limit";
+      return true;
+    }
+    return false;
+  }
+  void checkpoint_took(double s) { checkpoint_s_ = std::max(checkpoint_s_, s); }
+  [[nodiscard]] const std::string& reason() const { return reason_; }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
+  double limit_, longest_ = 0, checkpoint_s_ = 0;
+  bool called_ = false;
+  clock::time_point start_ = clock::now(), last_ = start_;
+  std::string reason_;
+};
+
+// The stored configuration must equal the resolved one but for `rollouts`, which may only grow.
+// Returns the stored rollouts.
+int check_resumable(const std::string& stored, const std::string& resolved, const fs::path& dir) {
+  auto without_rollouts = [](const std::string& text, int& rollouts) {
+    std::string rest;
+    for (const auto& e : lans::parse_key_values(text, "config.txt")) {
+      if (e.key == "rollouts") {
+        lans::detail::parse_config_value("config.txt", "rollouts", e.value, rollouts);
+      } else {
+        rest += e.key + " = " + e.value + "\n";
+      }
+    }
+    return rest;
+  };
+  int old_r = -1, new_r = -1;
+  if (stored.empty() || without_rollouts(stored, old_r) != without_rollouts(resolved, new_r) || old_r < 0)
+    throw usage_error("run directory " + dir.string() +
+                      " holds a run with another configuration; use a new --out (stored:\n" + stored + ")");
+  if (new_r < old_r)
+    throw usage_error("rollouts = " + std::to_string(new_r) + " is smaller than the " + std::to_string(old_r) +
+                      " of the run in " + dir.string() + "; a run can be extended, never shortened");
+  return old_r;
+}
+
 template <class Spec, class Task>
 int train(const options& opts, Task task) {
   const run_config rc = resolve_config<Spec>(opts);
+  const double time_limit = opts.time_limit.empty() ? 0.0 : parse_duration(opts.time_limit);
   const auto noise = lans::make_noise(rc.noise);
   using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
   amdp_t amdp = make_amdp(std::move(task), rc.o.renewal);
   const fs::path dir = rc.o.out;
   const std::string resolved = rc.text();
-  const fs::path ckpt = dir / "checkpoint.bin", csv = dir / "metrics.csv", conf = dir / "config.txt";
-  const bool resume = fs::exists(ckpt);
+  const fs::path ckpt = dir / "checkpoint", csv = dir / "metrics.csv", conf = dir / "config.txt";
+  if (fs::exists(dir / "checkpoint.bin"))
+    throw lans::record_error(
+        (dir / "checkpoint.bin").string() +
+        ": a one-file checkpoint of an earlier lans (version 2); this build writes checkpoint directories "
+        "(version 3) and cannot resume it: rerun with a new --out, or finish it with the lans that wrote it");
+  const bool resume = lans::sac::checkpoint_exists(ckpt);
+  int stored_rollouts = rc.train.rollouts;
   if (resume) {
-    const std::string stored = fs::exists(conf) ? lans::read_file(conf) : std::string();
-    if (stored != resolved)
-      throw usage_error("run directory " + dir.string() +
-                        " holds a run with another configuration; use a new --out (stored:\n" + stored + ")");
+    stored_rollouts = check_resumable(fs::exists(conf) ? lans::read_file(conf) : std::string(), resolved, dir);
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
     throw usage_error("run directory " + dir.string() + " is not empty and holds no checkpoint; refusing to overwrite it");
   }
@@ -177,6 +297,12 @@ int train(const options& opts, Task task) {
   if (resume) {
     lans::sac::load_checkpoint(ckpt, tr);
     lans_train::truncate_csv(csv, tr.evaluations());
+    if (stored_rollouts != rc.train.rollouts) {
+      // Only now that the checkpoint loaded: a refused resume leaves config.txt as it was.
+      lans::write_file_atomically(conf, resolved);
+      std::fprintf(stderr, "extending %s from %d to %d rollouts\n", dir.string().c_str(), stored_rollouts,
+                   rc.train.rollouts);
+    }
     std::fprintf(stderr, "resuming %s at rollout %lld (%lld gradient steps)\n", dir.string().c_str(),
                  static_cast<long long>(tr.rollouts()), static_cast<long long>(tr.grad_steps()));
   } else {
@@ -189,32 +315,73 @@ int train(const options& opts, Task task) {
               amdp.omega(), rc.train.rollouts, rc.train.grad_steps_per_rollout);
   std::fflush(stdout);
 
+  install_stop_handlers();
+  stop_rule stop(time_limit);
+  std::int64_t saved_at = resume ? tr.rollouts() : -1;
+  auto checkpoint = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    lans::sac::save_checkpoint(ckpt, tr);
+    saved_at = tr.rollouts();
+    stop.checkpoint_took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  };
   lans_train::progress bar(rc.o.quiet, rc.train.rollouts);
   bar.start_from(tr.rollouts());
   double last = std::nan("");
-  while (!tr.done()) {
-    const auto evals = tr.run_rollout();
-    if (!evals.empty()) {
-      std::ofstream os(csv, std::ios::app);
-      for (const auto& e : evals) {
-        os << lans_train::csv_row(e);
-        bar.log(e);
-        last = e.return_mean;
+  bool stopped = false;
+  try {
+    while (!tr.done()) {
+      if (tr.pending_steps() == 0 && stop()) {
+        stopped = true;
+        break;
       }
+      const auto evals = tr.run_rollout(stop);
+      if (!evals.empty()) {
+        std::ofstream os(csv, std::ios::app);
+        for (const auto& e : evals) {
+          os << lans_train::csv_row(e);
+          bar.log(e);
+          last = e.return_mean;
+        }
+      }
+      if (tr.pending_steps() > 0) {
+        stopped = true;
+        break;
+      }
+      if (tr.rollouts() % rc.o.checkpoint_every == 0 || tr.done()) checkpoint();
+      bar.update(tr.rollouts(), last);
     }
-    if (tr.rollouts() % rc.o.checkpoint_every == 0 || tr.done()) lans::sac::save_checkpoint(ckpt, tr);
-    bar.update(tr.rollouts(), last);
+  } catch (const lans::sac::divergence_error& e) {
+    // The trainer holds non-finite state: never save it; the last checkpoint is the last finite one.
+    if (saved_at >= 0) {
+      std::fprintf(stderr,
+                   "\nlans-train: %s; nothing was saved after it: %s still holds the state after rollout %lld, the "
+                   "last one before the divergence\n",
+                   e.what(), ckpt.string().c_str(), static_cast<long long>(saved_at));
+    } else {
+      std::fprintf(stderr, "\nlans-train: %s; no checkpoint had been written yet\n", e.what());
+    }
+    return exit_diverged;
+  }
+  if (stopped) {
+    checkpoint();
+    std::fprintf(stderr,
+                 "\nlans-train: stopped cleanly on %s after rollout %lld of %d, gradient step %lld "
+                 "(%d pending in this rollout); checkpoint written to %s; rerun the same command to resume\n",
+                 stop.reason().c_str(), static_cast<long long>(tr.rollouts()), rc.train.rollouts,
+                 static_cast<long long>(tr.grad_steps()), tr.pending_steps(), ckpt.string().c_str());
+    return exit_stopped;
   }
   lans_train::print_summary(csv);
-  std::printf("run directory: %s (config.txt, metrics.csv, checkpoint.bin)\n", dir.string().c_str());
-  return 0;
+  std::printf("run directory: %s (config.txt, metrics.csv, checkpoint/)\n", dir.string().c_str());
+  return exit_ok;
 }
 
 // The agent of a saved run (networks only: the replay stays on disk).
 template <class Spec, class Amdp>
 lans::sac::agent<Spec> saved_agent(const run_config& rc, const fs::path& dir) {
-  const fs::path ckpt = dir / "checkpoint.bin";
-  if (!fs::exists(ckpt)) throw usage_error("run directory " + dir.string() + " has no checkpoint.bin");
+  const fs::path ckpt = dir / "checkpoint";
+  if (!lans::sac::checkpoint_exists(ckpt))
+    throw usage_error("run directory " + dir.string() + " has no checkpoint (checkpoint/state.bin)");
   lans::sac::agent<Spec> a(Amdp::input_dim, Amdp::action_dim, rc.o.seed, rc.train);
   lans::sac::load_agent(ckpt, a);
   return a;
@@ -327,6 +494,86 @@ int with_env(const options& o, F&& f) {
 #endif
 }
 
+// One task's projected wall time of the full budget of its spec (App. B for the MuJoCo tasks), from
+// per-unit costs measured here: a gradient step, an environment step with inference, and an
+// incremental checkpoint (state + one rollout's segment). Evaluation steps cost what collection steps
+// do; every rollout is counted at its maximum length (early terminations make a run shorter).
+template <class Spec, class Task>
+void estimate_task(const std::string& name, Task task, const fs::path& scratch) {
+  using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
+  using clock = std::chrono::steady_clock;
+  const auto secs = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  amdp_t amdp = make_amdp(std::move(task), "gamma");
+  const auto paper = lans::sac::train_config::from_spec<Spec>();
+  auto cfg = paper;
+  cfg.rollouts = 1;
+  cfg.random_rollouts = 1;
+  cfg.grad_steps_per_rollout = 0;
+  cfg.eval_episodes = 1;
+  lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, lans::make_noise(lans::noise_config{}), cfg, 1);
+  tr.run_rollout();
+  lans::rng g(2);
+  auto t0 = clock::now();
+  const auto r = lans::collect_rollout(amdp, tr.learner().actor(), g, cfg.max_rollout_frames);
+  const double env_step = secs(t0) / r.transitions();
+  tr.train_step();  // warm-up: first-touch allocations
+  std::vector<double> steps;
+  for (int k = 0; k < 3; ++k) {
+    t0 = clock::now();
+    tr.train_step();
+    steps.push_back(secs(t0));
+  }
+  std::sort(steps.begin(), steps.end());
+  const double grad_step = steps[1];
+  const fs::path dir = scratch / name;
+  fs::remove_all(dir);
+  t0 = clock::now();
+  lans::sac::save_checkpoint(dir, tr);
+  const double ckpt = secs(t0);
+  fs::remove_all(dir);
+  const double R = paper.rollouts, T = paper.max_rollout_frames, K = paper.grad_steps_per_rollout;
+  const double evals = std::floor(R * K / paper.eval_every) + 1;
+  const double t_grad = R * K * grad_step, t_env = R * T * env_step, t_eval = evals * paper.eval_episodes * T * env_step,
+               t_ckpt = R * ckpt;
+  const double total = t_grad + t_env + t_eval + t_ckpt;
+  using rollout_t = typename decltype(tr)::replay_type::rollout_type;
+  const double frames = std::min<double>(static_cast<double>(paper.replay_capacity), R * (T + 1));
+  std::printf("%-22s %9.1f %9.1f %8.2f %9.1f %8.2f h %6.2f%% %6zu %8.2f\n", name.c_str(), grad_step * 1e3,
+              env_step * 1e6, t_eval / 3600, ckpt * 1e3, total / 3600, 100 * t_ckpt / total, rollout_t::bytes_per_frame,
+              frames * static_cast<double>(rollout_t::bytes_per_frame) / (1024.0 * 1024 * 1024));
+  std::fflush(stdout);
+}
+
+int estimate(const options& o, bool one_env) {
+  const fs::path scratch = fs::temp_directory_path() / ("lans-train-estimate-" + std::to_string(::getpid()));
+  std::printf("projected wall time of each task's full budget on this machine (measured per-unit costs; every\n"
+              "rollout at its maximum length; evaluation steps cost what collection steps do)\n");
+  std::printf("%-22s %9s %9s %8s %9s %10s %7s %6s %8s\n", "task", "grad ms", "env us", "eval h", "ckpt ms",
+              "total", "ckpt", "B/frm", "replay GiB");
+  std::vector<std::string> envs;
+  if (one_env) {
+    envs.push_back(o.env);
+  } else {
+    envs.push_back("point-mass");
+#ifdef LANS_TRAIN_WITH_MUJOCO
+    for (const auto n : lans_mujoco::task_names) envs.emplace_back(n);
+#endif
+  }
+  for (const auto& e : envs) {
+    options one = o;
+    one.env = e;
+    with_env(one, [&](auto spec, auto task) {
+      estimate_task<typename decltype(spec)::type>(e, std::move(task), scratch);
+      return 0;
+    });
+  }
+  fs::remove_all(scratch);
+  std::printf("budget per task: its spec's rollouts x max_rollout_frames, grad_steps_per_rollout per rollout, an\n"
+              "evaluation of eval_episodes every eval_every steps, one checkpoint per rollout (App. B for MuJoCo:\n"
+              "1,536 x 1,024 frames, 196,608 gradient steps). Numbers move with the machine's load.\n");
+  return exit_ok;
+}
+
 // The options of a saved run: its own resolved configuration selects the environment, spec and networks.
 options saved_run(const std::string& run) {
   options o;
@@ -359,10 +606,20 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-every", o.checkpoint_every, "rollouts between checkpoints");
   app.add_option("--renewal", o.renewal, "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
   app.add_flag("--quiet", o.quiet, "no progress output");
+  app.add_option("--time-limit", o.time_limit,
+                 "stop cleanly (checkpoint, exit 75) before this much wall time has passed, e.g. 3600, 90m, 2h30m");
+  bool estimate_only = false;
+  app.add_flag("--estimate", estimate_only,
+               "print each task's projected wall time of the paper's full budget on this machine, and exit");
+  app.footer(
+      "Exit status: 0 done; 2 bad input (a usage error, named); 3 a checkpoint that cannot be read (corrupt, "
+      "missing, extra or old files, named) or another error; 4 training diverged (non-finite loss or parameter; the "
+      "last finite checkpoint is kept); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing a "
+      "checkpoint: rerun the same command to resume.");
   std::string run;
   diagnose_options dopt;
   auto* diag = app.add_subcommand("diagnose", "curvature (Sec. 5.3) and Prop. 2 of a saved policy");
-  diag->add_option("--run", run, "run directory with config.txt and checkpoint.bin")->required();
+  diag->add_option("--run", run, "run directory with config.txt and checkpoint/")->required();
   diag->add_option("--what", dopt.what, "curvature | prop2 | both");
   diag->add_option("--observations", dopt.observations, "recorded observations (Sec. 5.3: 1000)");
   diag->add_option("--h", dopt.h, "finite-difference step (default: the actor scalar's)");
@@ -371,7 +628,7 @@ int main(int argc, char** argv) {
   diag->add_option("--seed", dopt.seed, "seed of the evaluation episodes and noise draws");
   evaluate_options eopt;
   auto* eval = app.add_subcommand("evaluate", "returns of a saved policy on A[omega] for several omega");
-  eval->add_option("--run", run, "run directory with config.txt and checkpoint.bin")->required();
+  eval->add_option("--run", run, "run directory with config.txt and checkpoint/")->required();
   eval->add_option("--omega", eopt.omegas, "omegas, comma-separated (default: the target's, 0.3, 0.2, 0.1, 0.05)")
       ->delimiter(',');
   eval->add_flag("--sync", eopt.sync, "also evaluate on the synchronous task (every channel read every step)");
@@ -395,16 +652,17 @@ int main(int argc, char** argv) {
         return evaluate<typename decltype(spec)::type>(so, eopt, std::move(task));
       });
     }
+    if (estimate_only) return estimate(o, app.count("--env") > 0);
     if (o.out.empty()) throw usage_error("--out is required (the run directory)");
     return with_env(o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
   } catch (const usage_error& e) {
     std::fprintf(stderr, "lans-train: %s\n", e.what());
-    return 2;
+    return exit_usage;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "lans-train: %s\n", e.what());
-    return 2;
+    return exit_usage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lans-train: error: %s\n", e.what());
-    return 3;
+    return exit_bad_checkpoint;
   }
 }

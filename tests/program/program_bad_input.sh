@@ -19,23 +19,51 @@ expect_error 'env = "moon-lander" is unknown' --env moon-lander --out "$work/a"
 expect_error 'method = "ppo" is unknown' --method ppo --out "$work/a"
 expect_error 'rollouts = -5 must be at least 0' --rollouts -5 --out "$work/a"
 expect_error 'grad_steps_per_rollout = -1' --grad-steps -1 --out "$work/a"
-expect_error 'lans_c (c) = 1.5 must lie in (0, 1]' --set lans_c=1.5 --out "$work/a"
-expect_error 'lans_c (c) = 0 must lie in (0, 1]' --set lans_c=0 --out "$work/a"
+expect_error 'lans_c = 1.5 must lie in (0, 1]' --set lans_c=1.5 --out "$work/a"
+expect_error 'lans_c = 0 must lie in (0, 1]' --set lans_c=0 --out "$work/a"
 expect_error 'unknown hyperparameter "gama"' --set gama=0.9 --out "$work/a"
 printf 'gamma = 0.9\nthis line is wrong\n' > "$work/bad.cfg"
 expect_error 'bad.cfg:2: expected key = value' --config "$work/bad.cfg" --out "$work/a"
 expect_error 'unknown process "poisson"' --renewal 'poisson(3)' --out "$work/a"
 [ -e "$work/a" ] && { echo "FAIL: a run directory was created for bad input"; fail=1; }
 
-# A corrupt checkpoint is refused and left as it was.
-"$bin" --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run" --quiet > /dev/null || { echo "FAIL: short run"; exit 1; }
-printf 'X' | dd of="$work/run/checkpoint.bin" bs=1 seek=100 conv=notrunc 2> /dev/null
-before=$(sha256sum "$work/run/checkpoint.bin" "$work/run/metrics.csv")
-expect_error 'checksum mismatch' --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run"
-after=$(sha256sum "$work/run/checkpoint.bin" "$work/run/metrics.csv")
-[ "$before" = "$after" ] || { echo "FAIL: files changed after a refused resume"; fail=1; }
-head -c 50 "$work/run/checkpoint.bin" > "$work/run/checkpoint.cut" && mv "$work/run/checkpoint.cut" "$work/run/checkpoint.bin"
-expect_error 'truncated' --rollouts 2 --grad-steps 2 --set eval_every=2 --set eval_episodes=1 --out "$work/run"
+# A corrupt, cut, missing or extra checkpoint file is refused with status 3, naming the file, and
+# nothing in the run directory changes.
+expect_status() {  # expect_status <status> <pattern> <args...>
+  local want=$1
+  shift
+  expect_error "$@"
+  [ "$rc" -eq "$want" ] || { echo "FAIL: status $rc, expected $want, for: $*"; fail=1; }
+}
+short=(--rollouts 3 --grad-steps 2 --set eval_every=2 --set eval_episodes=1)
+"$bin" "${short[@]}" --out "$work/run" --quiet > /dev/null || { echo "FAIL: short run"; exit 1; }
+ck="$work/run/checkpoint"
+[ -f "$ck/state.bin" ] && [ -f "$ck/replay-000002.seg" ] || { echo "FAIL: checkpoint layout: $(ls "$ck")"; fail=1; }
+cp -a "$work/run" "$work/pristine"
+damage_case() {  # damage_case <pattern> <file named> <command...>
+  local pattern=$1 named=$2
+  shift 2
+  rm -rf "$work/run" && cp -a "$work/pristine" "$work/run"
+  "$@"
+  before=$(cd "$work/run" && find . -type f -print0 | sort -z | xargs -0 sha256sum)
+  expect_status 3 "$pattern" "${short[@]}" --out "$work/run"
+  grep -q -- "$named" <<< "$out" || { echo "FAIL: message does not name $named: $out"; fail=1; }
+  after=$(cd "$work/run" && find . -type f -print0 | sort -z | xargs -0 sha256sum)
+  [ "$before" = "$after" ] || { echo "FAIL: files changed after a refused resume ($pattern)"; fail=1; }
+}
+damage_case 'checksum mismatch' replay-000001.seg \
+  bash -c "printf 'X' | dd of='$ck/replay-000001.seg' bs=1 seek=200 conv=notrunc 2> /dev/null"
+damage_case 'checksum mismatch' state.bin bash -c "printf 'X' | dd of='$ck/state.bin' bs=1 seek=100 conv=notrunc 2> /dev/null"
+damage_case 'truncated' state.bin bash -c "head -c 50 '$ck/state.bin' > '$ck/cut' && mv '$ck/cut' '$ck/state.bin'"
+damage_case 'missing' replay-000000.seg rm "$ck/replay-000000.seg"
+damage_case 'extra segment' replay-000009.seg cp "$ck/replay-000001.seg" "$ck/replay-000009.seg"
+damage_case 'extra file' stray.txt bash -c "echo mine > '$ck/stray.txt'"
+# A one-file checkpoint of an earlier version is refused by name, not overwritten.
+mkdir -p "$work/old" && printf 'LANSCKPT\2\0\0\0' > "$work/old/checkpoint.bin" && cp "$work/pristine/config.txt" "$work/old/"
+expect_status 3 'one-file checkpoint of an earlier lans' "${short[@]}" --out "$work/old"
+[ "$(ls "$work/old")" = "$(printf 'checkpoint.bin\nconfig.txt')" ] || { echo "FAIL: old run directory changed"; fail=1; }
+expect_status 2 'time-limit = "soon" is not a positive duration' "${short[@]}" --time-limit soon --out "$work/tl"
+[ -e "$work/tl" ] && { echo "FAIL: a run directory was created for a bad --time-limit"; fail=1; }
 # A different configuration on an existing run directory is refused.
 "$bin" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --out "$work/run2" --quiet > /dev/null
 expect_error 'another configuration' --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 --seed 9 --out "$work/run2"
