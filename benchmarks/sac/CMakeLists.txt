@@ -2,3 +2,11 @@
 # -DLANS_NATIVE=ON -DLANS_OPENMP=ON for the figures in the README; compare with compare_torch.sh.
 lans_add_benchmark(bench_sac_update SOURCES bench_sac_update.cpp)
 target_include_directories(bench_sac_update PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Incremental checkpoints at the paper's scale (HalfCheetah shape): ~1.5 M vs ~15 k frames of replay,
+# and the projected share of checkpoints in a paper-scale run.
+if(LANS_BUILD_MUJOCO)
+  include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco.cmake)
+  lans_add_benchmark(bench_checkpoint SOURCES bench_checkpoint.cpp LIBS lans_mujoco)
+  target_include_directories(bench_checkpoint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+endif()
