@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs everything lans needs on Debian 12 (bookworm) from Debian's archive.
+# Installs everything lans needs on Debian 12 (bookworm) from Debian's archive (clang 14 and its
+# runtime libraries for the libFuzzer test, tests/fuzz).
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -9,4 +10,5 @@ $SUDO apt-get install -y -q --no-install-recommends \
   build-essential cmake git ca-certificates \
   libeigen3-dev doctest-dev libbenchmark-dev libcli11-dev \
   libmujoco-dev libmujoco-samples doxygen \
+  clang-14 libclang-rt-14-dev \
   slurm-wlm munge python3-matplotlib python3-pandas

@@ -47,7 +47,8 @@ bench_trainer::replay_type::rollout_type make_rollout(lans::rng& g) {
   r.received = Eigen::ArrayXXf::Random(space::n_channels, T + 1) > 0.2f;
   r.delta.resize(space::n_channels, T + 1);
   for (Eigen::Index c = 0; c < r.delta.cols(); ++c)
-    for (int i = 0; i < space::n_channels; ++i) r.delta(i, c) = static_cast<std::uint16_t>(lans::random::uniform_index(g, 5));
+    for (int i = 0; i < space::n_channels; ++i)
+      r.delta(i, c) = static_cast<std::uint16_t>(lans::random::uniform_index(g, 5));
   r.history = Eigen::MatrixXf::Random(history * act_dim, T + 1);
   r.actions = Eigen::MatrixXf::Random(act_dim, T);
   r.rewards = Eigen::RowVectorXf::Random(T);
@@ -89,8 +90,8 @@ void gradient_step(benchmark::State& state) {
   lans::rng g(2);
   lans::nn::matrix<float> obs = lans::nn::matrix<float>::Random(input_dim, n);
   lans::nn::matrix<float> actions = lans::nn::matrix<float>::Random(act_dim, n);
-  Eigen::Array<float, 1, Eigen::Dynamic> rewards = Eigen::Array<float, 1, Eigen::Dynamic>::Random(n), terminated,
-                                         mask;
+  Eigen::Array<float, 1, Eigen::Dynamic> rewards = Eigen::Array<float, 1, Eigen::Dynamic>::Random(n),
+                                         terminated, mask;
   terminated.setZero(n);
   mask.setOnes(n);
   lans::sac::agent<spec> a(input_dim, act_dim, 7, lans::sac::train_config::from_spec<spec>());
@@ -103,7 +104,8 @@ BENCHMARK(gradient_step)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(
 void checksum(benchmark::State& state) {
   const std::string bytes(std::size_t{64} << 20, 'x');
   for (auto _ : state) benchmark::DoNotOptimize(lans::detail::checksum64::of(bytes.data(), bytes.size()));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(bytes.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
 }
 BENCHMARK(checksum)->Unit(benchmark::kMillisecond)->UseRealTime();
 void memory_copy(benchmark::State& state) {
@@ -113,7 +115,8 @@ void memory_copy(benchmark::State& state) {
     std::memcpy(out.data(), bytes.data(), bytes.size());
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(bytes.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
 }
 BENCHMARK(memory_copy)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
@@ -131,17 +134,20 @@ int main(int argc, char** argv) {
   const double step = get("gradient_step");
   std::printf("\nratios (same run, real time):\n");
   if (small > 0 && large > 0)
-    std::printf("  checkpoint at 1.5 M frames / at 15 k frames          = %.3f (target <= 2)\n", large / small);
+    std::printf("  checkpoint at 1.5 M frames / at 15 k frames          = %.3f (target <= 2)\n",
+                large / small);
   if (large > 0 && step > 0) {
     // 1,536 checkpoints (one per rollout) against 196,608 gradient steps; collection and evaluation,
     // left out, only make the share smaller.
     const double ck = 1536 * large, grad = 196608 * step;
-    std::printf("  checkpoint share of a paper-scale HalfCheetah run   <= %.3f %% (target <= 2 %%; %.0f s of "
-                "checkpoints, %.0f s of gradient steps)\n",
-                100 * ck / (ck + grad), ck * 1e-9, grad * 1e-9);
+    std::printf(
+        "  checkpoint share of a paper-scale HalfCheetah run   <= %.3f %% (target <= 2 %%; %.0f s of "
+        "checkpoints, %.0f s of gradient steps)\n",
+        100 * ck / (ck + grad), ck * 1e-9, grad * 1e-9);
   }
   if (get("checksum") > 0 && get("memory_copy") > 0)
-    std::printf("  checksum / memcpy of 64 MiB                         = %.3f\n", get("checksum") / get("memory_copy"));
+    std::printf("  checksum / memcpy of 64 MiB                         = %.3f\n",
+                get("checksum") / get("memory_copy"));
   benchmark::Shutdown();
   return 0;
 }

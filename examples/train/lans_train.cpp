@@ -143,7 +143,8 @@ run_config resolve_config(const options& opts) {
   if (opts.rollouts) apply("rollouts", std::to_string(*opts.rollouts), "--rollouts");
   if (opts.grad_steps) apply("grad_steps_per_rollout", std::to_string(*opts.grad_steps), "--grad-steps");
   if (opts.checkpoint_every < 1)
-    throw usage_error("--checkpoint-every = " + std::to_string(opts.checkpoint_every) + " must be at least 1");
+    throw usage_error("--checkpoint-every = " + std::to_string(opts.checkpoint_every) +
+                      " must be at least 1");
   return rc;
 }
 
@@ -179,7 +180,8 @@ void install_stop_handlers() {
 // "3600", "90s", "45m", "2h", "1h30m", "1d": seconds.
 double parse_duration(const std::string& text) {
   const auto bad = [&] {
-    return usage_error("--time-limit = \"" + text + "\" is not a positive duration (e.g. 3600, 90s, 45m, 2h30m, 1d)");
+    return usage_error("--time-limit = \"" + text +
+                       "\" is not a positive duration (e.g. 3600, 90s, 45m, 2h30m, 1d)");
   };
   if (text.empty()) throw bad();
   double total = 0;
@@ -197,11 +199,20 @@ double parse_duration(const std::string& text) {
     double unit = 1;
     if (j < text.size()) {
       switch (text[j]) {
-        case 's': unit = 1; break;
-        case 'm': unit = 60; break;
-        case 'h': unit = 3600; break;
-        case 'd': unit = 86400; break;
-        default: throw bad();
+        case 's':
+          unit = 1;
+          break;
+        case 'm':
+          unit = 60;
+          break;
+        case 'h':
+          unit = 3600;
+          break;
+        case 'd':
+          unit = 86400;
+          break;
+        default:
+          throw bad();
       }
       ++j;
     } else if (i != 0) {
@@ -265,8 +276,9 @@ int check_resumable(const std::string& stored, const std::string& resolved, cons
     throw usage_error("run directory " + dir.string() +
                       " holds a run with another configuration; use a new --out (stored:\n" + stored + ")");
   if (new_r < old_r)
-    throw usage_error("rollouts = " + std::to_string(new_r) + " is smaller than the " + std::to_string(old_r) +
-                      " of the run in " + dir.string() + "; a run can be extended, never shortened");
+    throw usage_error("rollouts = " + std::to_string(new_r) + " is smaller than the " +
+                      std::to_string(old_r) + " of the run in " + dir.string() +
+                      "; a run can be extended, never shortened");
   return old_r;
 }
 
@@ -288,9 +300,11 @@ int train(const options& opts, Task task) {
   const bool resume = lans::sac::checkpoint_exists(ckpt);
   int stored_rollouts = rc.train.rollouts;
   if (resume) {
-    stored_rollouts = check_resumable(fs::exists(conf) ? lans::read_file(conf) : std::string(), resolved, dir);
+    stored_rollouts =
+        check_resumable(fs::exists(conf) ? lans::read_file(conf) : std::string(), resolved, dir);
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw usage_error("run directory " + dir.string() + " is not empty and holds no checkpoint; refusing to overwrite it");
+    throw usage_error("run directory " + dir.string() +
+                      " is not empty and holds no checkpoint; refusing to overwrite it");
   }
 
   lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, rc.train, rc.o.seed);
@@ -311,8 +325,9 @@ int train(const options& opts, Task task) {
     lans::write_file_atomically(csv, lans_train::csv_header);
   }
   std::printf("lans-train: env %s, method %s, seed %llu, omega %.5f, %d rollouts x %d gradient steps\n",
-              rc.o.env.c_str(), std::string(tr.noise().method()).c_str(), static_cast<unsigned long long>(rc.o.seed),
-              amdp.omega(), rc.train.rollouts, rc.train.grad_steps_per_rollout);
+              rc.o.env.c_str(), std::string(tr.noise().method()).c_str(),
+              static_cast<unsigned long long>(rc.o.seed), amdp.omega(), rc.train.rollouts,
+              rc.train.grad_steps_per_rollout);
   std::fflush(stdout);
 
   install_stop_handlers();
@@ -353,10 +368,11 @@ int train(const options& opts, Task task) {
   } catch (const lans::sac::divergence_error& e) {
     // The trainer holds non-finite state: never save it; the last checkpoint is the last finite one.
     if (saved_at >= 0) {
-      std::fprintf(stderr,
-                   "\nlans-train: %s; nothing was saved after it: %s still holds the state after rollout %lld, the "
-                   "last one before the divergence\n",
-                   e.what(), ckpt.string().c_str(), static_cast<long long>(saved_at));
+      std::fprintf(
+          stderr,
+          "\nlans-train: %s; nothing was saved after it: %s still holds the state after rollout %lld, the "
+          "last one before the divergence\n",
+          e.what(), ckpt.string().c_str(), static_cast<long long>(saved_at));
     } else {
       std::fprintf(stderr, "\nlans-train: %s; no checkpoint had been written yet\n", e.what());
     }
@@ -415,17 +431,18 @@ int diagnose(const options& opts, const diagnose_options& d, Task task) {
       for (int i = 0; i < amdp_t::state_dim; ++i) co.coords.push_back(i);
     const double h = d.h > 0 ? d.h : lans::analysis::default_hessian_step<T>();
     const auto c = lans::analysis::policy_curvature(pi, rec.samples, h, co);
-    report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords << "||_F = " << c.mean
-           << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h << ")\n";
+    report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords
+           << "||_F = " << c.mean << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h
+           << ")\n";
   }
   if (d.what != "curvature") {
     lans::analysis::penalty_options po;
     po.samples = d.samples;
     const auto p = lans::analysis::lans_step_penalty(pi, rec.samples, rec.masked, rc.noise.lans_c,
                                                      amdp.encoding().groups(), g, po);
-    report << "Prop. 2 (one-step LANS noise, c = " << rc.noise.lans_c << "): Var[pi(o*)] = " << p.variance << " ± "
-           << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), " << p.trace_sampled
-           << " (sampled covariance); ratio " << p.ratio_model() << "\n";
+    report << "Prop. 2 (one-step LANS noise, c = " << rc.noise.lans_c << "): Var[pi(o*)] = " << p.variance
+           << " ± " << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), "
+           << p.trace_sampled << " (sampled covariance); ratio " << p.ratio_model() << "\n";
   }
   std::printf("%s", report.str().c_str());
   lans::write_file_atomically(dir / "diagnostics.txt", report.str());
@@ -439,7 +456,8 @@ int evaluate(const options& opts, const evaluate_options& ev, Task task) {
   const run_config rc = resolve_config<Spec>(opts);
   using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
   amdp_t target = make_amdp(task, rc.o.renewal);
-  if (ev.episodes < 1) throw usage_error("--episodes = " + std::to_string(ev.episodes) + " must be at least 1");
+  if (ev.episodes < 1)
+    throw usage_error("--episodes = " + std::to_string(ev.episodes) + " must be at least 1");
   const double w0 = target.omega();
   std::vector<double> omegas = ev.omegas;
   if (omegas.empty()) {
@@ -455,20 +473,22 @@ int evaluate(const options& opts, const evaluate_options& ev, Task task) {
     std::snprintf(buf, sizeof buf, "%s,%.9g,%.9g,%.9g,%.9g,%d\n", kind, w, r.mean, r.stddev, r.stderr_mean,
                   r.episodes);
     csv += buf;
-    std::printf("  %-6s omega %.5f  return %10.3f ± %.3f (stderr %.3f, %d episodes)\n", kind, w, r.mean, r.stddev,
-                r.stderr_mean, r.episodes);
+    std::printf("  %-6s omega %.5f  return %10.3f ± %.3f (stderr %.3f, %d episodes)\n", kind, w, r.mean,
+                r.stddev, r.stderr_mean, r.episodes);
   };
   std::printf("evaluate %s (target omega %.5f), %d deterministic episodes each:\n", dir.string().c_str(), w0,
               ev.episodes);
   for (double w : omegas) {
     auto noisier = lans::at_omega(target, w);  // refuses ω above the target's, naming it
     lans::rng g(ev.seed);
-    row("omega", noisier.omega(), lans::evaluate(agent.actor(), noisier, ev.episodes, rc.train.max_rollout_frames, g));
+    row("omega", noisier.omega(),
+        lans::evaluate(agent.actor(), noisier, ev.episodes, rc.train.max_rollout_frames, g));
   }
   if (ev.sync) {
     amdp_t sync = make_amdp(std::move(task), "always");
     lans::rng g(ev.seed);
-    row("sync", sync.omega(), lans::evaluate(agent.actor(), sync, ev.episodes, rc.train.max_rollout_frames, g));
+    row("sync", sync.omega(),
+        lans::evaluate(agent.actor(), sync, ev.episodes, rc.train.max_rollout_frames, g));
   }
   lans::write_file_atomically(dir / "robustness.csv", csv);
   std::printf("wrote %s\n", (dir / "robustness.csv").string().c_str());
@@ -502,7 +522,9 @@ template <class Spec, class Task>
 void estimate_task(const std::string& name, Task task, const fs::path& scratch) {
   using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
   using clock = std::chrono::steady_clock;
-  const auto secs = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  const auto secs = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
   amdp_t amdp = make_amdp(std::move(task), "gamma");
   const auto paper = lans::sac::train_config::from_spec<Spec>();
   auto cfg = paper;
@@ -510,7 +532,8 @@ void estimate_task(const std::string& name, Task task, const fs::path& scratch) 
   cfg.random_rollouts = 1;
   cfg.grad_steps_per_rollout = 0;
   cfg.eval_episodes = 1;
-  lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, lans::make_noise(lans::noise_config{}), cfg, 1);
+  lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, lans::make_noise(lans::noise_config{}),
+                                                       cfg, 1);
   tr.run_rollout();
   lans::rng g(2);
   auto t0 = clock::now();
@@ -533,21 +556,23 @@ void estimate_task(const std::string& name, Task task, const fs::path& scratch) 
   fs::remove_all(dir);
   const double R = paper.rollouts, T = paper.max_rollout_frames, K = paper.grad_steps_per_rollout;
   const double evals = std::floor(R * K / paper.eval_every) + 1;
-  const double t_grad = R * K * grad_step, t_env = R * T * env_step, t_eval = evals * paper.eval_episodes * T * env_step,
-               t_ckpt = R * ckpt;
+  const double t_grad = R * K * grad_step, t_env = R * T * env_step,
+               t_eval = evals * paper.eval_episodes * T * env_step, t_ckpt = R * ckpt;
   const double total = t_grad + t_env + t_eval + t_ckpt;
   using rollout_t = typename decltype(tr)::replay_type::rollout_type;
   const double frames = std::min<double>(static_cast<double>(paper.replay_capacity), R * (T + 1));
   std::printf("%-22s %9.1f %9.1f %8.2f %9.1f %8.2f h %6.2f%% %6zu %8.2f\n", name.c_str(), grad_step * 1e3,
-              env_step * 1e6, t_eval / 3600, ckpt * 1e3, total / 3600, 100 * t_ckpt / total, rollout_t::bytes_per_frame,
+              env_step * 1e6, t_eval / 3600, ckpt * 1e3, total / 3600, 100 * t_ckpt / total,
+              rollout_t::bytes_per_frame,
               frames * static_cast<double>(rollout_t::bytes_per_frame) / (1024.0 * 1024 * 1024));
   std::fflush(stdout);
 }
 
 int estimate(const options& o, bool one_env) {
   const fs::path scratch = fs::temp_directory_path() / ("lans-train-estimate-" + std::to_string(::getpid()));
-  std::printf("projected wall time of each task's full budget on this machine (measured per-unit costs; every\n"
-              "rollout at its maximum length; evaluation steps cost what collection steps do)\n");
+  std::printf(
+      "projected wall time of each task's full budget on this machine (measured per-unit costs; every\n"
+      "rollout at its maximum length; evaluation steps cost what collection steps do)\n");
   std::printf("%-22s %9s %9s %8s %9s %10s %7s %6s %8s\n", "task", "grad ms", "env us", "eval h", "ckpt ms",
               "total", "ckpt", "B/frm", "replay GiB");
   std::vector<std::string> envs;
@@ -568,9 +593,10 @@ int estimate(const options& o, bool one_env) {
     });
   }
   fs::remove_all(scratch);
-  std::printf("budget per task: its spec's rollouts x max_rollout_frames, grad_steps_per_rollout per rollout, an\n"
-              "evaluation of eval_episodes every eval_every steps, one checkpoint per rollout (App. B for MuJoCo:\n"
-              "1,536 x 1,024 frames, 196,608 gradient steps). Numbers move with the machine's load.\n");
+  std::printf(
+      "budget per task: its spec's rollouts x max_rollout_frames, grad_steps_per_rollout per rollout, an\n"
+      "evaluation of eval_episodes every eval_every steps, one checkpoint per rollout (App. B for MuJoCo:\n"
+      "1,536 x 1,024 frames, 196,608 gradient steps). Numbers move with the machine's load.\n");
   return exit_ok;
 }
 
@@ -604,17 +630,21 @@ int main(int argc, char** argv) {
   app.add_option("--set", o.sets, "override a hyperparameter, key=value (repeatable), e.g. --set lans_c=0.1");
   app.add_option("--config", o.config_file, "file of key = value lines (# comments)");
   app.add_option("--checkpoint-every", o.checkpoint_every, "rollouts between checkpoints");
-  app.add_option("--renewal", o.renewal, "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
+  app.add_option("--renewal", o.renewal,
+                 "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
   app.add_flag("--quiet", o.quiet, "no progress output");
-  app.add_option("--time-limit", o.time_limit,
-                 "stop cleanly (checkpoint, exit 75) before this much wall time has passed, e.g. 3600, 90m, 2h30m");
+  app.add_option(
+      "--time-limit", o.time_limit,
+      "stop cleanly (checkpoint, exit 75) before this much wall time has passed, e.g. 3600, 90m, 2h30m");
   bool estimate_only = false;
   app.add_flag("--estimate", estimate_only,
                "print each task's projected wall time of the paper's full budget on this machine, and exit");
   app.footer(
       "Exit status: 0 done; 2 bad input (a usage error, named); 3 a checkpoint that cannot be read (corrupt, "
-      "missing, extra or old files, named) or another error; 4 training diverged (non-finite loss or parameter; the "
-      "last finite checkpoint is kept); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing a "
+      "missing, extra or old files, named) or another error; 4 training diverged (non-finite loss or "
+      "parameter; the "
+      "last finite checkpoint is kept); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing "
+      "a "
       "checkpoint: rerun the same command to resume.");
   std::string run;
   diagnose_options dopt;
@@ -629,9 +659,11 @@ int main(int argc, char** argv) {
   evaluate_options eopt;
   auto* eval = app.add_subcommand("evaluate", "returns of a saved policy on A[omega] for several omega");
   eval->add_option("--run", run, "run directory with config.txt and checkpoint/")->required();
-  eval->add_option("--omega", eopt.omegas, "omegas, comma-separated (default: the target's, 0.3, 0.2, 0.1, 0.05)")
+  eval->add_option("--omega", eopt.omegas,
+                   "omegas, comma-separated (default: the target's, 0.3, 0.2, 0.1, 0.05)")
       ->delimiter(',');
-  eval->add_flag("--sync", eopt.sync, "also evaluate on the synchronous task (every channel read every step)");
+  eval->add_flag("--sync", eopt.sync,
+                 "also evaluate on the synchronous task (every channel read every step)");
   eval->add_option("--episodes", eopt.episodes, "deterministic episodes per omega");
   eval->add_option("--seed", eopt.seed, "seed of the evaluation episodes (the same for every omega)");
   try {
@@ -654,7 +686,8 @@ int main(int argc, char** argv) {
     }
     if (estimate_only) return estimate(o, app.count("--env") > 0);
     if (o.out.empty()) throw usage_error("--out is required (the run directory)");
-    return with_env(o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
+    return with_env(
+        o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
   } catch (const usage_error& e) {
     std::fprintf(stderr, "lans-train: %s\n", e.what());
     return exit_usage;

@@ -56,6 +56,6 @@ TEST_CASE("collect_rollout: same seed, same rollout; random mode; early end at t
   CHECK(rr.actions != r1.actions);
   CHECK((rr.actions.array().abs() <= 1.f).all());
   lans::rng g(1);
-  CHECK_THROWS_WITH_AS((void)lans::collect_rollout(a, pi, g, 0), "lans::collect_rollout: max_frames = 0 must be at least 1",
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)lans::collect_rollout(a, pi, g, 0),
+                       "lans::collect_rollout: max_frames = 0 must be at least 1", std::invalid_argument);
 }

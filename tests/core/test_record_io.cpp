@@ -49,14 +49,15 @@ TEST_CASE("records: written, read back, skipped; corruption and truncation are n
   {
     std::istringstream is(bytes.substr(0, 10));
     CHECK_THROWS_WITH_AS(lans::read_record(is, lans::make_tag("ABCD"), 3, "test"),
-                         doctest::Contains("truncated: the stream ends inside a record header"), lans::record_error);
+                         doctest::Contains("truncated: the stream ends inside a record header"),
+                         lans::record_error);
   }
   {
     // A corrupt size beyond the limit is refused before anything is allocated.
     std::istringstream is(bytes);
     const auto h = lans::read_record_header(is, "test");
-    CHECK_THROWS_WITH_AS(lans::read_record_payload(is, h, "test", 4), doctest::Contains("more than the 4 it may hold"),
-                         lans::record_error);
+    CHECK_THROWS_WITH_AS(lans::read_record_payload(is, h, "test", 4),
+                         doctest::Contains("more than the 4 it may hold"), lans::record_error);
   }
 }
 
@@ -70,8 +71,10 @@ TEST_CASE("write_file_atomically: replaces the file whole and leaves no temporar
   lans::write_file_atomically(f, [](std::ostream& os) { os << "second, longer"; });
   CHECK(lans::read_file(f) == "second, longer");
   CHECK_FALSE(fs::exists(dir / "state.bin.tmp"));
-  CHECK_THROWS_WITH_AS(lans::read_file(dir / "missing"), doctest::Contains("cannot read"), lans::record_error);
-  CHECK_THROWS_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")), lans::record_error);
+  CHECK_THROWS_WITH_AS(lans::read_file(dir / "missing"), doctest::Contains("cannot read"),
+                       lans::record_error);
+  CHECK_THROWS_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")),
+                  lans::record_error);
   fs::remove_all(dir);
 }
 
@@ -93,7 +96,8 @@ TEST_CASE("record_writer: a streamed payload equals write_record's; a short or l
   std::stringstream c;
   lans::record_writer shorter(c, lans::make_tag("ABCD"), 3, 4);
   shorter.add("abc", 3);
-  CHECK_THROWS_WITH_AS(shorter.finish(), doctest::Contains("3 payload bytes written, 4 announced"), lans::record_error);
+  CHECK_THROWS_WITH_AS(shorter.finish(), doctest::Contains("3 payload bytes written, 4 announced"),
+                       lans::record_error);
   lans::record_writer longer(c, lans::make_tag("ABCD"), 3, 2);
   CHECK_THROWS_WITH_AS(longer.add("abc", 3), doctest::Contains("more payload than the announced 2 bytes"),
                        lans::record_error);
@@ -107,5 +111,6 @@ TEST_CASE("skip_record: returns the stored checksum, refuses a size that would w
   lans::record_header huge = h;
   huge.size = ~std::uint64_t{0};
   std::stringstream t("whatever");
-  CHECK_THROWS_WITH_AS(lans::skip_record(t, huge, "test"), doctest::Contains("corrupt header"), lans::record_error);
+  CHECK_THROWS_WITH_AS(lans::skip_record(t, huge, "test"), doctest::Contains("corrupt header"),
+                       lans::record_error);
 }

@@ -11,7 +11,8 @@ TEST_CASE("rollout: T transitions hold T + 1 observations") {
   static_assert(decltype(r.history)::RowsAtCompileTime == 1, "one action of one dimension per observation");
 }
 
-TEST_CASE("rollout: delta is stored in 16 bits, exactly up to max_delta, and a larger one is refused by name") {
+TEST_CASE(
+    "rollout: delta is stored in 16 bits, exactly up to max_delta, and a larger one is refused by name") {
   lans::rollout<3, 2, 1, 1> r;
   r.delta.resize(2, 4);
   r.store_delta(1, Eigen::Array2i(0, lans::rollout<3, 2, 1, 1>::max_delta));
@@ -20,8 +21,8 @@ TEST_CASE("rollout: delta is stored in 16 bits, exactly up to max_delta, and a l
   CHECK_THROWS_WITH_AS(r.store_delta(2, Eigen::Array2i(3, 70000)),
                        doctest::Contains("delta = 70000 (channel 1, frame 2) must lie in [0, 65535]"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(r.store_delta(3, Eigen::Array2i(-1, 0)), doctest::Contains("delta = -1 (channel 0, frame 3)"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(r.store_delta(3, Eigen::Array2i(-1, 0)),
+                       doctest::Contains("delta = -1 (channel 0, frame 3)"), std::invalid_argument);
 }
 
 TEST_CASE("rollout: bytes per frame are the members' real widths") {

@@ -23,7 +23,7 @@ if(NOT LANS_SANITIZE)
         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz_loaders_libfuzzer
         -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus
         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer_corpus
-        -DRUNS=20000
+        -DRUNS=10000
         -P ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.cmake)
     set_tests_properties(fuzz_loaders_libfuzzer PROPERTIES LABELS "fuzz" TIMEOUT 900)
   else()

@@ -17,21 +17,29 @@ namespace {
 
 std::string mutate(const std::string& s, const std::vector<std::string>& corpus, lans::rng& g) {
   std::string m = s;
-  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(lans::random::uniform_index(g, n)); };
+  const auto pick = [&](std::size_t n) {
+    return static_cast<std::size_t>(lans::random::uniform_index(g, n));
+  };
   const int edits = 1 + static_cast<int>(pick(4));
   for (int e = 0; e < edits && m.size() > 1; ++e) {
     // Position 0 is the mode byte: mutate only the payload, mostly near the start where headers are.
     const std::size_t span = pick(2) == 0 ? std::min<std::size_t>(m.size() - 1, 96) : m.size() - 1;
     const std::size_t at = 1 + pick(span);
     switch (pick(6)) {
-      case 0: m[at] = static_cast<char>(m[at] ^ (1 << pick(8))); break;
+      case 0:
+        m[at] = static_cast<char>(m[at] ^ (1 << pick(8)));
+        break;
       case 1: {
         static constexpr unsigned char boundary[] = {0x00, 0x01, 0x7f, 0x80, 0xfe, 0xff};
         m[at] = static_cast<char>(boundary[pick(6)]);
         break;
       }
-      case 2: m.resize(at); break;
-      case 3: m.insert(at, m.substr(at, std::min<std::size_t>(pick(64) + 1, m.size() - at))); break;
+      case 2:
+        m.resize(at);
+        break;
+      case 3:
+        m.insert(at, m.substr(at, std::min<std::size_t>(pick(64) + 1, m.size() - at)));
+        break;
       case 4: {
         // An 8-byte field set to 0, 1, a huge value or -1: sizes, counts and identities.
         if (at + 8 <= m.size()) {
@@ -84,7 +92,7 @@ int main(int argc, char** argv) {
     lans_fuzz::run_one(reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
   }
   fs::remove_all(lans_fuzz::scratch());
-  std::printf("fuzz_driver: %zu corpus inputs and %ld mutants, no crash (%.1f s)\n", corpus.size(), iterations,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf("fuzz_driver: %zu corpus inputs and %ld mutants, no crash (%.1f s)\n", corpus.size(),
+              iterations, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return 0;
 }

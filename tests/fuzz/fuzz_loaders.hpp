@@ -52,7 +52,8 @@ using trainer_t = lans::sac::trainer<amdp_t, lans::no_noise, tiny_spec>;
 
 inline amdp_t target() { return amdp_t(env_t(5), lans::renewal::discrete_gamma::paper()); }
 inline trainer_t make_trainer(std::uint64_t seed) {
-  return trainer_t(target(), target(), lans::no_noise{}, lans::sac::train_config::from_spec<tiny_spec>(), seed);
+  return trainer_t(target(), target(), lans::no_noise{}, lans::sac::train_config::from_spec<tiny_spec>(),
+                   seed);
 }
 
 // A scratch directory of this process.
@@ -152,8 +153,8 @@ inline int run_one(const std::uint8_t* data, std::size_t size) {
         break;
       }
     }
-  } catch (const std::invalid_argument&) {   // config values, named
-  } catch (const lans::record_error&) {      // files and records, named
+  } catch (const std::invalid_argument&) {      // config values, named
+  } catch (const lans::record_error&) {         // files and records, named
   } catch (const lans::nn::serialize_error&) {  // network records
   }
   return 0;

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -72,7 +72,8 @@ std::vector<std::string> names(const fs::path& dir) {
 // Every file of a directory with its contents: "nothing destroyed" is this map unchanged.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> out;
-  for (const auto& f : fs::directory_iterator(dir)) out[f.path().filename().string()] = lans::read_file(f.path());
+  for (const auto& f : fs::directory_iterator(dir))
+    out[f.path().filename().string()] = lans::read_file(f.path());
   return out;
 }
 
@@ -101,7 +102,8 @@ TEST_CASE("checkpoint: save, load into a trainer of another seed, continue = the
   CHECK(run_rest(resumed) == expected);
 }
 
-TEST_CASE("checkpoint: each save writes only the new rollouts, as one new segment; old segments stay as written") {
+TEST_CASE(
+    "checkpoint: each save writes only the new rollouts, as one new segment; old segments stay as written") {
   const fs::path dir = scratch("incremental") / "ck";
   tr_t tr(target(), target(), lans::no_noise{}, tiny(), 5);
   tr.run_rollout();
@@ -156,7 +158,8 @@ TEST_CASE("checkpoint: a replay that evicts deletes wholly evicted segments and 
   CHECK(got == expected);
 }
 
-TEST_CASE("checkpoint: stopped between gradient steps of a rollout, saved and resumed = the uninterrupted run") {
+TEST_CASE(
+    "checkpoint: stopped between gradient steps of a rollout, saved and resumed = the uninterrupted run") {
   const fs::path dir = scratch("stop") / "ck";
   auto cfg = tiny();
   cfg.grad_steps_per_rollout = 5;
@@ -171,7 +174,8 @@ TEST_CASE("checkpoint: stopped between gradient steps of a rollout, saved and re
   std::vector<double> got;
   for (const auto& e : tr.run_rollout()) got.push_back(e.critic_loss + e.return_mean);
   int asked = 0;
-  for (const auto& e : tr.run_rollout([&] { return ++asked > 2; })) got.push_back(e.critic_loss + e.return_mean);
+  for (const auto& e : tr.run_rollout([&] { return ++asked > 2; }))
+    got.push_back(e.critic_loss + e.return_mean);
   CHECK(tr.pending_steps() == 3);
   CHECK(tr.grad_steps() == 7);
   CHECK_FALSE(tr.done());
@@ -206,7 +210,8 @@ TEST_CASE("checkpoint: the agent alone loads without the replay and equals the t
   CHECK(a.actor().params() == tr.learner().actor().params());
 }
 
-TEST_CASE("checkpoint: a corrupt, missing, cut, extra or foreign file is refused naming it; nothing changes") {
+TEST_CASE(
+    "checkpoint: a corrupt, missing, cut, extra or foreign file is refused naming it; nothing changes") {
   const fs::path root = scratch("bad");
   const fs::path good = root / "good";
   tr_t tr(target(), target(), lans::no_noise{}, tiny(), 7);
@@ -241,7 +246,10 @@ TEST_CASE("checkpoint: a corrupt, missing, cut, extra or foreign file is refused
       {"seg_cut", "replay-000001.seg", "truncated",
        [&](const fs::path& d) { put(lans::sac::segment_path(d, 1), seg1.substr(0, seg1.size() - 5)); }},
       {"seg_foreign", "replay-000001.seg", "differ",
-       [&](const fs::path& d) { fs::copy_file(lans::sac::segment_path(root / "foreign", 1), lans::sac::segment_path(d, 1), fs::copy_options::overwrite_existing); }},
+       [&](const fs::path& d) {
+         fs::copy_file(lans::sac::segment_path(root / "foreign", 1), lans::sac::segment_path(d, 1),
+                       fs::copy_options::overwrite_existing);
+       }},
       {"seg_extra", "replay-000007.seg", "extra segment",
        [&](const fs::path& d) { put(lans::sac::segment_path(d, 7), seg1); }},
       {"file_extra", "notes.txt", "extra file", [&](const fs::path& d) { put(d / "notes.txt", "mine"); }},
@@ -259,7 +267,8 @@ TEST_CASE("checkpoint: a corrupt, missing, cut, extra or foreign file is refused
          s[8] = 2;
          put(lans::sac::state_path(d), s);
        }},
-      {"state_missing", "state.bin", "cannot be opened", [&](const fs::path& d) { fs::remove(lans::sac::state_path(d)); }},
+      {"state_missing", "state.bin", "cannot be opened",
+       [&](const fs::path& d) { fs::remove(lans::sac::state_path(d)); }},
   };
   tr_t other(target(), target(), lans::no_noise{}, tiny(), 9);
   other.run_rollout();
@@ -273,25 +282,31 @@ TEST_CASE("checkpoint: a corrupt, missing, cut, extra or foreign file is refused
     fs::copy(good, d);
     c.damage(d);
     const auto before = snapshot(d);
-    CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(d, other), doctest::Contains(c.message), lans::record_error);
-    CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(d, other), doctest::Contains((d / c.file).string().c_str()),
+    CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(d, other), doctest::Contains(c.message),
                          lans::record_error);
+    CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(d, other),
+                         doctest::Contains((d / c.file).string().c_str()), lans::record_error);
     CHECK(snapshot(d) == before);
     CHECK(other.rollouts() == 3);
     CHECK(other.learner().actor().params() == params);
   }
   // A checkpoint of other networks is refused by shape, before anything changes.
   lans::sac::trainer<amdp_t, lans::no_noise, lans::sac::default_spec> big(
-      target(), target(), lans::no_noise{}, [] {
+      target(), target(), lans::no_noise{},
+      [] {
         auto c = lans::sac::train_config::from_spec<lans::sac::default_spec>();
         c.replay_capacity = tiny().replay_capacity;
         return c;
-      }(), 1);
-  CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(good, big), doctest::Contains("shape mismatch"), lans::record_error);
+      }(),
+      1);
+  CHECK_THROWS_WITH_AS(lans::sac::load_checkpoint(good, big), doctest::Contains("shape mismatch"),
+                       lans::record_error);
   CHECK(big.rollouts() == 0);
 }
 
-TEST_CASE("checkpoint: what a crash leaves (temporaries, the next segment, evicted ones) loads; the next save cleans it") {
+TEST_CASE(
+    "checkpoint: what a crash leaves (temporaries, the next segment, evicted ones) loads; the next save "
+    "cleans it") {
   const fs::path dir = scratch("crash") / "ck";
   tr_t tr(target(), target(), lans::no_noise{}, tiny(), 7);
   tr.run_rollout();

@@ -98,8 +98,10 @@ TEST_CASE("sequence_replay: windows, padding, masks and prefixes are those of th
           }
         }
         // The prefix is the observation before the window, so imputation recomputes consistently.
-        if (s > 0) CHECK(b.obs.prefix_imputed.col(k) == r.imputed.col(s - 1));
-        else CHECK(b.obs.prefix_imputed.col(k).isZero());
+        if (s > 0)
+          CHECK(b.obs.prefix_imputed.col(k) == r.imputed.col(s - 1));
+        else
+          CHECK(b.obs.prefix_imputed.col(k).isZero());
       }
     }
     CHECK(found);

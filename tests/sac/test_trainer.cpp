@@ -1,6 +1,6 @@
 // Learning and resume evidence for Algorithm 1 on the pure C++ AMDP (point mass, paper renewal law).
-#include "lans/sac/trainer.hpp"
 #include "lans/sac/presets.hpp"
+#include "lans/sac/trainer.hpp"
 
 #include <doctest/doctest.h>
 
@@ -76,7 +76,8 @@ TEST_CASE("Algorithm 1: save at a rollout boundary, load, continue = the uninter
     for (const auto& e : first.run_rollout()) b.push_back(e);
   std::stringstream ss;
   first.save(ss);
-  tr_t second(target(), target(), lans::lans_masking(0.5), cfg, 123);  // other seed: all state comes from the file
+  tr_t second(target(), target(), lans::lans_masking(0.5), cfg,
+              123);  // other seed: all state comes from the file
   second.load(ss);
   while (!second.done())
     for (const auto& e : second.run_rollout()) b.push_back(e);
@@ -94,7 +95,8 @@ TEST_CASE("trainer: the spec is given once; a config from another spec is refuse
   const auto other = lans::sac::train_config::from_spec<lans::sac::default_spec>();
   using tr_t = lans::sac::trainer<amdp_t, lans::no_noise, quick>;
   CHECK_THROWS_WITH_AS(tr_t(target(), target(), lans::no_noise{}, other, 1),
-                       doctest::Contains("start from train_config::from_spec<Spec>()"), std::invalid_argument);
+                       doctest::Contains("start from train_config::from_spec<Spec>()"),
+                       std::invalid_argument);
   tr_t from_spec(target(), target(), lans::no_noise{}, 1);
   CHECK(from_spec.config().batch == quick::batch);
 }
@@ -139,7 +141,8 @@ TEST_CASE("trainer: a non-finite loss or parameter stops training with divergenc
   }
   REQUIRE(step > 0);
   CHECK(step == tr.grad_steps() + 1);  // the diverged step is not counted
-  CHECK(what.find("training diverged at gradient step " + std::to_string(step) + ": the ") != std::string::npos);
+  CHECK(what.find("training diverged at gradient step " + std::to_string(step) + ": the ") !=
+        std::string::npos);
   CHECK((what.find("loss") != std::string::npos || what.find("parameters") != std::string::npos ||
          what.find("log alpha") != std::string::npos));
   // A sane learning rate never trips the check.

@@ -78,10 +78,8 @@ class record_writer {
   }
   /// @brief Appends the bytes of a trivially copyable value.
   template <class V>
-    requires std::is_trivially_copyable_v<V>
-  void add_value(const V& v) {
-    add(&v, sizeof v);
-  }
+  requires std::is_trivially_copyable_v<V>
+  void add_value(const V& v) { add(&v, sizeof v); }
   /// @brief Appends the checksum; throws `record_error` if the payload is short or the stream failed.
   void finish() {
     if (done_ != size_)
@@ -104,7 +102,8 @@ class record_writer {
 };
 
 /// @brief Writes one record with `payload`.
-inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t version, std::string_view payload) {
+inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t version,
+                         std::string_view payload) {
   record_writer w(os, tag, version, payload.size());
   w.add(payload.data(), payload.size());
   w.finish();
@@ -112,9 +111,9 @@ inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t 
 
 /// @brief The header of a record, read by `read_record_header`.
 struct record_header {
-  record_tag tag{};            ///< the record's tag
-  std::uint32_t version = 0;   ///< its version
-  std::uint64_t size = 0;      ///< payload bytes
+  record_tag tag{};           ///< the record's tag
+  std::uint32_t version = 0;  ///< its version
+  std::uint64_t size = 0;     ///< payload bytes
 };
 
 /// @brief Reads the next record's header; throws `record_error` naming `where` on a short read.
@@ -146,7 +145,8 @@ inline std::string read_record_payload(std::istream& is, const record_header& h,
     payload.resize(static_cast<std::size_t>(done + k));
     is.read(payload.data() + done, static_cast<std::streamsize>(k));
     if (static_cast<std::uint64_t>(is.gcount()) != k) {
-      throw record_error(what + " is truncated: " + std::to_string(done + static_cast<std::uint64_t>(is.gcount())) +
+      throw record_error(what +
+                         " is truncated: " + std::to_string(done + static_cast<std::uint64_t>(is.gcount())) +
                          " of " + std::to_string(h.size) + " payload bytes");
     }
     done += k;
@@ -163,12 +163,12 @@ inline std::string read_record_payload(std::istream& is, const record_header& h,
 
 /// @brief Reads the next record, which must carry `tag` and `version`; returns its verified payload
 /// (and its checksum in `sum`, if given).
-inline std::string read_record(std::istream& is, const record_tag& tag, std::uint32_t version, std::string_view where,
-                               std::uint64_t* sum = nullptr) {
+inline std::string read_record(std::istream& is, const record_tag& tag, std::uint32_t version,
+                               std::string_view where, std::uint64_t* sum = nullptr) {
   const record_header h = read_record_header(is, where);
   if (h.tag != tag) {
-    throw record_error(std::string(where) + ": expected record " + tag_string(tag) + ", found " + tag_string(h.tag) +
-                       " (not a lans file of this kind, or corrupt)");
+    throw record_error(std::string(where) + ": expected record " + tag_string(tag) + ", found " +
+                       tag_string(h.tag) + " (not a lans file of this kind, or corrupt)");
   }
   if (h.version != version) {
     throw record_error(std::string(where) + ": record " + tag_string(tag) + " has version " +
@@ -182,8 +182,8 @@ inline std::string read_record(std::istream& is, const record_tag& tag, std::uin
 inline std::uint64_t skip_record(std::istream& is, const record_header& h, std::string_view where) {
   // A corrupt size beyond any real record would wrap the signed seek offset.
   if (h.size > (std::uint64_t{1} << 40))
-    throw record_error(std::string(where) + ": record " + tag_string(h.tag) + " announces " + std::to_string(h.size) +
-                       " bytes (corrupt header)");
+    throw record_error(std::string(where) + ": record " + tag_string(h.tag) + " announces " +
+                       std::to_string(h.size) + " bytes (corrupt header)");
   is.seekg(static_cast<std::streamoff>(h.size), std::ios::cur);
   std::uint64_t stored = 0;
   is.read(reinterpret_cast<char*>(&stored), sizeof stored);
@@ -219,7 +219,7 @@ inline void fsync_path(const std::filesystem::path& p, bool directory) {
 /// sibling, flushed and fsynced, renamed over `path`, then the directory fsynced. A reader, or a run
 /// resumed after a crash at any moment, sees the old file or the new one, never a mixture.
 template <class Writer>
-  requires std::invocable<Writer&, std::ostream&>
+requires std::invocable<Writer&, std::ostream&>
 void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
@@ -241,7 +241,8 @@ void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
 
 /// @brief `write_file_atomically` of a string.
 inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  write_file_atomically(path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  write_file_atomically(
+      path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 }  // namespace lans

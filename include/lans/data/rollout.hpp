@@ -55,10 +55,9 @@ struct rollout {
   }
 
   /// @brief Bytes one observation with its transition occupies in memory (and in a replay segment).
-  static constexpr std::size_t bytes_per_frame = sizeof(float) * StateDim + sizeof(bool) * Channels +
-                                                 sizeof(delta_type) * Channels +
-                                                 sizeof(float) * HistoryK * ActionDim + sizeof(float) * ActionDim +
-                                                 sizeof(float);
+  static constexpr std::size_t bytes_per_frame =
+      sizeof(float) * StateDim + sizeof(bool) * Channels + sizeof(delta_type) * Channels +
+      sizeof(float) * HistoryK * ActionDim + sizeof(float) * ActionDim + sizeof(float);
 };
 
 }  // namespace lans

@@ -185,9 +185,9 @@ void load_impl(std::istream& is, N& net, adam<typename N::scalar>* opt) {
     sum.add(v.data(), np * sizeof(T));
   }
   if (sum.value() != checksum) {
-    throw serialize_error(serialize_errc::bad_checksum, "lans::nn::load: checksum mismatch: stored " +
-                                                            std::to_string(checksum) + ", computed " +
-                                                            std::to_string(sum.value()) + " (corrupt record)");
+    throw serialize_error(serialize_errc::bad_checksum,
+                          "lans::nn::load: checksum mismatch: stored " + std::to_string(checksum) +
+                              ", computed " + std::to_string(sum.value()) + " (corrupt record)");
   }
   if (opt != nullptr && opt->size() != n) {
     throw serialize_error(serialize_errc::shape_mismatch, "lans::nn::load: optimiser size " +

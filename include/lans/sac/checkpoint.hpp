@@ -47,25 +47,27 @@ inline constexpr std::uint32_t segment_version = 1;
 
 /// @brief One live segment of a checkpoint, as the SEGS record lists it.
 struct segment_info {
-  std::uint64_t number = 0;    ///< n of replay-<n>.seg
-  std::int64_t first = 0;      ///< identity of its first rollout
-  std::uint64_t count = 0;     ///< rollouts it holds
-  std::uint64_t bytes = 0;     ///< file size
-  std::uint64_t digest = 0;    ///< checksum64 of its records' checksums
+  std::uint64_t number = 0;  ///< the n of its file name, replay-n.seg
+  std::int64_t first = 0;    ///< identity of its first rollout
+  std::uint64_t count = 0;   ///< rollouts it holds
+  std::uint64_t bytes = 0;   ///< file size
+  std::uint64_t digest = 0;  ///< checksum64 of its records' checksums
   friend bool operator==(const segment_info&, const segment_info&) = default;  ///< field-wise
 };
 
 /// @brief The SEGS record: which segments hold the replay.
 struct segment_list {
-  std::int64_t capacity = 0;         ///< replay capacity in frames
-  std::int64_t first_live = 0;       ///< identity of the replay's oldest rollout
-  std::int64_t next_id = 0;          ///< identity of the next rollout to be added
-  std::uint64_t next_number = 0;     ///< number of the next segment to be written
-  std::vector<segment_info> live;    ///< oldest first, consecutive numbers
+  std::int64_t capacity = 0;       ///< replay capacity in frames
+  std::int64_t first_live = 0;     ///< identity of the replay's oldest rollout
+  std::int64_t next_id = 0;        ///< identity of the next rollout to be added
+  std::uint64_t next_number = 0;   ///< number of the next segment to be written
+  std::vector<segment_info> live;  ///< oldest first, consecutive numbers
 };
 
 /// @brief The state file inside a checkpoint directory.
-[[nodiscard]] inline std::filesystem::path state_path(const std::filesystem::path& dir) { return dir / "state.bin"; }
+[[nodiscard]] inline std::filesystem::path state_path(const std::filesystem::path& dir) {
+  return dir / "state.bin";
+}
 /// @brief The file of segment `n` inside a checkpoint directory.
 [[nodiscard]] inline std::filesystem::path segment_path(const std::filesystem::path& dir, std::uint64_t n) {
   char name[40];
@@ -95,9 +97,12 @@ inline std::ifstream open_lans_file(const std::filesystem::path& path, const std
   is.read(reinterpret_cast<char*>(&v), sizeof v);
   if (!is) throw record_error(where + ": truncated (shorter than its header)");
   if (m == checkpoint_magic && magic == checkpoint_magic && v == 2) {
-    throw record_error(where + ": a version-2 checkpoint (one file, FNV-1a checksums) of an earlier lans; this "
-                               "build reads version " + std::to_string(version) + " checkpoint directories: "
-                               "retrain, or resume it with the lans version that wrote it");
+    throw record_error(where +
+                       ": a version-2 checkpoint (one file, FNV-1a checksums) of an earlier lans; this "
+                       "build reads version " +
+                       std::to_string(version) +
+                       " checkpoint directories: "
+                       "retrain, or resume it with the lans version that wrote it");
   }
   if (m != magic) throw record_error(where + ": bad magic: not a lans " + kind);
   if (v != version) {
@@ -134,23 +139,27 @@ inline std::ifstream open_state(const std::filesystem::path& path, std::string* 
   std::uint64_t offset = static_cast<std::uint64_t>(start);
   for (const char* tag : {"TRNR", "AGNT", "SEGS", "END "}) {
     const record_header h = read_record_header(is, where);
-    if (tag_string(h.tag) != tag) throw record_error(where + ": expected record " + tag + ", found " + tag_string(h.tag));
+    if (tag_string(h.tag) != tag)
+      throw record_error(where + ": expected record " + tag + ", found " + tag_string(h.tag));
     offset += 16;
     if (h.size > file_size || offset + h.size + 8 > file_size) {
-      throw record_error(where + ": truncated: record " + std::string(tag) + " announces " + std::to_string(h.size) +
-                         " bytes, the file ends " + std::to_string(file_size - std::min(file_size, offset)) +
-                         " bytes later");
+      throw record_error(where + ": truncated: record " + std::string(tag) + " announces " +
+                         std::to_string(h.size) + " bytes, the file ends " +
+                         std::to_string(file_size - std::min(file_size, offset)) + " bytes later");
     }
     offset += h.size + 8;
     if (segs != nullptr && h.tag == make_tag("SEGS")) {
-      if (h.version != 1) throw record_error(where + ": record SEGS has version " + std::to_string(h.version) + "; this build reads version 1");
+      if (h.version != 1)
+        throw record_error(where + ": record SEGS has version " + std::to_string(h.version) +
+                           "; this build reads version 1");
       *segs = read_record_payload(is, h, where, file_size);
     } else {
       skip_record(is, h, where);
     }
   }
   if (offset != file_size)
-    throw record_error(where + ": " + std::to_string(file_size - offset) + " trailing bytes after the END record");
+    throw record_error(where + ": " + std::to_string(file_size - offset) +
+                       " trailing bytes after the END record");
   is.seekg(start);
   return is;
 }
@@ -185,9 +194,11 @@ inline segment_list parse_segs(const std::string& p, const std::string& where) {
       bad("segment " + std::to_string(k) + " does not continue the list");
     expect = e.first + static_cast<std::int64_t>(e.count);
   }
-  if (n > 0 && (s.live.front().first > s.first_live || s.live.front().first + static_cast<std::int64_t>(s.live.front().count) <= s.first_live))
+  if (n > 0 && (s.live.front().first > s.first_live ||
+                s.live.front().first + static_cast<std::int64_t>(s.live.front().count) <= s.first_live))
     bad("the first segment does not hold the oldest live rollout");
-  if (expect != s.next_id) bad("the segments end at rollout " + std::to_string(expect) + ", not " + std::to_string(s.next_id));
+  if (expect != s.next_id)
+    bad("the segments end at rollout " + std::to_string(expect) + ", not " + std::to_string(s.next_id));
   return s;
 }
 
@@ -233,24 +244,28 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
   const std::filesystem::path path = segment_path(dir, e.number);
   const std::string where = path.string();
   if (!std::filesystem::exists(path))
-    throw record_error(where + ": missing: state.bin lists this segment (rollouts " + std::to_string(e.first) + "–" +
-                       std::to_string(e.first + static_cast<std::int64_t>(e.count) - 1) + ") but the file is gone");
+    throw record_error(
+        where + ": missing: state.bin lists this segment (rollouts " + std::to_string(e.first) + "–" +
+        std::to_string(e.first + static_cast<std::int64_t>(e.count) - 1) + ") but the file is gone");
   const std::uint64_t size = std::filesystem::file_size(path);
   if (size != e.bytes)
-    throw record_error(where + ": " + std::to_string(size) + " bytes, state.bin lists " + std::to_string(e.bytes) +
+    throw record_error(where + ": " + std::to_string(size) + " bytes, state.bin lists " +
+                       std::to_string(e.bytes) +
                        (size < e.bytes ? " (truncated)" : " (extended or replaced)"));
   std::ifstream is = open_lans_file(path, segment_magic, segment_version, "replay segment");
   const std::string h = read_record(is, make_tag("SEGH"), 1, where);
   std::uint64_t number = 0, count = 0;
   std::int64_t first = 0;
-  if (h.size() != 24) throw record_error(where + ": record SEGH has " + std::to_string(h.size()) + " bytes, expected 24");
+  if (h.size() != 24)
+    throw record_error(where + ": record SEGH has " + std::to_string(h.size()) + " bytes, expected 24");
   std::memcpy(&number, h.data(), 8);
   std::memcpy(&first, h.data() + 8, 8);
   std::memcpy(&count, h.data() + 16, 8);
   if (number != e.number || first != e.first || count != e.count)
-    throw record_error(where + ": holds segment " + std::to_string(number) + " (rollouts from " + std::to_string(first) +
-                       ", " + std::to_string(count) + "), state.bin lists segment " + std::to_string(e.number) +
-                       " (from " + std::to_string(e.first) + ", " + std::to_string(e.count) + ")");
+    throw record_error(where + ": holds segment " + std::to_string(number) + " (rollouts from " +
+                       std::to_string(first) + ", " + std::to_string(count) + "), state.bin lists segment " +
+                       std::to_string(e.number) + " (from " + std::to_string(e.first) + ", " +
+                       std::to_string(e.count) + ")");
   lans::detail::checksum64 digest;
   for (std::uint64_t k = 0; k < count; ++k) {
     const std::int64_t id = first + static_cast<std::int64_t>(k);
@@ -258,7 +273,8 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
     if (id < first_live) {
       // Evicted from the replay: only its stored checksum enters the digest.
       const record_header rh = read_record_header(is, where);
-      if (rh.tag != make_tag("ROLL")) throw record_error(where + ": expected record ROLL, found " + tag_string(rh.tag));
+      if (rh.tag != make_tag("ROLL"))
+        throw record_error(where + ": expected record ROLL, found " + tag_string(rh.tag));
       sum = skip_record(is, rh, where);
     } else {
       out.push_back(Replay::read_rollout(is, id, where, &sum));
@@ -267,8 +283,9 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
   }
   read_record(is, make_tag("END "), 0, where);
   if (digest.value() != e.digest)
-    throw record_error(where + ": its records differ from those state.bin lists (digest mismatch: a segment of "
-                               "another checkpoint?)");
+    throw record_error(where +
+                       ": its records differ from those state.bin lists (digest mismatch: a segment of "
+                       "another checkpoint?)");
 }
 
 }  // namespace detail
@@ -322,7 +339,8 @@ void save_checkpoint(const std::filesystem::path& dir, const Trainer& tr) {
   if (!prev) {
     // Number after every segment file present, so that no listed name is ever reused.
     for (const auto& f : fs::directory_iterator(dir))
-      if (const auto n = detail::segment_number(f.path().filename().string())) next.next_number = std::max(next.next_number, *n + 1);
+      if (const auto n = detail::segment_number(f.path().filename().string()))
+        next.next_number = std::max(next.next_number, *n + 1);
   }
   if (persisted < rep.next_id()) {
     segment_info e;
@@ -363,7 +381,8 @@ void save_checkpoint(const std::filesystem::path& dir, const Trainer& tr) {
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string name = f.path().filename().string();
     const auto n = detail::segment_number(name);
-    const bool listed = n && std::any_of(next.live.begin(), next.live.end(), [&](const auto& e) { return e.number == *n; });
+    const bool listed =
+        n && std::any_of(next.live.begin(), next.live.end(), [&](const auto& e) { return e.number == *n; });
     const bool temporary = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
     if ((n && !listed) || temporary) garbage.push_back(f.path());
   }
@@ -399,11 +418,15 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
     if (name == "state.bin") continue;
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) continue;  // an interrupted write
     const auto n = detail::segment_number(name);
-    if (!n) throw record_error(f.path().string() + ": extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
+    if (!n)
+      throw record_error(
+          f.path().string() +
+          ": extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
     const bool listed = *n >= lo && *n < list.next_number;
     if (!listed && *n > list.next_number)
-      throw record_error(f.path().string() + ": extra segment: state.bin lists segments " + std::to_string(lo) +
-                         " to " + std::to_string(list.next_number) + " (exclusive) and a save writes only the next "
+      throw record_error(f.path().string() + ": extra segment: state.bin lists segments " +
+                         std::to_string(lo) + " to " + std::to_string(list.next_number) +
+                         " (exclusive) and a save writes only the next "
                          "one, so no save of this checkpoint wrote this file; move it elsewhere");
   }
   std::deque<typename replay_t::rollout_type> rollouts;
@@ -413,8 +436,8 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
   }
   detail::naming_file(sp, [&] {
     if (static_cast<std::int64_t>(rollouts.size()) != list.next_id - list.first_live)
-      throw record_error("the segments hold " + std::to_string(rollouts.size()) + " live rollouts, the list " +
-                         std::to_string(list.next_id - list.first_live));
+      throw record_error("the segments hold " + std::to_string(rollouts.size()) +
+                         " live rollouts, the list " + std::to_string(list.next_id - list.first_live));
     replay_t rep(list.capacity);
     rep.restore(list.first_live, std::move(rollouts));
     tr.load_state(is, std::move(rep));

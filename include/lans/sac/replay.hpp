@@ -14,11 +14,11 @@
 
 #include <Eigen/Core>
 
-#include "lans/data/rollout.hpp"
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
+#include "lans/data/rollout.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans::sac {
 
@@ -42,7 +42,7 @@ template <class Space, int ActionDim, int HistoryK>
 class sequence_replay {
  public:
   using rollout_type = lans::rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>;  ///< stored unit
-  using batch_type = replay_batch<Space, ActionDim, HistoryK>;                       ///< sampled unit
+  using batch_type = replay_batch<Space, ActionDim, HistoryK>;                             ///< sampled unit
 
   /// @brief A buffer keeping at most `capacity_frames` observations (≥ 1).
   explicit sequence_replay(std::int64_t capacity_frames) : capacity_(capacity_frames) {
@@ -186,7 +186,8 @@ class sequence_replay {
     std::memcpy(&got, p.data(), 8);
     std::memcpy(&T, p.data() + 8, 4);
     std::memcpy(&term, p.data() + 12, 1);
-    if (got != id) fail("the record is rollout " + std::to_string(got) + " (segment out of order or foreign)");
+    if (got != id)
+      fail("the record is rollout " + std::to_string(got) + " (segment out of order or foreign)");
     if (T < 1 || term > 1) fail("corrupt header (T = " + std::to_string(T) + ")");
     const auto Tu = static_cast<std::uint64_t>(T);
     if (p.size() != roll_head + (Tu + 1) * frame_bytes + Tu * step_bytes)
@@ -214,10 +215,10 @@ class sequence_replay {
     std::int64_t frames = 0;
     for (const auto& r : rollouts) frames += r.transitions() + 1;
     if (first_id < 0 || (frames > capacity_ && rollouts.size() > 1)) {
-      throw record_error("lans::sac::sequence_replay::restore: " + std::to_string(rollouts.size()) + " rollouts of " +
-                         std::to_string(frames) + " frames from rollout " + std::to_string(first_id) +
-                         " do not fit a replay of capacity " + std::to_string(capacity_) +
-                         " (a checkpoint of another configuration?)");
+      throw record_error("lans::sac::sequence_replay::restore: " + std::to_string(rollouts.size()) +
+                         " rollouts of " + std::to_string(frames) + " frames from rollout " +
+                         std::to_string(first_id) + " do not fit a replay of capacity " +
+                         std::to_string(capacity_) + " (a checkpoint of another configuration?)");
     }
     first_id_ = first_id;
     rollouts_ = std::move(rollouts);
@@ -241,7 +242,9 @@ class sequence_replay {
   void load(std::istream& in) {
     constexpr const char* where = "lans::sac::sequence_replay::load";
     const std::string h = read_record(in, make_tag("RPLY"), record_version, where);
-    if (h.size() != 24) throw record_error(std::string(where) + ": record RPLY has " + std::to_string(h.size()) + " bytes, expected 24");
+    if (h.size() != 24)
+      throw record_error(std::string(where) + ": record RPLY has " + std::to_string(h.size()) +
+                         " bytes, expected 24");
     std::int64_t cap = 0, first = 0;
     std::uint64_t count = 0;
     std::memcpy(&cap, h.data(), 8);
@@ -250,7 +253,8 @@ class sequence_replay {
     if (cap < 1 || first < 0 || count > (std::uint64_t{1} << 32))
       throw record_error(std::string(where) + ": corrupt RPLY header");
     std::deque<rollout_type> loaded;
-    for (std::uint64_t k = 0; k < count; ++k) loaded.push_back(read_rollout(in, first + static_cast<std::int64_t>(k), where));
+    for (std::uint64_t k = 0; k < count; ++k)
+      loaded.push_back(read_rollout(in, first + static_cast<std::int64_t>(k), where));
     sequence_replay next(cap);
     next.restore(first, std::move(loaded));
     *this = std::move(next);

@@ -87,7 +87,8 @@ class trainer {
   /// @brief A trainer with spec Spec's hyperparameters, collecting on `train_env` and evaluating on
   /// `eval_env` (two copies of the target).
   trainer(A train_env, A eval_env, Noise noise, std::uint64_t seed)
-      : trainer(std::move(train_env), std::move(eval_env), std::move(noise), train_config::from_spec<Spec>(), seed) {}
+      : trainer(std::move(train_env), std::move(eval_env), std::move(noise), train_config::from_spec<Spec>(),
+                seed) {}
 
   /// @brief As above with run-time hyperparameters `cfg`, which must come from
   /// `train_config::from_spec<Spec>()` (possibly modified): the spec is given once, as Spec.
@@ -191,7 +192,7 @@ class trainer {
   /// states) and AGNT (networks, optimisers, α): a checkpoint's state file (sac/checkpoint.hpp).
   void save_state(std::ostream& os) const {
     std::string st(trnr_bytes, '\0');
-    const std::int64_t counters[] = {rollouts_,   grad_steps_,  env_frames_,    learning_frames_,
+    const std::int64_t counters[] = {rollouts_,   grad_steps_, env_frames_,   learning_frames_,
                                      evals_done_, loss_count_, pending_steps_};
     const double sums[] = {critic_sum_, actor_sum_, wall_};
     std::memcpy(st.data(), counters, sizeof counters);
@@ -215,8 +216,8 @@ class trainer {
     double sums[3];
     rng::state_type rs[3];
     if (st.size() != trnr_bytes)
-      throw record_error(std::string(where) + ": record TRNR has " + std::to_string(st.size()) + " bytes, expected " +
-                         std::to_string(trnr_bytes));
+      throw record_error(std::string(where) + ": record TRNR has " + std::to_string(st.size()) +
+                         " bytes, expected " + std::to_string(trnr_bytes));
     std::memcpy(counters, st.data(), sizeof counters);
     std::memcpy(sums, st.data() + sizeof counters, sizeof sums);
     std::memcpy(rs, st.data() + sizeof counters + sizeof sums, sizeof rs);
@@ -225,14 +226,16 @@ class trainer {
     if (counters[6] > cfg_.grad_steps_per_rollout)
       throw record_error(std::string(where) + ": " + std::to_string(counters[6]) +
                          " pending gradient steps, more than grad_steps_per_rollout = " +
-                         std::to_string(cfg_.grad_steps_per_rollout) + " (a checkpoint of another configuration?)");
+                         std::to_string(cfg_.grad_steps_per_rollout) +
+                         " (a checkpoint of another configuration?)");
     if (replay.capacity() != cfg_.replay_capacity)
       throw record_error(std::string(where) + ": the checkpoint's replay capacity is " +
                          std::to_string(replay.capacity()) + " frames, the configuration's replay_capacity " +
                          std::to_string(cfg_.replay_capacity));
     if (replay.next_id() != counters[0])
-      throw record_error(std::string(where) + ": the replay holds rollouts up to " + std::to_string(replay.next_id()) +
-                         ", the counters say " + std::to_string(counters[0]) + " were collected");
+      throw record_error(std::string(where) + ": the replay holds rollouts up to " +
+                         std::to_string(replay.next_id()) + ", the counters say " +
+                         std::to_string(counters[0]) + " were collected");
     agent_type a = agent_;
     a.load(is);
     // Everything read cleanly: commit.
@@ -283,7 +286,8 @@ class trainer {
     c.validate();
     if (!c.made_from<Spec>()) {
       throw std::invalid_argument(
-          "lans::sac::trainer: the train_config was made from another spec than the trainer's Spec; start from "
+          "lans::sac::trainer: the train_config was made from another spec than the trainer's Spec; start "
+          "from "
           "train_config::from_spec<Spec>() so that the two cannot disagree");
     }
     return c;
@@ -319,7 +323,8 @@ class trainer {
   std::int64_t rollouts_ = 0, grad_steps_ = 0, env_frames_ = 0, learning_frames_ = 0, evals_done_ = 0,
                loss_count_ = 0;
   int pending_steps_ = 0;
-  static constexpr std::size_t trnr_bytes = 7 * sizeof(std::int64_t) + 3 * sizeof(double) + 3 * sizeof(rng::state_type);
+  static constexpr std::size_t trnr_bytes =
+      7 * sizeof(std::int64_t) + 3 * sizeof(double) + 3 * sizeof(rng::state_type);
   double critic_sum_ = 0, actor_sum_ = 0, wall_ = 0;
   std::chrono::steady_clock::time_point rollout_start_ = std::chrono::steady_clock::now();
 };
