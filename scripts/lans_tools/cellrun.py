@@ -8,8 +8,9 @@ Logs: each step appends its stdout and stderr to `<cell>/lans-train.stdout.log` 
 start a fresh run in a non-empty directory, so a step that starts a cell from scratch writes its logs to
 `ROOT/.lans-sweep/staging/<cell>.{stdout,stderr}.log` first and moves them into the cell when it ends
 (or, if it was killed, when the next step of that cell starts). A cell directory without
-checkpoint.bin holds a run that died before its first checkpoint; its config.txt and metrics.csv are
-removed so that lans-train starts it again (nothing of it could be resumed).
+checkpoint/state.bin holds a run that died before its first checkpoint; its config.txt, metrics.csv
+and partial checkpoint/ are removed so that lans-train starts it again (nothing of it could be
+resumed).
 
 A failed step (an exit status other than 0 and 75) leaves `ROOT/.lans-sweep/failed/<cell>.<step>.txt`
 naming the step, the status and the log; a later successful run of that step removes it.
@@ -20,6 +21,7 @@ from __future__ import annotations
 import datetime
 import os
 import pathlib
+import shutil
 import shlex
 import signal
 import subprocess
@@ -29,7 +31,8 @@ from .sweepfile import Cell, Sweep
 
 STOPPED = 75  # lans-train's exit status after SIGTERM/SIGINT: checkpointed, resume later
 LOG_NAMES = ("lans-train.stdout.log", "lans-train.stderr.log")
-DISPOSABLE = {"config.txt", "metrics.csv", *LOG_NAMES}
+DISPOSABLE = {"config.txt", "metrics.csv", "checkpoint", *LOG_NAMES}
+STATE = pathlib.Path("checkpoint") / "state.bin"  # present once a run has a checkpoint to resume
 
 
 def state_dir(sweep: Sweep) -> pathlib.Path:
@@ -81,11 +84,11 @@ def merge_staged_logs(sweep: Sweep, cell: Cell) -> None:
 
 def clear_unresumable(sweep: Sweep, cell: Cell) -> None:
     """Removes what a run that died before its first checkpoint left, keeping its logs (staged)."""
-    if not cell.dir.is_dir() or (cell.dir / "checkpoint.bin").exists():
+    if not cell.dir.is_dir() or (cell.dir / STATE).exists():
         return
     names = {p.name for p in cell.dir.iterdir()}
     if not names <= DISPOSABLE:
-        raise RuntimeError(f"{cell.dir} has no checkpoint.bin but holds {', '.join(sorted(names - DISPOSABLE))}; "
+        raise RuntimeError(f"{cell.dir} has no checkpoint/state.bin but holds {', '.join(sorted(names - DISPOSABLE))}; "
                            "lans-train cannot resume or restart it: move it away")
     for staged, name in zip(staged_logs(sweep, cell), LOG_NAMES):
         if name in names:
@@ -93,7 +96,10 @@ def clear_unresumable(sweep: Sweep, cell: Cell) -> None:
             with open(staged, "ab") as out:
                 out.write((cell.dir / name).read_bytes())
     for name in names:
-        (cell.dir / name).unlink()
+        if (cell.dir / name).is_dir():
+            shutil.rmtree(cell.dir / name)
+        else:
+            (cell.dir / name).unlink()
 
 
 def record_failure(sweep: Sweep, cell: Cell, step: str, status: int, log: pathlib.Path) -> pathlib.Path:
@@ -127,7 +133,7 @@ def run_step(sweep: Sweep, cell: Cell, step: str, lans_train: str, on_poll=None)
     SIGTERM received meanwhile is passed on to lans-train (SIGINT from a terminal reaches it
     directly); the step then counts as interrupted whatever its status.
     """
-    fresh = step == "train" and not (cell.dir / "checkpoint.bin").exists()
+    fresh = step == "train" and not (cell.dir / STATE).exists()
     if fresh:
         clear_unresumable(sweep, cell)
     else:

@@ -1,7 +1,7 @@
 """lans-report: Table 1, Fig. 2, Fig. 3 and robustness plots from a tree of lans-train run directories.
 
 Rules:
-* A run directory is any directory below ROOT holding config.txt, metrics.csv or checkpoint.bin
+* A run directory is any directory below ROOT holding config.txt, metrics.csv or checkpoint/state.bin
   (hidden directories such as ROOT/.lans-sweep are skipped).
 * Only *done* runs (metrics.csv's last row at config.txt's rollouts) enter Table 1 and the figures.
   Incomplete runs are listed in report.md under "Incomplete runs" with their last evaluation;

@@ -1,7 +1,7 @@
 """Reads one lans-train run directory and decides whether it is finished.
 
 A run is *done* when the last row of metrics.csv has `rollouts` equal to config.txt's `rollouts`
-(lans-train evaluates after the last rollout). It is *partial* when checkpoint.bin or metrics.csv
+(lans-train evaluates after the last rollout). It is *partial* when checkpoint/ or metrics.csv
 exists but it is not done, and *not started* when neither exists. A directory whose config.txt is
 missing (lans-train could not resume it) or whose config.txt or metrics.csv cannot be parsed is
 *corrupt*; `RunDir.problem` says why.
@@ -122,7 +122,7 @@ class RunDir:
 def inspect(path) -> RunDir:
     """Reads the run directory `path` and decides its state."""
     path = pathlib.Path(path)
-    conf, csv_path, ckpt = path / "config.txt", path / "metrics.csv", path / "checkpoint.bin"
+    conf, csv_path, ckpt = path / "config.txt", path / "metrics.csv", path / "checkpoint" / "state.bin"
     if not (ckpt.exists() or csv_path.exists() or conf.exists()):
         return RunDir(path, NOT_STARTED)
     if not conf.exists():
@@ -151,5 +151,6 @@ def inspect(path) -> RunDir:
 def find_run_dirs(root) -> list[pathlib.Path]:
     """Every directory below `root` (itself included) holding config.txt or metrics.csv, sorted."""
     root = pathlib.Path(root)
-    found = {p.parent for name in ("config.txt", "metrics.csv", "checkpoint.bin") for p in root.rglob(name)}
+    found = {p.parent for name in ("config.txt", "metrics.csv") for p in root.rglob(name)}
+    found |= {p.parent.parent for p in root.rglob("checkpoint/state.bin")}
     return sorted(p for p in found if not any(part.startswith(".") for part in p.relative_to(root).parts))

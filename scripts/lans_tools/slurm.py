@@ -49,13 +49,13 @@ merge_staged() {  # staged logs into the cell once lans-train has made it
   done
 }
 clear_unresumable() {  # a run that died before its first checkpoint: start it again
-  [ -d "$dir" ] && [ ! -e "$dir/checkpoint.bin" ] || return 0
+  [ -d "$dir" ] && [ ! -e "$dir/checkpoint/state.bin" ] || return 0
   local f k
   for f in "$dir"/* "$dir"/.[!.]*; do
     [ -e "$f" ] || continue
     case "${f##*/}" in
-      config.txt|metrics.csv|lans-train.stdout.log|lans-train.stderr.log) ;;
-      *) echo "lans-sweep: $dir has no checkpoint.bin but holds ${f##*/}; move it away" >&2; return 1 ;;
+      config.txt|metrics.csv|checkpoint|lans-train.stdout.log|lans-train.stderr.log) ;;
+      *) echo "lans-sweep: $dir has no checkpoint/state.bin but holds ${f##*/}; move it away" >&2; return 1 ;;
     esac
   done
   mkdir -p "$(dirname "$(staged stdout)")"
@@ -64,7 +64,7 @@ clear_unresumable() {  # a run that died before its first checkpoint: start it a
       cat "$dir/${LOGS[$k]}" >>"$(staged "$(echo "${LOGS[$k]}" | cut -d. -f2)")"
     fi
   done
-  rm -f "$dir/config.txt" "$dir/metrics.csv" "$dir/${LOGS[0]}" "$dir/${LOGS[1]}"
+  rm -rf "$dir/config.txt" "$dir/metrics.csv" "$dir/checkpoint" "$dir/${LOGS[0]}" "$dir/${LOGS[1]}"
 }
 fail() {  # step status log
   mkdir -p "$(dirname "$STATE/failed/$name")"
@@ -76,7 +76,7 @@ fail() {  # step status log
 run_step() {  # step args...
   local step=$1 out err fresh=0 status
   shift
-  if [ "$step" = train ] && [ ! -e "$dir/checkpoint.bin" ]; then
+  if [ "$step" = train ] && [ ! -e "$dir/checkpoint/state.bin" ]; then
     clear_unresumable || fail "$step" 2 "${SLURM_JOB_ID:-?} output in $STATE/slurm"
     fresh=1 out=$(staged stdout) err=$(staged stderr)
   else
@@ -104,7 +104,7 @@ run_step() {  # step args...
   if [ "$status" = 0 ]; then rm -f "$STATE/failed/$name.$step.txt"; else fail "$step" "$status" "$err"; fi
 }
 
-[ -e "$dir/checkpoint.bin" ] && merge_staged
+[ -e "$dir/checkpoint/state.bin" ] && merge_staged
 for step in "${steps[@]}"; do
   case "$step" in
     train) run_step train "${train[@]}" ;;

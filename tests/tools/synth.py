@@ -33,7 +33,7 @@ def run(argv, **kw) -> subprocess.CompletedProcess:
 def write_run(d, env="async-hopper", method="lans", seed=1, rollouts=8, evals_every=2, grad_steps=10,
               finished=True, rng_seed=0, extra=None, curvature=None, robustness=None):
     """A run directory: config.txt, metrics.csv (one row per evaluation, the first untrained; the last at
-    `rollouts` when finished), checkpoint.bin, and optionally diagnostics.txt and robustness.csv.
+    `rollouts` when finished), checkpoint/state.bin, and optionally diagnostics.txt and robustness.csv.
     Returns the evaluation returns written."""
     d = pathlib.Path(d)
     d.mkdir(parents=True)
@@ -52,7 +52,8 @@ def write_run(d, env="async-hopper", method="lans", seed=1, rollouts=8, evals_ev
         lines.append(f"{r * 100},{r * grad_steps * 512},{r * grad_steps},{r},{ret:.9g},{rng.uniform(0, 50):.9g},"
                      f"{rng.uniform(0, 5):.9g},{rng.uniform(-3, 0):.9g},{rng.uniform(0, 1):.9g},{r * 0.5:.3f}")
     (d / "metrics.csv").write_text("\n".join(lines) + "\n")
-    (d / "checkpoint.bin").write_bytes(b"synthetic")
+    (d / "checkpoint").mkdir()
+    (d / "checkpoint" / "state.bin").write_bytes(b"synthetic")
     if curvature is not None:
         (d / "diagnostics.txt").write_text(
             f"diagnostics of {d} (rollout {rollouts}, 80 gradient steps), 1000 observations\n"

@@ -152,7 +152,7 @@ class RealRuns(unittest.TestCase):
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
-            if (cell / "checkpoint.bin").exists() and len(metrics_without_wall_time(cell / "metrics.csv")) > 4:
+            if (cell / "checkpoint" / "state.bin").exists() and len(metrics_without_wall_time(cell / "metrics.csv")) > 4:
                 break
             time.sleep(0.01)
         os.killpg(p.pid, signal.SIGKILL)  # the sweep and its lans-train, mid-run

@@ -147,7 +147,7 @@ JOB=$($SWEEP run "$T/sweep.toml" --backend slurm --lans-train "$LANS_TRAIN" --ro
 say "submitted array job $JOB"
 
 # Requeue array task 1 once its cell has a checkpoint (it then resumes from it).
-CKPT="$T/slurm-root/point-mass/gru_sac/seed-3/checkpoint.bin"
+CKPT="$T/slurm-root/point-mass/gru_sac/seed-3/checkpoint/state.bin"
 requeued=0
 end=$(( $(date +%s) + 60 ))
 while [ "$(date +%s)" -lt "$end" ]; do
@@ -180,7 +180,7 @@ $SWEEP run "$T/sweep.toml" --lans-train "$LANS_TRAIN" --root "$T/local-root" 2>"
 say "local backend done"
 for cell in point-mass/lans/seed-3 point-mass/gru_sac/seed-3; do
   a=$T/slurm-root/$cell b=$T/local-root/$cell
-  for f in config.txt metrics.csv checkpoint.bin lans-train.stdout.log; do
+  for f in config.txt metrics.csv checkpoint/state.bin lans-train.stdout.log; do
     [ -s "$a/$f" ] || die "slurm cell $cell has no $f"
   done
   cmp -s "$a/config.txt" "$b/config.txt" || die "$cell: config.txt differs between slurm and local"
