@@ -33,7 +33,8 @@ using spec = lans::sac::default_spec;
 struct bench_trainer {
   using replay_type = lans::sac::sequence_replay<space, act_dim, history>;
   lans::sac::agent<spec> agent{input_dim, act_dim, 7, lans::sac::train_config::from_spec<spec>()};
-  replay_type rep{std::int64_t{1} << 22};
+  replay_type rep;
+  explicit bench_trainer(std::int64_t capacity) : rep(capacity) {}
   void save_state(std::ostream& os) const {
     lans::write_record(os, lans::make_tag("TRNR"), 2, std::string(176, '\0'));
     agent.save(os);
@@ -61,11 +62,13 @@ fs::path bench_dir(const std::string& name) {
   return root / ("lans-bench-checkpoint-" + name);
 }
 
-// A checkpoint after each new rollout, the replay starting at `rollouts` rollouts of T frames.
+// A checkpoint after each new rollout, the replay holding `rollouts` rollouts of T + 1 frames: its
+// capacity makes each new rollout evict the oldest, so the size stays put and every checkpoint also
+// deletes a segment, as at the end of a run longer than the replay.
 void checkpoint(benchmark::State& state) {
   const auto rollouts = static_cast<int>(state.range(0));
   lans::rng g(1);
-  auto tr = std::make_unique<bench_trainer>();
+  auto tr = std::make_unique<bench_trainer>(static_cast<std::int64_t>(rollouts) * (T + 1));
   const auto proto = make_rollout(g);
   for (int k = 0; k < rollouts; ++k) tr->rep.add(proto);
   const fs::path dir = bench_dir(std::to_string(rollouts));
@@ -128,7 +131,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   lans_bench::ratio_reporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const auto& t = reporter.times;  // ns, real time
+  const auto& t = reporter.times;  // real time, in each benchmark's unit: ms here
   const auto get = [&](const char* k) { return t.count(k) ? t.at(k) : 0.0; };
   const double small = get("checkpoint/15"), large = get("checkpoint/1500");
   const double step = get("gradient_step");
@@ -143,7 +146,7 @@ int main(int argc, char** argv) {
     std::printf(
         "  checkpoint share of a paper-scale HalfCheetah run   <= %.3f %% (target <= 2 %%; %.0f s of "
         "checkpoints, %.0f s of gradient steps)\n",
-        100 * ck / (ck + grad), ck * 1e-9, grad * 1e-9);
+        100 * ck / (ck + grad), ck * 1e-3, grad * 1e-3);
   }
   if (get("checksum") > 0 && get("memory_copy") > 0)
     std::printf("  checksum / memcpy of 64 MiB                         = %.3f\n",
