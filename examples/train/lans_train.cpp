@@ -282,6 +282,27 @@ int check_resumable(const std::string& stored, const std::string& resolved, cons
   return old_r;
 }
 
+// True when `dir` holds only what this very configuration writes before its first checkpoint is
+// durable: config.txt equal to `resolved`, metrics.csv, and in checkpoint/ at most segments and
+// temporaries of an interrupted first save.
+bool stopped_before_first_checkpoint(const fs::path& dir, const std::string& resolved) {
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string name = f.path().filename().string();
+    if (name == "config.txt") {
+      if (lans::read_file(f.path()) != resolved) return false;
+    } else if (name == "checkpoint" && f.is_directory()) {
+      for (const auto& g : fs::directory_iterator(f.path())) {
+        const std::string n = g.path().filename().string();
+        const bool tmp = n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0;
+        if (!tmp && !lans::sac::detail::segment_number(n)) return false;
+      }
+    } else if (name != "metrics.csv") {
+      return false;
+    }
+  }
+  return fs::exists(dir / "config.txt");
+}
+
 template <class Spec, class Task>
 int train(const options& opts, Task task) {
   const run_config rc = resolve_config<Spec>(opts);
@@ -303,8 +324,13 @@ int train(const options& opts, Task task) {
     stored_rollouts =
         check_resumable(fs::exists(conf) ? lans::read_file(conf) : std::string(), resolved, dir);
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw usage_error("run directory " + dir.string() +
-                      " is not empty and holds no checkpoint; refusing to overwrite it");
+    if (!stopped_before_first_checkpoint(dir, resolved))
+      throw usage_error("run directory " + dir.string() +
+                        " is not empty and holds no checkpoint; refusing to overwrite it");
+    // Killed before its first checkpoint: nothing to resume, and nothing but this run's own files to
+    // lose. Start it again.
+    fs::remove_all(ckpt);
+    std::fprintf(stderr, "restarting %s: it stopped before its first checkpoint\n", dir.string().c_str());
   }
 
   lans::sac::trainer<amdp_t, lans::any_noise, Spec> tr(amdp, amdp, noise, rc.train, rc.o.seed);

@@ -54,3 +54,16 @@ same_as_full "$dir" "run killed $kills times"
 segs=$(find "$dir/checkpoint" -name 'replay-*.seg' | wc -l)
 [ "$segs" -le 6 ] || { echo "$segs segment files left for a replay of about four rollouts"; exit 1; }
 echo "killed $kills times at uneven moments, resumed: metrics identical; $segs live segment files"
+
+# Killed before its first checkpoint became durable (config.txt, a CSV row, a segment and a temporary
+# state, but no state.bin): the same command starts the run again rather than refusing the directory.
+dir="$work/killed_early"
+mkdir -p "$dir/checkpoint"
+cp "$work/full/config.txt" "$dir/"
+head -n 2 "$work/full/metrics.csv" > "$dir/metrics.csv"
+echo partial > "$dir/checkpoint/replay-000000.seg"
+echo partial > "$dir/checkpoint/state.bin.tmp"
+"$bin" "${args[@]}" --out "$dir" > "$work/early.log" 2>&1 || { echo "run killed before its first checkpoint did not restart: $(cat "$work/early.log")"; exit 1; }
+grep -q "restarting" "$work/early.log" || { echo "no restart message: $(cat "$work/early.log")"; exit 1; }
+same_as_full "$dir" "run restarted after a kill before its first checkpoint"
+echo "killed before the first checkpoint: restarted, metrics identical"
