@@ -162,6 +162,9 @@ lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std
   }
 }
 
+// When the program started: --time-limit counts from here (loading a checkpoint is part of the slice).
+const std::chrono::steady_clock::time_point process_start = std::chrono::steady_clock::now();
+
 // Set by SIGTERM/SIGINT; the run stops after the gradient step it is in (sigaction, async-signal-safe).
 volatile std::sig_atomic_t stop_signal = 0;
 
@@ -253,7 +256,8 @@ class stop_rule {
   static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
   double limit_, longest_ = 0, checkpoint_s_ = 0;
   bool called_ = false;
-  clock::time_point start_ = clock::now(), last_ = start_;
+  // The deadline counts from the start of the process, as a scheduler's time limit does.
+  clock::time_point start_ = process_start, last_ = clock::now();
   std::string reason_;
 };
 

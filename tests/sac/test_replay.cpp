@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <deque>
 #include <sstream>
 #include <vector>
 
@@ -146,4 +147,40 @@ TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-t
   rep.save(full);
   std::stringstream truncated(full.str().substr(0, full.str().size() / 2));
   CHECK_THROWS_AS(back.load(truncated), std::runtime_error);
+}
+
+TEST_CASE("sequence_replay: rollouts keep their identities across evictions, save/load and restore") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper());
+  lans::rng g(4);
+  replay_t rep(100);
+  rep.add(record(a, g, 39));
+  rep.add(record(a, g, 29));
+  rep.add(record(a, g, 49));  // evicts the first
+  CHECK(rep.first_id() == 1);
+  CHECK(rep.next_id() == 3);
+  std::stringstream ss;
+  rep.save(ss);
+  replay_t back(1);
+  back.load(ss);
+  CHECK(back.first_id() == 1);
+  CHECK(back.capacity() == 100);
+  CHECK(back.at(1).rewards == rep.at(1).rewards);
+  CHECK((back.at(0).delta == rep.at(0).delta).all());
+  CHECK(back.at(1).terminated == rep.at(1).terminated);
+  // A ROLL record is exactly its announced size, and carries its identity.
+  std::stringstream one;
+  const auto sum = replay_t::write_rollout(one, rep.at(0), 5);
+  CHECK(one.str().size() == 16 + replay_t::rollout_record_size(rep.at(0)) + 8);
+  std::uint64_t read_sum = 0;
+  std::stringstream copy(one.str());
+  CHECK(replay_t::read_rollout(copy, 5, "here", &read_sum).actions == rep.at(0).actions);
+  CHECK(read_sum == sum);
+  CHECK_THROWS_WITH_AS((void)replay_t::read_rollout(one, 6, "here"),
+                       doctest::Contains("rollout 6: the record is rollout 5"), lans::record_error);
+  // More frames than the capacity, as add() never leaves them, are refused.
+  std::deque<replay_t::rollout_type> many{rep.at(0), rep.at(1), rep.at(0)};  // 30 + 50 + 30 frames
+  replay_t small(100);
+  CHECK_THROWS_WITH_AS(small.restore(0, many), doctest::Contains("do not fit a replay of capacity 100"),
+                       lans::record_error);
+  CHECK(small.size() == 0);
 }
