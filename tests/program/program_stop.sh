@@ -71,7 +71,7 @@ for lr in 1e30 3; do
   "$bin" "${div[@]}" --set lr=$lr --out "$dir" > "$work/diverge_$lr.log" 2>&1
   rc=$?
   [ $rc -eq 4 ] || { echo "FAIL: lr=$lr: status $rc, expected 4: $(cat "$work/diverge_$lr.log")"; fail=1; }
-  msg=$(grep -o 'training diverged at gradient step [0-9]*: the [a-z0-9 ]* is [A-Za-z ]*' "$work/diverge_$lr.log")
+  msg=$(grep -o 'training diverged at gradient step [0-9]*: [a-z0-9 ]* is [A-Za-z ]*' "$work/diverge_$lr.log")
   [ -n "$msg" ] || { echo "FAIL: lr=$lr: divergence message: $(cat "$work/diverge_$lr.log")"; fail=1; }
   grep -q 'must be finite' "$work/diverge_$lr.log" && { echo "FAIL: lr=$lr: the diverged policy acted"; fail=1; }
   echo "ok: lr=$lr -> status $rc: $msg"

@@ -141,10 +141,9 @@ TEST_CASE("trainer: a non-finite loss or parameter stops training with divergenc
   }
   REQUIRE(step > 0);
   CHECK(step == tr.grad_steps() + 1);  // the diverged step is not counted
-  CHECK(what.find("training diverged at gradient step " + std::to_string(step) + ": the ") !=
-        std::string::npos);
-  CHECK((what.find("loss") != std::string::npos || what.find("parameters") != std::string::npos ||
-         what.find("log alpha") != std::string::npos));
+  CHECK(what.find("training diverged at gradient step " + std::to_string(step) + ": ") != std::string::npos);
+  CHECK((what.find("loss is") != std::string::npos || what.find("a parameter of") != std::string::npos ||
+         what.find("log alpha is") != std::string::npos));
   // A sane learning rate never trips the check.
   cfg.lr = 3e-4;
   lans::sac::trainer<amdp_t, lans::no_noise, quick> ok(target(), target(), lans::no_noise{}, cfg, 3);

@@ -136,15 +136,16 @@ class agent {
   /// @brief Current α.
   [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
 
-  /// @brief Name of the first network (or "log alpha") holding a non-finite parameter, or "" when every
-  /// parameter is finite: the divergence check after each gradient step.
+  /// @brief The first non-finite parameter's owner, as "log alpha" or "a parameter of the actor"
+  /// (critic 1, critic 2, target critic 1, target critic 2), or "" when every parameter is finite: the
+  /// divergence check after each gradient step.
   [[nodiscard]] std::string_view first_non_finite() const {
     if (!log_alpha_.allFinite()) return "log alpha";
-    if (!actor_.params().allFinite()) return "actor parameters";
-    if (!q1_.params().allFinite()) return "critic 1 parameters";
-    if (!q2_.params().allFinite()) return "critic 2 parameters";
-    if (!q1_target_.params().allFinite()) return "target critic 1 parameters";
-    if (!q2_target_.params().allFinite()) return "target critic 2 parameters";
+    if (!actor_.params().allFinite()) return "a parameter of the actor";
+    if (!q1_.params().allFinite()) return "a parameter of critic 1";
+    if (!q2_.params().allFinite()) return "a parameter of critic 2";
+    if (!q1_target_.params().allFinite()) return "a parameter of target critic 1";
+    if (!q2_target_.params().allFinite()) return "a parameter of target critic 2";
     return {};
   }
 

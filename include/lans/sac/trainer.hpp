@@ -155,7 +155,7 @@ class trainer {
     if (!std::isfinite(s.critic_loss)) throw divergence_error(step, "the critic loss", s.critic_loss);
     if (!std::isfinite(s.actor_loss)) throw divergence_error(step, "the actor loss", s.actor_loss);
     if (const std::string_view bad = agent_.first_non_finite(); !bad.empty())
-      throw divergence_error(step, "the " + std::string(bad), std::nan(""));
+      throw divergence_error(step, bad, std::nan(""));
     critic_sum_ += s.critic_loss;
     actor_sum_ += s.actor_loss;
     ++loss_count_;
