@@ -31,7 +31,7 @@ TEST_CASE("collect_rollout: records the observations, actions and rewards the AM
   for (int t = 0; t <= 30; ++t) {
     CHECK(r.imputed.col(t) == o.imputed.cast<float>());
     CHECK((r.received.col(t) == o.received).all());
-    CHECK((r.delta.col(t) == o.delta).all());
+    CHECK((r.delta.col(t).cast<int>() == o.delta).all());
     Eigen::Matrix<float, 2, 1> hist;
     b.encoding().encode_history(o, hist);
     CHECK(r.history.col(t) == hist);
@@ -56,6 +56,6 @@ TEST_CASE("collect_rollout: same seed, same rollout; random mode; early end at t
   CHECK(rr.actions != r1.actions);
   CHECK((rr.actions.array().abs() <= 1.f).all());
   lans::rng g(1);
-  CHECK_THROWS_WITH_AS((void)lans::collect_rollout(a, pi, g, 0), "lans::collect_rollout: max_frames = 0 must be at least 1",
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)lans::collect_rollout(a, pi, g, 0),
+                       "lans::collect_rollout: max_frames = 0 must be at least 1", std::invalid_argument);
 }

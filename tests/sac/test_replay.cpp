@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <deque>
 #include <sstream>
 #include <vector>
 
@@ -26,7 +27,7 @@ replay_t::rollout_type record(amdp_t& a, lans::rng& g, int T) {
   auto rec = [&](int f, const auto& o) {
     r.imputed.col(f) = o.imputed.template cast<float>();
     r.received.col(f) = o.received;
-    r.delta.col(f) = o.delta;
+    r.store_delta(f, o.delta);
     r.history.col(f) = Eigen::Map<const Eigen::Vector2d>(o.actions.data()).cast<float>();
   };
   rec(0, a.reset(g));
@@ -88,7 +89,7 @@ TEST_CASE("sequence_replay: windows, padding, masks and prefixes are those of th
           }
           real[static_cast<std::size_t>(c)] = true;
           CHECK(b.obs.imputed.col(c) == r.imputed.col(f));
-          CHECK((b.obs.delta.col(c) == r.delta.col(f)).all());
+          CHECK((b.obs.delta.col(c) == r.delta.col(f).cast<int>()).all());
           CHECK(b.history.col(c) == r.history.col(f));
           const bool transition = f < r.transitions() && t < L;
           CHECK(b.mask(c) == (transition ? 1.f : 0.f));
@@ -98,8 +99,10 @@ TEST_CASE("sequence_replay: windows, padding, masks and prefixes are those of th
           }
         }
         // The prefix is the observation before the window, so imputation recomputes consistently.
-        if (s > 0) CHECK(b.obs.prefix_imputed.col(k) == r.imputed.col(s - 1));
-        else CHECK(b.obs.prefix_imputed.col(k).isZero());
+        if (s > 0)
+          CHECK(b.obs.prefix_imputed.col(k) == r.imputed.col(s - 1));
+        else
+          CHECK(b.obs.prefix_imputed.col(k).isZero());
       }
     }
     CHECK(found);
@@ -190,4 +193,40 @@ TEST_CASE("sequence_replay: windows carry their recordings; a stationary start's
   replay_t back(1);
   back.load(ss);
   CHECK(back.at(0).start == lans::episode_start::stationary);
+}
+
+TEST_CASE("sequence_replay: rollouts keep their identities across evictions, save/load and restore") {
+  amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper());
+  lans::rng g(4);
+  replay_t rep(100);
+  rep.add(record(a, g, 39));
+  rep.add(record(a, g, 29));
+  rep.add(record(a, g, 49));  // evicts the first
+  CHECK(rep.first_id() == 1);
+  CHECK(rep.next_id() == 3);
+  std::stringstream ss;
+  rep.save(ss);
+  replay_t back(1);
+  back.load(ss);
+  CHECK(back.first_id() == 1);
+  CHECK(back.capacity() == 100);
+  CHECK(back.at(1).rewards == rep.at(1).rewards);
+  CHECK((back.at(0).delta == rep.at(0).delta).all());
+  CHECK(back.at(1).terminated == rep.at(1).terminated);
+  // A ROLL record is exactly its announced size, and carries its identity.
+  std::stringstream one;
+  const auto sum = replay_t::write_rollout(one, rep.at(0), 5);
+  CHECK(one.str().size() == 16 + replay_t::rollout_record_size(rep.at(0)) + 8);
+  std::uint64_t read_sum = 0;
+  std::stringstream copy(one.str());
+  CHECK(replay_t::read_rollout(copy, 5, "here", &read_sum).actions == rep.at(0).actions);
+  CHECK(read_sum == sum);
+  CHECK_THROWS_WITH_AS((void)replay_t::read_rollout(one, 6, "here"),
+                       doctest::Contains("rollout 6: the record is rollout 5"), lans::record_error);
+  // More frames than the capacity, as add() never leaves them, are refused.
+  std::deque<replay_t::rollout_type> many{rep.at(0), rep.at(1), rep.at(0)};  // 30 + 50 + 30 frames
+  replay_t small(100);
+  CHECK_THROWS_WITH_AS(small.restore(0, many), doctest::Contains("do not fit a replay of capacity 100"),
+                       lans::record_error);
+  CHECK(small.size() == 0);
 }

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -152,8 +153,21 @@ class agent {
   /// @brief Current α.
   [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
 
+  /// @brief The first non-finite parameter's owner, as "log alpha" or "a parameter of the actor"
+  /// (critic 1, critic 2, target critic 1, target critic 2), or "" when every parameter is finite: the
+  /// divergence check after each gradient step.
+  [[nodiscard]] std::string_view first_non_finite() const {
+    if (!log_alpha_.allFinite()) return "log alpha";
+    if (!actor_.params().allFinite()) return "a parameter of the actor";
+    if (!q1_.params().allFinite()) return "a parameter of critic 1";
+    if (!q2_.params().allFinite()) return "a parameter of critic 2";
+    if (!q1_target_.params().allFinite()) return "a parameter of target critic 1";
+    if (!q2_target_.params().allFinite()) return "a parameter of target critic 2";
+    return {};
+  }
+
   /// @brief Version of the AGNT record.
-  static constexpr std::uint32_t record_version = 1;
+  static constexpr std::uint32_t record_version = 2;
 
   /// @brief Writes every network, optimiser and α as one AGNT record (for checkpoints).
   void save(std::ostream& os) const {
