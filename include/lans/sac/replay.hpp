@@ -139,7 +139,7 @@ class sequence_replay {
       if (w == 0) {
         // Before the episode: ⊥ = 0, and δ_0 − 1 where a stationary start found the channel unread.
         out.obs.prefix_imputed.col(b).setZero();
-        out.obs.prefix_delta.col(b) = (r.delta.col(0) - 1).max(0);
+        out.obs.prefix_delta.col(b) = (r.delta.col(0).template cast<int>() - 1).max(0);
       } else {
         out.obs.prefix_imputed.col(b) = r.imputed.col(w - 1);
         out.obs.prefix_delta.col(b) = r.delta.col(w - 1).template cast<int>();
