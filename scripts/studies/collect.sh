@@ -15,5 +15,9 @@ find "$src" -name config.txt -not -path '*/.lans-sweep/*' | while read -r conf; 
   for f in config.txt metrics.csv robustness.csv diagnostics.txt; do
     [ -f "$cell/$f" ] && cp "$cell/$f" "$dst/runs/$rel/$f"
   done
+  # diagnostics.txt names the run directory it was measured in; the copy names the cell instead.
+  if [ -f "$dst/runs/$rel/diagnostics.txt" ]; then
+    sed -i "1s|diagnostics of .*, \([0-9]* observations\)|diagnostics of $rel, \1|" "$dst/runs/$rel/diagnostics.txt"
+  fi
 done
 scripts/lans-report "$dst/runs" --out "$dst/report" || true

@@ -6,7 +6,8 @@
 # stopped (runs checkpoint, finished cells are skipped).
 #   bash scripts/studies/halfcheetah.sh LANS_TRAIN RUNS_ROOT
 # LANS_TRAIN: a lans-train built with -DLANS_NATIVE=ON -DLANS_OPENMP=ON (MuJoCo on);
-# RUNS_ROOT: where the run directories (with their checkpoints) live, outside the repository.
+# RUNS_ROOT: where the run directories (with their checkpoints) live, outside the repository (a
+# relative path is taken from the repository root).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 train=${1:?lans-train binary}
