@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "lans/amdp/async_env.hpp"
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans_test {
 
@@ -32,31 +32,37 @@ recorded_episode<A> record_episode(A& amdp, lans::rng& g) {
   return ep;
 }
 
-// B windows of length L at random starts (window start 0 gets the ⊥ prefix with δ = 0).
+// Window b of `batch`: steps w … w + L − 1 of `ep`, and the prefix a replay gives it (before frame 0: ⊥
+// with δ_0 − 1 for a channel a stationary start found unread, which is 0 after an all-read start).
+template <class A, class Batch>
+void copy_window(Batch& batch, int b, const recorded_episode<A>& ep, int w) {
+  if (w == 0) {
+    batch.prefix_imputed.col(b).setZero();
+    batch.prefix_delta.col(b) = (ep.obs[0].delta - 1).max(0);
+  } else {
+    batch.prefix_imputed.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].imputed;
+    batch.prefix_delta.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].delta;
+  }
+  for (int t = 0; t < batch.length; ++t) {
+    const auto& o = ep.obs[static_cast<std::size_t>(w + t)];
+    const auto c = batch.column(t, b);
+    batch.values.col(c) = o.values;
+    batch.received.col(c) = o.received;
+    batch.delta.col(c) = o.delta;
+    batch.imputed.col(c) = o.imputed;
+  }
+}
+
+// B windows of length L of one episode at random starts, without a history (the prefix as recorded).
 template <class A>
 lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_batch(const recorded_episode<A>& ep,
                                                                                 int B, int L, lans::rng& g) {
   lans::sequence_batch<typename A::scalar_type, typename A::space_type> batch;
   batch.resize(B, L);
   const int T = static_cast<int>(ep.obs.size());
-  for (int b = 0; b < B; ++b) {
-    const int start = static_cast<int>(lans::random::uniform_index(g, static_cast<std::uint64_t>(T - L + 1)));
-    if (start == 0) {
-      batch.prefix_imputed.col(b).setZero();
-      batch.prefix_delta.col(b).setZero();
-    } else {
-      batch.prefix_imputed.col(b) = ep.obs[static_cast<std::size_t>(start - 1)].imputed;
-      batch.prefix_delta.col(b) = ep.obs[static_cast<std::size_t>(start - 1)].delta;
-    }
-    for (int t = 0; t < L; ++t) {
-      const auto& o = ep.obs[static_cast<std::size_t>(start + t)];
-      const auto c = batch.column(t, b);
-      batch.values.col(c) = o.values;
-      batch.received.col(c) = o.received;
-      batch.delta.col(c) = o.delta;
-      batch.imputed.col(c) = o.imputed;
-    }
-  }
+  for (int b = 0; b < B; ++b)
+    copy_window(batch, b, ep,
+                static_cast<int>(lans::random::uniform_index(g, static_cast<std::uint64_t>(T - L + 1))));
   return batch;
 }
 
@@ -70,7 +76,9 @@ class episode_history final : public lans::window_history<typename A::scalar_typ
   [[nodiscard]] int delta(int b, int channel, int frame) const override {
     return at(b, frame).delta[channel];
   }
-  [[nodiscard]] S value(int b, int coordinate, int frame) const override { return at(b, frame).imputed[coordinate]; }
+  [[nodiscard]] S value(int b, int coordinate, int frame) const override {
+    return at(b, frame).imputed[coordinate];
+  }
   [[nodiscard]] lans::episode_start start(int) const override { return mode; }
 
  private:
@@ -91,24 +99,8 @@ lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_window
   h->mode = amdp.start_mode();
   batch.window_start = starts;
   for (int b = 0; b < B; ++b) {
-    const auto& ep = eps[static_cast<std::size_t>(b)];
-    const int w = starts[static_cast<std::size_t>(b)];
-    h->sources.push_back(&ep);
-    if (w == 0) {
-      batch.prefix_imputed.col(b).setZero();
-      batch.prefix_delta.col(b) = (ep.obs[0].delta - 1).max(0);
-    } else {
-      batch.prefix_imputed.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].imputed;
-      batch.prefix_delta.col(b) = ep.obs[static_cast<std::size_t>(w - 1)].delta;
-    }
-    for (int t = 0; t < L; ++t) {
-      const auto& o = ep.obs[static_cast<std::size_t>(w + t)];
-      const auto c = batch.column(t, b);
-      batch.values.col(c) = o.values;
-      batch.received.col(c) = o.received;
-      batch.delta.col(c) = o.delta;
-      batch.imputed.col(c) = o.imputed;
-    }
+    h->sources.push_back(&eps[static_cast<std::size_t>(b)]);
+    copy_window(batch, b, eps[static_cast<std::size_t>(b)], starts[static_cast<std::size_t>(b)]);
   }
   batch.history = h;
   batch.pre_episode_interval = [&amdp](int i, lans::rng& g) { return amdp.sample_interval(i, g); };
