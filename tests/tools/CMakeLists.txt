@@ -5,7 +5,9 @@ set(_tools_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_test(NAME tools_sweep COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_sweep WORKING_DIRECTORY ${_tools_dir})
 add_test(NAME tools_report COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_report WORKING_DIRECTORY ${_tools_dir})
+add_test(NAME tools_compare COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_compare WORKING_DIRECTORY ${_tools_dir})
 set_tests_properties(tools_sweep PROPERTIES LABELS "tools" TIMEOUT 120)
+set_tests_properties(tools_compare PROPERTIES LABELS "tools" TIMEOUT 120)
 set_tests_properties(tools_report PROPERTIES LABELS "tools" TIMEOUT 180)
 
 # The tests that run lans-train. tests/ is configured before examples/, so whether the target exists

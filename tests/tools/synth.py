@@ -12,6 +12,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 SOURCE = HERE.parents[1]
 SWEEP = str(SOURCE / "scripts" / "lans-sweep")
 REPORT = str(SOURCE / "scripts" / "lans-report")
+COMPARE = str(SOURCE / "scripts" / "lans-compare")
 PYTHON = "/usr/bin/python3"
 HEADER = ("env_frames,learning_frames,grad_steps,rollouts,eval_return_mean,eval_return_std,critic_loss,"
           "actor_loss,alpha,wall_time_s")
