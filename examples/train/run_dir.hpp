@@ -28,8 +28,8 @@ inline std::string csv_row(const lans::sac::eval_record& e) {
   char buf[512];
   std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n",
                 static_cast<long long>(e.env_frames), static_cast<long long>(e.learning_frames),
-                static_cast<long long>(e.grad_steps), static_cast<long long>(e.rollouts), e.return_mean, e.return_std,
-                e.critic_loss, e.actor_loss, e.alpha, e.wall_time);
+                static_cast<long long>(e.grad_steps), static_cast<long long>(e.rollouts), e.return_mean,
+                e.return_std, e.critic_loss, e.actor_loss, e.alpha, e.wall_time);
   return buf;
 }
 
@@ -60,8 +60,8 @@ class progress {
       const int fill = total_ > 0 ? static_cast<int>(width * done / total_) : width;
       std::fprintf(stderr, "\r[%s%s] %lld/%lld rollouts  %.2f/s  ETA %4.0fs  last eval %.2f ",
                    std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(), static_cast<long long>(done),
-                   static_cast<long long>(total_), rate, eta, last_return);
+                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(),
+                   static_cast<long long>(done), static_cast<long long>(total_), rate, eta, last_return);
       if (done >= total_) std::fprintf(stderr, "\n");
     }
   }

@@ -70,15 +70,16 @@ TEST_CASE("evaluate: the hook sees every observation before it is acted on, the 
   std::vector<int> per_episode(3, 0);
   int lasts = 0;
   bool inputs_match = true;
-  const auto r = lans::evaluate(pi, a, 3, 30, g, [&](const lans::eval_step<amdp_t, lans_test::small_actor>& s) {
-    CHECK(s.t == per_episode[static_cast<std::size_t>(s.episode)]);
-    ++per_episode[static_cast<std::size_t>(s.episode)];
-    lasts += s.last;
-    Eigen::MatrixXf x(amdp_t::input_dim, 1);
-    a.encoding().encode(s.observation, x.col(0));
-    inputs_match = inputs_match && x == s.input;
-    return true;
-  });
+  const auto r =
+      lans::evaluate(pi, a, 3, 30, g, [&](const lans::eval_step<amdp_t, lans_test::small_actor>& s) {
+        CHECK(s.t == per_episode[static_cast<std::size_t>(s.episode)]);
+        ++per_episode[static_cast<std::size_t>(s.episode)];
+        lasts += s.last;
+        Eigen::MatrixXf x(amdp_t::input_dim, 1);
+        a.encoding().encode(s.observation, x.col(0));
+        inputs_match = inputs_match && x == s.input;
+        return true;
+      });
   CHECK(r.episodes == 3);
   CHECK(per_episode == std::vector<int>{31, 31, 31});  // o_0 … o_30 (the point mass lasts 40 steps)
   CHECK(lasts == 3);

@@ -40,13 +40,19 @@ struct demo {
   static constexpr auto fields() {
     using b = lans::bound_kind;
     return std::tuple{
-        lans::field("rate", &demo::rate, [](auto s) { return decltype(s)::type::rate; }, "a rate", 0, b::open, 1,
-                    b::closed),
-        lans::field("count", &demo::count, [](auto s) { return decltype(s)::type::count; }, "a count", 1, b::closed),
-        lans::field("big", &demo::big, [](auto) { return std::int64_t{7}; }, "a large count", 0, b::closed),
-        lans::field("label", &demo::label, [](auto) { return std::string("x"); }, "a name"),
-        lans::field("flag", &demo::flag, [](auto) { return false; }, "a switch"),
-        lans::field("tone", &demo::tone, [](auto) { return shade::light; }, "an enumeration"),
+        lans::field(
+            "rate", &demo::rate, [](auto s) { return decltype(s)::type::rate; }, "a rate", 0, b::open, 1,
+            b::closed),
+        lans::field(
+            "count", &demo::count, [](auto s) { return decltype(s)::type::count; }, "a count", 1, b::closed),
+        lans::field(
+            "big", &demo::big, [](auto) { return std::int64_t{7}; }, "a large count", 0, b::closed),
+        lans::field(
+            "label", &demo::label, [](auto) { return std::string("x"); }, "a name"),
+        lans::field(
+            "flag", &demo::flag, [](auto) { return false; }, "a switch"),
+        lans::field(
+            "tone", &demo::tone, [](auto) { return shade::light; }, "an enumeration"),
     };
   }
   void validate_relations() const {
@@ -85,16 +91,22 @@ TEST_CASE("config_table: from a spec, set by name, printed and parsed back") {
 TEST_CASE("config_table: bad keys and values are errors naming them, and leave the config unchanged") {
   demo d;
   const std::string before = table::to_string(d);
-  CHECK_THROWS_WITH_AS(table::set(d, "rte", "1"), "demo: unknown setting \"rte\"; known: rate, count, big, label, flag, tone",
+  CHECK_THROWS_WITH_AS(table::set(d, "rte", "1"),
+                       "demo: unknown setting \"rte\"; known: rate, count, big, label, flag, tone",
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(table::set(d, "rate", "0"), "demo: rate = 0 must lie in (0, 1]", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(table::set(d, "rate", "0"), "demo: rate = 0 must lie in (0, 1]",
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(table::set(d, "rate", "inf"), doctest::Contains("rate = inf"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(table::set(d, "count", "2.5"), "demo: count = \"2.5\" is not a valid integer",
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(table::set(d, "count", ""), doctest::Contains("is not a valid integer"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(table::set(d, "count", "0"), "demo: count = 0 must be at least 1", std::invalid_argument);
-  CHECK_THROWS_WITH_AS(table::set(d, "count", "8"), "demo: big must be at least count", std::invalid_argument);
-  CHECK_THROWS_WITH_AS(table::set(d, "flag", "maybe"), doctest::Contains("not a valid boolean"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(table::set(d, "count", ""), doctest::Contains("is not a valid integer"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(table::set(d, "count", "0"), "demo: count = 0 must be at least 1",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(table::set(d, "count", "8"), "demo: big must be at least count",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(table::set(d, "flag", "maybe"), doctest::Contains("not a valid boolean"),
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(table::set(d, "tone", "grey"), doctest::Contains("shade = \"grey\" is unknown"),
                        std::invalid_argument);
   CHECK(table::to_string(d) == before);

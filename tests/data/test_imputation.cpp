@@ -57,8 +57,8 @@ TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix; missing inputs 
     if (start == lans::episode_start::stationary) {
       auto no_law = recorded;
       no_law.pre_episode_interval = nullptr;
-      CHECK_THROWS_WITH_AS(lans::thin_prefix(no_law, 0, 1e-9, g), doctest::Contains("set the batch's pre_episode_interval"),
-                           std::invalid_argument);
+      CHECK_THROWS_WITH_AS(lans::thin_prefix(no_law, 0, 1e-9, g),
+                           doctest::Contains("set the batch's pre_episode_interval"), std::invalid_argument);
     }
   }
 }

@@ -16,8 +16,8 @@ template <class T>
 using mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 }  // namespace
 
-TEST_CASE_TEMPLATE("input_encoding: a recorded episode encoded as a batch equals its per-step encodings", T, float,
-                   double) {
+TEST_CASE_TEMPLATE("input_encoding: a recorded episode encoded as a batch equals its per-step encodings", T,
+                   float, double) {
   using env_t = lans::point_mass<T>;
   using amdp_t = lans::async_env<env_t, lans::renewal::bernoulli, 2>;
   amdp_t amdp(env_t(60), lans::renewal::bernoulli(0.5), {lans::episode_start::all_read, 0.3});
@@ -61,11 +61,13 @@ TEST_CASE_TEMPLATE("input_encoding: a recorded episode encoded as a batch equals
   CHECK(nonzero_delta > 5);
 }
 
-TEST_CASE_TEMPLATE("input_encoding::encode_masked is LANS masking of the current readings (recompute_imputation)", T,
-                   float, double) {
+TEST_CASE_TEMPLATE(
+    "input_encoding::encode_masked is LANS masking of the current readings (recompute_imputation)", T, float,
+    double) {
   using env_t = lans::point_mass<T>;
   using space = typename env_t::space_type;
-  lans::async_env<env_t, lans::renewal::discrete_gamma, 2> amdp(env_t(300), lans::renewal::discrete_gamma::paper());
+  lans::async_env<env_t, lans::renewal::discrete_gamma, 2> amdp(env_t(300),
+                                                                lans::renewal::discrete_gamma::paper());
   const auto& enc = amdp.encoding();
   CHECK(enc.groups() == std::vector<Eigen::Index>{0, 0, 1, 0, 1, 2, 3});
   lans::rng g(7);
@@ -119,7 +121,8 @@ TEST_CASE("input_encoding: bad sizes and scales are errors naming them") {
   CHECK_NOTHROW(enc.encode(b, hist, out));
   CHECK_THROWS_WITH_AS(enc.encode(b, hist, wrong), doctest::Contains("out.rows() = 7 must be dim = 6"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(enc.encode(b, short_hist, out), doctest::Contains("history.cols() = 5"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(enc.encode(b, short_hist, out), doctest::Contains("history.cols() = 5"),
+                       std::invalid_argument);
   lans::async_observation<double, 3, 2, 1, 1> o;
   o.imputed.setZero();
   o.delta.setZero();

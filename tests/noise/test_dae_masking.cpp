@@ -37,8 +37,8 @@ TEST_CASE_TEMPLATE("dae_masking: zeroes a fraction ν of value coordinates, time
                        std::invalid_argument);
 }
 
-TEST_CASE_TEMPLATE("dae_masking: the fixed mode masks exactly round(ν·d) coordinates per step, uniformly", T, float,
-                   double) {
+TEST_CASE_TEMPLATE("dae_masking: the fixed mode masks exactly round(ν·d) coordinates per step, uniformly", T,
+                   float, double) {
   using env_t = lans::point_mass<T>;
   lans::async_env<env_t> amdp(env_t(2000), lans::renewal::discrete_gamma::paper());
   lans::rng g(43);

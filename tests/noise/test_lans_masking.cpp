@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "batch_fixture.hpp"
-#include "lans/env/point_mass.hpp"
 #include "lans/amdp/at_omega.hpp"
+#include "lans/env/point_mass.hpp"
 #include "lans/noise/dae_masking.hpp"
 #include "lans/noise/gaussian_noise.hpp"
 #include "lans/noise/no_noise.hpp"
@@ -166,8 +166,8 @@ TEST_CASE("lans_masking with the history: a masked window is an exact sample of 
         const double p1 = masked[k] / double(N), p2 = direct[k] / double(N);
         const double p = 0.5 * (p1 + p2);
         const double se = std::sqrt(std::max(p * (1 - p), 1.0 / N) * 2.0 / N);
-        INFO("t " << k[0] << " channel " << k[1] << " value " << k[2] << " delta " << k[3] << ": masked " << p1
-                  << ", A[omega_b] " << p2);
+        INFO("t " << k[0] << " channel " << k[1] << " value " << k[2] << " delta " << k[3] << ": masked "
+                  << p1 << ", A[omega_b] " << p2);
         CHECK(std::abs(p1 - p2) < 5 * se);
         ++checked;
       }
@@ -204,7 +204,8 @@ TEST_CASE("every noise policy at c = 1 (ν = 0, σ = 0) is the identity on repla
     // The stationary start's recorded ages survive recomputation at windows starting at frame 0.
     int aged = 0;
     for (int b = 0; b < 40; ++b)
-      if (starts[static_cast<std::size_t>(b)] == 0) aged += (recorded.delta.col(recorded.column(0, b)) > 0).any();
+      if (starts[static_cast<std::size_t>(b)] == 0)
+        aged += (recorded.delta.col(recorded.column(0, b)) > 0).any();
     if (start == lans::episode_start::stationary) CHECK(aged > 0);
   }
 }

@@ -35,9 +35,11 @@ TEST_CASE("noise_config: Sec. 5.2 defaults, spec overrides, set by name, printed
 
 TEST_CASE("noise_config: bad names and values are errors naming them, and change nothing") {
   lans::noise_config c;
-  CHECK_THROWS_WITH_AS(c.set("method", "ppo"), doctest::Contains("method = \"ppo\" is unknown; known: lans, gru_sac"),
+  CHECK_THROWS_WITH_AS(c.set("method", "ppo"),
+                       doctest::Contains("method = \"ppo\" is unknown; known: lans, gru_sac"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("lans_c", "0"), "lans::noise_config: lans_c = 0 must lie in (0, 1]", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("lans_c", "0"), "lans::noise_config: lans_c = 0 must lie in (0, 1]",
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("lans_c", "1.5"), doctest::Contains("lans_c = 1.5"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("gauss_sigma", "-1"), doctest::Contains("gauss_sigma = -1 must be non-negative"),
                        std::invalid_argument);

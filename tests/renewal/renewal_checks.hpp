@@ -111,8 +111,8 @@ void check_long_run_rate(const R& r, int steps, std::uint64_t seed) {
   CHECK(std::abs(frac - r.rate()) < 5.0 * sd + 1.0 / steps);
 }
 
-// Stationary start (docs/paper-readings.md §3): P(reading at t) = λ for every t, not only asymptotically. Each of
-// `episodes` independent starts gives one Bernoulli(λ) per t; 5 binomial standard deviations.
+// Stationary start (docs/paper-readings.md §3): P(reading at t) = λ for every t, not only asymptotically.
+// Each of `episodes` independent starts gives one Bernoulli(λ) per t; 5 binomial standard deviations.
 template <class R>
 void check_stationary_start(const R& r, int episodes, int horizon, std::uint64_t seed) {
   lans::rng g(seed);

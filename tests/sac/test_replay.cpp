@@ -149,7 +149,8 @@ TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-t
   CHECK_THROWS_AS(back.load(truncated), std::runtime_error);
 }
 
-TEST_CASE("sequence_replay: windows carry their recordings; a stationary start's ages survive recomputation") {
+TEST_CASE(
+    "sequence_replay: windows carry their recordings; a stationary start's ages survive recomputation") {
   amdp_t a(env_t(1000), lans::renewal::discrete_gamma::paper(), {lans::episode_start::stationary});
   lans::rng g(9);
   replay_t rep(100000);
@@ -184,7 +185,8 @@ TEST_CASE("sequence_replay: windows carry their recordings; a stationary start's
   for (int w = 0; w < 64; ++w)
     for (int t = 0; t < 7 && b.obs.window_start[static_cast<std::size_t>(w)] + t <= 20; ++t) {
       const auto c = b.obs.column(t, w);
-      mismatches += !(copy.delta.col(c) == b.obs.delta.col(c)).all() || copy.imputed.col(c) != b.obs.imputed.col(c);
+      mismatches +=
+          !(copy.delta.col(c) == b.obs.delta.col(c)).all() || copy.imputed.col(c) != b.obs.imputed.col(c);
     }
   CHECK(mismatches == 0);
   // The episode start survives save/load.

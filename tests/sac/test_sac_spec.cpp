@@ -26,7 +26,8 @@ TEST_CASE("train_config: App. B defaults, overridden by inheritance and by name"
   CHECK(d.eval_every == 1024);
   CHECK(d.eval_episodes == 16);
   // Table 1's "400M learning frames".
-  CHECK(double(d.rollouts) * d.grad_steps_per_rollout * d.batch * d.seq_len == doctest::Approx(4.03e8).epsilon(0.01));
+  CHECK(double(d.rollouts) * d.grad_steps_per_rollout * d.batch * d.seq_len ==
+        doctest::Approx(4.03e8).epsilon(0.01));
   auto s = lans::sac::train_config::from_spec<small>();
   CHECK(s.batch == 8);
   CHECK(s.made_from<small>());
@@ -48,14 +49,19 @@ TEST_CASE("train_config: App. B defaults, overridden by inheritance and by name"
 
 TEST_CASE("train_config: bad names and values are errors naming them") {
   auto c = lans::sac::train_config::from_spec<lans::sac::default_spec>();
-  CHECK_THROWS_WITH_AS(c.set("gama", "0.9"), doctest::Contains("unknown hyperparameter \"gama\""), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("gama", "0.9"), doctest::Contains("unknown hyperparameter \"gama\""),
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("batch", "many"), doctest::Contains("batch = \"many\" is not a valid integer"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("rollouts", "-3"), doctest::Contains("rollouts = -3 must be at least 0"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("tau", "0"), "lans::sac::train_config: tau = 0 must lie in (0, 1]", std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("replay_capacity", "10"), doctest::Contains("must be at least max_rollout_frames = 1024"),
+  CHECK_THROWS_WITH_AS(c.set("rollouts", "-3"), doctest::Contains("rollouts = -3 must be at least 0"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("tau", "0"), "lans::sac::train_config: tau = 0 must lie in (0, 1]",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("replay_capacity", "10"),
+                       doctest::Contains("must be at least max_rollout_frames = 1024"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(c.set("lans_c", "0.5"), doctest::Contains("unknown hyperparameter \"lans_c\""),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(c.set("gamma", "0.9x"), doctest::Contains("not a valid number"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(c.set("gamma", "0.9x"), doctest::Contains("not a valid number"),
+                       std::invalid_argument);
 }

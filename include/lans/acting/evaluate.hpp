@@ -20,18 +20,18 @@ namespace lans {
 
 /// @brief Returns of an evaluation (no reward scaling).
 struct eval_result {
-  double mean = 0;              ///< mean return
-  double stddev = 0;            ///< population standard deviation of the returns
-  double stderr_mean = 0;       ///< standard error of the mean (sample standard deviation / √n; 0 for n = 1)
-  int episodes = 0;             ///< episodes evaluated
+  double mean = 0;         ///< mean return
+  double stddev = 0;       ///< population standard deviation of the returns
+  double stderr_mean = 0;  ///< standard error of the mean (sample standard deviation / √n; 0 for n = 1)
+  int episodes = 0;        ///< episodes evaluated
   std::vector<double> returns;  ///< one return per episode, in order
 };
 
 /// @brief What an evaluation hook sees at each observation, before the policy consumes it.
 template <AsyncMdp A, DeterministicPolicy P>
 struct eval_step {
-  int episode;                                   ///< episode index, from 0
-  int t;                                         ///< step of the episode; o_0 is the reset observation
+  int episode;                                      ///< episode index, from 0
+  int t;                                            ///< step of the episode; o_0 is the reset observation
   const typename A::observation_type& observation;  ///< o_t
   /// The network input of o_t (input_dim × 1).
   const Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>& input;

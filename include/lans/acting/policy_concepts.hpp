@@ -24,17 +24,21 @@ concept DeterministicPolicy =
   typename P::scalar;
   { p.make_step_state() } -> std::same_as<typename P::step_state>;
   s.reset();
-  { p.act_deterministic(x, s) } -> std::convertible_to<Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>>;
+  {
+    p.act_deterministic(x, s)
+    } -> std::convertible_to<Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>>;
 };
 
 /// @brief A `DeterministicPolicy` that also samples: `act(x, state, g)` draws its action from `g`.
 ///
 /// Satisfied by `lans::nn::actor`.
 template <class P>
-concept StochasticPolicy =
-    DeterministicPolicy<P> && requires(const P& p, typename P::step_state& s, rng& g,
-                                       const Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>& x) {
-  { p.act(x, s, g) } -> std::convertible_to<Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>>;
+concept StochasticPolicy = DeterministicPolicy<P> &&
+    requires(const P& p, typename P::step_state& s, rng& g,
+             const Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>& x) {
+  {
+    p.act(x, s, g)
+    } -> std::convertible_to<Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>>;
 };
 
 }  // namespace lans

@@ -10,6 +10,8 @@
 
 namespace lans {
 
+// clang-format 14 breaks the `} && requires(...)` of a conjunction of requirements.
+// clang-format off
 /// @brief An asynchronous MDP (Def. 2) as the learner sees it: observations with ⊥, δ and the last k
 /// actions, their network-input encoding, exact ω, and a box action space.
 ///
@@ -18,9 +20,9 @@ namespace lans {
 /// `observation`, `reward`, `terminated`, `truncated`); the constants `action_dim`, `history` and
 /// `input_dim`; `reset(lans::rng&)` and `step(action)`, `observation()`, `encoding()`, `omega()`,
 /// `start_mode()` (what channels show at t = 0), `sample_interval(i, g)` (an interval of channel i's
-/// renewal process), `action_low()` and `action_high()`. Nothing else: a user type with these members can be trained and
-/// evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that `lans::at_omega`
-/// returns.
+/// renewal process), `action_low()` and `action_high()`. Nothing else: a user type with these members can be
+/// trained and evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that
+/// `lans::at_omega` returns.
 template <class A>
 concept AsyncMdp = requires {
   typename A::scalar_type;
@@ -51,5 +53,6 @@ concept AsyncMdp = requires {
   { ca.action_low() } -> std::convertible_to<typename A::action_type>;
   { ca.action_high() } -> std::convertible_to<typename A::action_type>;
 };
+// clang-format on
 
 }  // namespace lans

@@ -12,11 +12,11 @@
 
 #include <Eigen/Core>
 
-#include "lans/data/input_encoding.hpp"
-#include "lans/data/observation.hpp"
 #include "lans/amdp/per_channel.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/input_encoding.hpp"
+#include "lans/data/observation.hpp"
 #include "lans/env/environment_concepts.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/renewal/renewal_concepts.hpp"
@@ -45,16 +45,16 @@ class async_env {
  public:
   static_assert(HistoryK >= 0, "lans::async_env: the action history length HistoryK must be non-negative");
 
-  using env_type = Env;                                      ///< wrapped MDP
-  using scalar_type = typename Env::scalar_type;             ///< re-exported
-  using space_type = typename Env::space_type;               ///< re-exported
-  using state_type = typename Env::state_type;               ///< re-exported
-  using action_type = typename Env::action_type;             ///< re-exported
-  using renewals_type = Renewals;                            ///< channel processes
-  static constexpr int action_dim = Env::action_dim;         ///< re-exported
-  static constexpr int state_dim = space_type::dim;          ///< Σ dim S_i
-  static constexpr int n_channels = space_type::n_channels;  ///< n
-  static constexpr int history = HistoryK;                   ///< k of Def. 2
+  using env_type = Env;                                                    ///< wrapped MDP
+  using scalar_type = typename Env::scalar_type;                           ///< re-exported
+  using space_type = typename Env::space_type;                             ///< re-exported
+  using state_type = typename Env::state_type;                             ///< re-exported
+  using action_type = typename Env::action_type;                           ///< re-exported
+  using renewals_type = Renewals;                                          ///< channel processes
+  static constexpr int action_dim = Env::action_dim;                       ///< re-exported
+  static constexpr int state_dim = space_type::dim;                        ///< Σ dim S_i
+  static constexpr int n_channels = space_type::n_channels;                ///< n
+  static constexpr int history = HistoryK;                                 ///< k of Def. 2
   using encoding_type = input_encoding<space_type, action_dim, HistoryK>;  ///< network-input layout
   static constexpr int input_dim = encoding_type::dim;                     ///< network input size
   /// @brief What the agent sees at one step.
@@ -77,12 +77,15 @@ class async_env {
     clear_observation();
   }
 
+  // clang-format 14 folds a constructor's requires-clause into its initialisers.
+  // clang-format off
   /// @brief Wraps `env` with one process of the same type but its own parameters per channel.
   async_env(Env env, std::array<Renewals, static_cast<std::size_t>(n_channels)> renewals,
             async_options options = {}) requires RenewalProcess<Renewals>
       : env_(std::move(env)), renewals_(std::move(renewals)), options_(options), encoding_(options.delta_scale) {
     clear_observation();
   }
+  // clang-format on
 
   /// @brief Resets the MDP from `g` and starts every channel (see `episode_start`); returns o_0.
   const observation_type& reset(rng& g) {

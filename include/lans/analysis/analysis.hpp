@@ -2,7 +2,8 @@
 /// @brief Umbrella header of lans::analysis: the diagnostics the paper uses (curvature, Sec. 5.3; the
 /// Prop. 2 variance-versus-Jacobian-penalty measurement, Sec. 3.3 and App. A.3).
 ///
-/// Usage with a trained actor `pi` and an AMDP `env` (any `lans::AsyncMdp`, e.g. `lans::at_omega(target, 0.2)`):
+/// Usage with a trained actor `pi` and an AMDP `env` (any `lans::AsyncMdp`, e.g. `lans::at_omega(target,
+/// 0.2)`):
 ///
 ///     namespace an = lans::analysis;
 ///     lans::rng g(seed);

@@ -32,8 +32,9 @@ struct recorded_inputs {
 /// and records `observations` pairs: every observation o_t with 1 ≤ t < max_frames (o_0 has no
 /// predecessor to fall back to), in order, across as many episodes as needed.
 template <AsyncMdp A, class Actor>
-[[nodiscard]] recorded_inputs<typename Actor::scalar> record_inputs(const Actor& pi, A& amdp, int observations,
-                                                                    int max_frames, rng& g) {
+[[nodiscard]] recorded_inputs<typename Actor::scalar> record_inputs(const Actor& pi, A& amdp,
+                                                                    int observations, int max_frames,
+                                                                    rng& g) {
   using T = typename Actor::scalar;
   if (observations < 1)
     throw_invalid("lans::analysis::record_inputs", "observations", observations, "must be at least 1");

@@ -7,7 +7,8 @@
 ///  (a) L_LANS(o) = E ‖π(o*) − E π(o*)‖² (Eq. 29), by Monte Carlo over N draws (divisor N − 1);
 ///  (b) tr(J_π(o) Σ_G(o) J_π(o)ᵀ) (Eq. 30) with J the central-difference Jacobian at o, and Σ_G either
 ///      the sample covariance of the same N draws of Δ ("sampled") or the covariance the noise model
-///      states ("model"; Eq. 39 with the squared Δ_i of docs/paper-readings.md §8 for hold_last_perturbation).
+///      states ("model"; Eq. 39 with the squared Δ_i of docs/paper-readings.md §8 for
+///      hold_last_perturbation).
 ///
 /// Prop. 5 says (a) = (b) + o(‖Δ‖²) for C¹ policies; for C² policies the relative gap is O(‖Δ‖), from the
 /// covariance of JΔ with the quadratic term ½ ΔᵀHΔ. For a linear policy (a) equals the sampled (b) exactly
@@ -184,8 +185,8 @@ class hold_last_perturbation {
   mutable std::vector<char> flips_;
 };
 
-/// @brief One LANS step (Eq. 6, docs/paper-readings.md §5): draw c_b ~ U[c, 1] once, then each group falls back to õ with
-/// probability 1 − c_b.
+/// @brief One LANS step (Eq. 6, docs/paper-readings.md §5): draw c_b ~ U[c, 1] once, then each group falls
+/// back to õ with probability 1 − c_b.
 ///
 /// The shared c_b correlates the groups: with q = 1 − c_b ~ U[0, 1 − c], Σ_G(o)_ij = Δ_i Δ_j q̄ (1 − q̄) within
 /// a group and Δ_i Δ_j Var(q) across groups, q̄ = (1 − c)/2, Var(q) = (1 − c)²/12.

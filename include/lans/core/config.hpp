@@ -34,21 +34,22 @@ enum class bound_kind {
 /// enums with `parse_config_value`/`to_string` overloads) check nothing here.
 template <class Config, class V, class FromSpec>
 struct config_field {
-  using value_type = V;            ///< field type
-  std::string_view name;           ///< key in config files and on command lines
-  V Config::*member;               ///< where the value lives
-  FromSpec from_spec;              ///< spec constant → default value
-  std::string_view doc;            ///< one-line description
-  double lo = 0;                   ///< lower bound
+  using value_type = V;                   ///< field type
+  std::string_view name;                  ///< key in config files and on command lines
+  V Config::*member;                      ///< where the value lives
+  FromSpec from_spec;                     ///< spec constant → default value
+  std::string_view doc;                   ///< one-line description
+  double lo = 0;                          ///< lower bound
   bound_kind lo_kind = bound_kind::none;  ///< lower bound kind
-  double hi = 0;                   ///< upper bound
+  double hi = 0;                          ///< upper bound
   bound_kind hi_kind = bound_kind::none;  ///< upper bound kind
 
   /// @brief True when `v` satisfies the bounds (and is finite, for floating point).
   [[nodiscard]] constexpr bool in_range(const V& v) const {
     if constexpr (std::is_arithmetic_v<V>) {
       if constexpr (std::is_floating_point_v<V>) {
-        if (!(v == v) || v > std::numeric_limits<V>::max() || v < std::numeric_limits<V>::lowest()) return false;
+        if (!(v == v) || v > std::numeric_limits<V>::max() || v < std::numeric_limits<V>::lowest())
+          return false;
       }
       const double x = static_cast<double>(v);
       if (lo_kind == bound_kind::closed && !(x >= lo)) return false;
@@ -63,13 +64,15 @@ struct config_field {
   [[nodiscard]] std::string requirement() const {
     const auto num = [](double x) { return detail::format_value(x); };
     if (lo_kind != bound_kind::none && hi_kind != bound_kind::none) {
-      return "must lie in " + std::string(lo_kind == bound_kind::closed ? "[" : "(") + num(lo) + ", " + num(hi) +
-             (hi_kind == bound_kind::closed ? "]" : ")");
+      return "must lie in " + std::string(lo_kind == bound_kind::closed ? "[" : "(") + num(lo) + ", " +
+             num(hi) + (hi_kind == bound_kind::closed ? "]" : ")");
     }
     if (lo_kind == bound_kind::closed) {
-      return lo == 0 && std::is_floating_point_v<V> ? "must be non-negative and finite" : "must be at least " + num(lo);
+      return lo == 0 && std::is_floating_point_v<V> ? "must be non-negative and finite"
+                                                    : "must be at least " + num(lo);
     }
-    if (lo_kind == bound_kind::open) return lo == 0 ? "must be positive and finite" : "must exceed " + num(lo);
+    if (lo_kind == bound_kind::open)
+      return lo == 0 ? "must be positive and finite" : "must exceed " + num(lo);
     if (hi_kind == bound_kind::closed) return "must be at most " + num(hi);
     if (hi_kind == bound_kind::open) return "must be below " + num(hi);
     return "must be finite";
@@ -78,8 +81,8 @@ struct config_field {
 
 /// @brief A field table entry; see `config_field`.
 template <class Config, class V, class FromSpec>
-constexpr config_field<Config, V, FromSpec> field(std::string_view name, V Config::*member, FromSpec from_spec,
-                                                  std::string_view doc, double lo = 0,
+constexpr config_field<Config, V, FromSpec> field(std::string_view name, V Config::*member,
+                                                  FromSpec from_spec, std::string_view doc, double lo = 0,
                                                   bound_kind lo_kind = bound_kind::none, double hi = 0,
                                                   bound_kind hi_kind = bound_kind::none) {
   return {name, member, from_spec, doc, lo, lo_kind, hi, hi_kind};
@@ -103,15 +106,16 @@ void parse_config_value(std::string_view where, std::string_view name, std::stri
     } else if (text == "false" || text == "0") {
       out = false;
     } else {
-      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" + std::string(text) +
-                                  "\" is not a valid boolean (true or false)");
+      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" +
+                                  std::string(text) + "\" is not a valid boolean (true or false)");
     }
   } else if constexpr (std::is_arithmetic_v<V>) {
     V v{};
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (ec != std::errc{} || ptr != text.data() + text.size() || text.empty()) {
-      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" + std::string(text) +
-                                  "\" is not a valid " + (std::is_integral_v<V> ? "integer" : "number"));
+      throw std::invalid_argument(std::string(where) + ": " + std::string(name) + " = \"" +
+                                  std::string(text) + "\" is not a valid " +
+                                  (std::is_integral_v<V> ? "integer" : "number"));
     }
     out = v;
   } else {
@@ -201,8 +205,8 @@ struct config_table {
       detail::parse_config_value(Config::where, fd.name, text, next.*fd.member);
     });
     if (!found) {
-      throw std::invalid_argument(std::string(Config::where) + ": unknown " + std::string(Config::key_kind) + " \"" +
-                                  std::string(key) + "\"; known: " + names());
+      throw std::invalid_argument(std::string(Config::where) + ": unknown " + std::string(Config::key_kind) +
+                                  " \"" + std::string(key) + "\"; known: " + names());
     }
     validate(next);
     c = std::move(next);
@@ -235,7 +239,8 @@ struct config_table {
     for_each([&](const auto& fd) {
       s.append(fd.name).append(": ").append(fd.doc);
       if constexpr (std::is_arithmetic_v<typename std::remove_cvref_t<decltype(fd)>::value_type>) {
-        if (fd.lo_kind != bound_kind::none || fd.hi_kind != bound_kind::none) s.append(" (").append(fd.requirement()).append(")");
+        if (fd.lo_kind != bound_kind::none || fd.hi_kind != bound_kind::none)
+          s.append(" (").append(fd.requirement()).append(")");
       }
       s.append("\n");
     });
@@ -252,7 +257,8 @@ struct config_entry {
 
 /// @brief Parses `key = value` lines ('#' starts a comment, blank lines are skipped); throws
 /// `std::invalid_argument` naming `source` and the line of an entry without '=' or without a key.
-[[nodiscard]] inline std::vector<config_entry> parse_key_values(std::string_view text, std::string_view source) {
+[[nodiscard]] inline std::vector<config_entry> parse_key_values(std::string_view text,
+                                                                std::string_view source) {
   std::vector<config_entry> out;
   int n = 0;
   while (!text.empty()) {

@@ -1,5 +1,6 @@
 /// @file imputation.hpp
-/// @brief Hold-last imputation (Sec. 3.2, Algorithm 1, docs/paper-readings.md §4): ⊥ ← s_{t−δ}, recomputing δ.
+/// @brief Hold-last imputation (Sec. 3.2, Algorithm 1, docs/paper-readings.md §4): ⊥ ← s_{t−δ}, recomputing
+/// δ.
 #pragma once
 
 #include <stdexcept>
@@ -62,7 +63,8 @@ template <class Scalar, class Space>
 template <class Scalar, class Space>
 void thin_prefix(sequence_batch<Scalar, Space>& batch, int b, double keep, rng& g) {
   if (batch.history == nullptr)
-    throw std::invalid_argument("lans::thin_prefix: the batch has no history of the readings before its windows");
+    throw std::invalid_argument(
+        "lans::thin_prefix: the batch has no history of the readings before its windows");
   const auto& h = *batch.history;
   const int w = batch.window_start[static_cast<std::size_t>(b)];
   const bool stationary = h.start(b) == episode_start::stationary;

@@ -26,18 +26,19 @@ namespace lans {
 template <SignaledSpace Space, int ActionDim, int HistoryK>
 class input_encoding {
   static_assert(ActionDim >= 1, "lans::input_encoding: ActionDim must be at least 1");
-  static_assert(HistoryK >= 0, "lans::input_encoding: the action history length HistoryK must be non-negative");
+  static_assert(HistoryK >= 0,
+                "lans::input_encoding: the action history length HistoryK must be non-negative");
 
  public:
-  using space_type = Space;                               ///< channel layout
-  static constexpr int state_dim = Space::dim;            ///< Σ dim S_i
-  static constexpr int n_channels = Space::n_channels;    ///< n
-  static constexpr int action_dim = ActionDim;            ///< |A|
-  static constexpr int history = HistoryK;                ///< k
-  static constexpr int history_dim = HistoryK * ActionDim;  ///< rows of the action history
-  static constexpr int delta_row = state_dim;             ///< first δ row
+  using space_type = Space;                                   ///< channel layout
+  static constexpr int state_dim = Space::dim;                ///< Σ dim S_i
+  static constexpr int n_channels = Space::n_channels;        ///< n
+  static constexpr int action_dim = ActionDim;                ///< |A|
+  static constexpr int history = HistoryK;                    ///< k
+  static constexpr int history_dim = HistoryK * ActionDim;    ///< rows of the action history
+  static constexpr int delta_row = state_dim;                 ///< first δ row
   static constexpr int history_row = state_dim + n_channels;  ///< first action-history row
-  static constexpr int dim = history_row + history_dim;   ///< input features
+  static constexpr int dim = history_row + history_dim;       ///< input features
   /// @brief The observation type this encoding reads, for scalar S.
   template <class S>
   using observation_type = async_observation<S, state_dim, n_channels, action_dim, history>;
@@ -99,9 +100,9 @@ class input_encoding {
     const Eigen::Index cols = batch.imputed.cols();
     if (history.rows() != history_dim || history.cols() != cols) {
       throw_invalid("lans::input_encoding::encode", "history.cols()", history.cols(),
-                    "must equal the batch's B·L = " + std::to_string(cols) + " with history_dim = " +
-                        std::to_string(history_dim) + " rows (history.rows() = " +
-                        std::to_string(history.rows()) + ")");
+                    "must equal the batch's B·L = " + std::to_string(cols) +
+                        " with history_dim = " + std::to_string(history_dim) +
+                        " rows (history.rows() = " + std::to_string(history.rows()) + ")");
     }
     check_rows("encode", out.rows(), out.cols(), cols);
     using T = typename Derived::Scalar;

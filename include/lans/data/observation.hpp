@@ -16,7 +16,8 @@ enum class episode_start {
 ///
 /// ⊥ is represented by `received[i] == false`; `values` holds 0 there (⊥ = 0, App. A.2).
 /// `imputed` holds the hold-last imputation s_{t−δ} of every channel, 0 before any reading
-/// (docs/paper-readings.md §4). `actions` holds the last K actions, oldest in column 0, zeros before the episode.
+/// (docs/paper-readings.md §4). `actions` holds the last K actions, oldest in column 0, zeros before the
+/// episode.
 template <class Scalar, int StateDim, int Channels, int ActionDim, int HistoryK>
 struct async_observation {
   Eigen::Matrix<Scalar, StateDim, 1> values;           ///< readings s*_t (0 where ⊥)

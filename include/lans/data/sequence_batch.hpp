@@ -36,8 +36,8 @@ class window_history {
 /// Every matrix has one column per (t, b) at index t·B + b, so the time slice t is the contiguous
 /// block `cols(t*B, B)`; this is the layout of `lans::nn` sequence batches. `prefix_*` hold each
 /// sub-trajectory's state just before its first step (t = −1): its hold-last values and δ, so that
-/// imputation can be recomputed after masking (docs/paper-readings.md §5). For a sub-trajectory starting at an
-/// episode's first step the prefix is ⊥ = 0 with δ = δ_0 − 1 for a channel not read at t = 0 (a stationary
+/// imputation can be recomputed after masking (docs/paper-readings.md §5). For a sub-trajectory starting at
+/// an episode's first step the prefix is ⊥ = 0 with δ = δ_0 − 1 for a channel not read at t = 0 (a stationary
 /// start) and 0 otherwise, so that recomputing reproduces the recording.
 ///
 /// Optionally `history` gives access to the recordings before each window (`window_start[b]` is the
@@ -60,8 +60,8 @@ struct sequence_batch {
   Eigen::Matrix<Scalar, state_dim, Eigen::Dynamic> prefix_imputed;  ///< state_dim × B, at t = −1
   Eigen::Array<int, n_channels, Eigen::Dynamic> prefix_delta;       ///< n × B, at t = −1
   std::shared_ptr<const window_history<Scalar>> history;            ///< recordings, or null
-  std::vector<int> window_start;                                    ///< first frame of each window in its recording
-  std::function<int(int, rng&)> pre_episode_interval;               ///< channel interval sampler, or empty
+  std::vector<int> window_start;                       ///< first frame of each window in its recording
+  std::function<int(int, rng&)> pre_episode_interval;  ///< channel interval sampler, or empty
 
   /// @brief Allocates B × L columns (contents unspecified); throws for B < 1 or L < 1.
   void resize(int b, int l) {

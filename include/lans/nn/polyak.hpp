@@ -7,7 +7,8 @@
 
 namespace lans::nn {
 
-/// @brief target <- (1 - tau) target + tau source, element-wise; tau in [0, 1] (docs/paper-readings.md §11: tau = 5e-3).
+/// @brief target <- (1 - tau) target + tau source, element-wise; tau in [0, 1] (docs/paper-readings.md §11:
+/// tau = 5e-3).
 template <NnScalar T>
 void polyak_update(Eigen::Ref<vector<T>> target, const Eigen::Ref<const vector<T>>& source, T tau) {
   require_in_closed("lans::nn::polyak_update", "tau", tau, T(0), T(1));

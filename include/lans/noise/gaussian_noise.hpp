@@ -4,9 +4,9 @@
 
 #include <string_view>
 
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans {
 

@@ -4,10 +4,10 @@
 
 #include <string_view>
 
-#include "lans/data/imputation.hpp"
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/imputation.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans {
 

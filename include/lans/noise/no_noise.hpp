@@ -4,8 +4,8 @@
 
 #include <string_view>
 
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/sequence_batch.hpp"
 
 namespace lans {
 

@@ -5,8 +5,8 @@
 #include <concepts>
 #include <string_view>
 
-#include "lans/data/sequence_batch.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/sequence_batch.hpp"
 #include "lans/space/signaled_space.hpp"
 
 namespace lans {

@@ -23,11 +23,11 @@ struct default_noise_spec {
 /// @brief Which noise policy trains the agent and with which parameter: `method` is `lans` (c =
 /// `lans_c`), `gru_sac` (none), `dae` (ν = `dae_nu`) or `gauss` (σ = `gauss_sigma`).
 struct noise_config {
-  std::string method = "lans";                       ///< lans | gru_sac | dae | gauss
-  double lans_c = default_noise_spec::lans_c;        ///< see default_noise_spec
-  double dae_nu = default_noise_spec::dae_nu;        ///< see default_noise_spec
+  std::string method = "lans";                           ///< lans | gru_sac | dae | gauss
+  double lans_c = default_noise_spec::lans_c;            ///< see default_noise_spec
+  double dae_nu = default_noise_spec::dae_nu;            ///< see default_noise_spec
   double gauss_sigma = default_noise_spec::gauss_sigma;  ///< see default_noise_spec
-  dae_mode dae_choice = dae_mode::fixed;             ///< how DAE picks its coordinates
+  dae_mode dae_choice = dae_mode::fixed;                 ///< how DAE picks its coordinates
 
   /// @brief Prefix of error messages.
   static constexpr std::string_view where = "lans::noise_config";
@@ -53,7 +53,9 @@ struct noise_config {
 
   /// @brief Sets field `key` from text; throws `std::invalid_argument` naming the key or value, and
   /// then leaves the configuration unchanged.
-  void set(std::string_view key, std::string_view value) { config_table<noise_config>::set(*this, key, value); }
+  void set(std::string_view key, std::string_view value) {
+    config_table<noise_config>::set(*this, key, value);
+  }
   /// @brief Checks every field.
   void validate() const { config_table<noise_config>::validate(*this); }
   /// @brief `key = value` lines of every field.
@@ -61,8 +63,8 @@ struct noise_config {
   /// @brief `method` must name a known policy.
   void validate_relations() const {
     if (method != "lans" && method != "gru_sac" && method != "dae" && method != "gauss") {
-      throw std::invalid_argument(std::string(where) + ": method = \"" + method + "\" is unknown; known: " +
-                                  std::string(methods));
+      throw std::invalid_argument(std::string(where) + ": method = \"" + method +
+                                  "\" is unknown; known: " + std::string(methods));
     }
   }
 };

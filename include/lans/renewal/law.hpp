@@ -91,10 +91,10 @@ struct hazard_function {
 ///
 /// **Bounded support** (a bound B from `D::max_interval()` or `law_options::support`): exact. pmf (or
 /// hazard) is D's own value on {1, …, B}; the other is derived through the product form of Eq. 11
-/// (docs/paper-readings.md §1), P(Δ = k) = p(k) ∏_{j<k} (1 − p(j)); survival is the tail sum (pmf-defined) or the
-/// running product (hazard-defined); μ = Σ k P(Δ = k) and λ = 1/μ. D must put all its mass on
-/// {1, …, B} within 1e-9, otherwise the constructor throws; a hazard-defined law's P(Δ = B) is then
-/// P(Δ ≥ B), i.e. hazard(B) = 1.
+/// (docs/paper-readings.md §1), P(Δ = k) = p(k) ∏_{j<k} (1 − p(j)); survival is the tail sum (pmf-defined) or
+/// the running product (hazard-defined); μ = Σ k P(Δ = k) and λ = 1/μ. D must put all its mass on {1, …, B}
+/// within 1e-9, otherwise the constructor throws; a hazard-defined law's P(Δ = B) is then P(Δ ≥ B), i.e.
+/// hazard(B) = 1.
 ///
 /// **Unbounded support**: the law is capped, Δ' = min(Δ, K + 1), with K the first k where
 /// P(Δ > k) ≤ `tail` (=: ε). Then (i) for k ≤ K the defining member is D's value and the others equal

@@ -12,11 +12,10 @@ namespace lans {
 ///
 /// With Δ ≥ 1 the number of steps between two readings: `hazard(k)` is p(k) of Eq. 2, the probability
 /// of a reading after k steps without one; `pmf(k)` = P(Δ = k) = p(k) ∏_{j<k}(1 − p(j)) (product form
-/// of Eq. 11, docs/paper-readings.md §1); `survival(k)` = P(Δ > k); `mean_interval()` = μ and `rate()` = λ = 1/μ,
-/// both exact; `max_interval()` the largest possible Δ, or 0 when unbounded; `sample_interval(g)`
-/// draws Δ from the caller's generator. Satisfied by every type in `lans::renewal` (bernoulli,
-/// periodic, discrete_gamma, empirical, thinned, always, any_process) and by user types with these
-/// members.
+/// of Eq. 11, docs/paper-readings.md §1); `survival(k)` = P(Δ > k); `mean_interval()` = μ and `rate()` = λ =
+/// 1/μ, both exact; `max_interval()` the largest possible Δ, or 0 when unbounded; `sample_interval(g)` draws
+/// Δ from the caller's generator. Satisfied by every type in `lans::renewal` (bernoulli, periodic,
+/// discrete_gamma, empirical, thinned, always, any_process) and by user types with these members.
 template <class R>
 concept RenewalProcess = std::copy_constructible<R> && requires(const R& r, int k, rng& g) {
   { r.hazard(k) } -> std::convertible_to<double>;

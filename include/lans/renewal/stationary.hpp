@@ -1,5 +1,6 @@
 /// @file stationary.hpp
-/// @brief Product-form interval law (Eq. 11, docs/paper-readings.md §1) and the equilibrium start (docs/paper-readings.md §3).
+/// @brief Product-form interval law (Eq. 11, docs/paper-readings.md §1) and the equilibrium start
+/// (docs/paper-readings.md §3).
 #pragma once
 
 #include <string>

@@ -1,5 +1,6 @@
 /// @file thinned.hpp
-/// @brief Thinning: keep each reading of a renewal process with probability c (docs/paper-readings.md §6, Eq. 5).
+/// @brief Thinning: keep each reading of a renewal process with probability c (docs/paper-readings.md §6, Eq.
+/// 5).
 #pragma once
 
 #include <algorithm>

@@ -40,7 +40,9 @@ enum class critic_memory_mode {
 }
 
 /// @brief Parses a mode for configuration tables (`lans::config_table`).
-inline void parse_config_value(std::string_view text, critic_memory_mode& out) { out = parse_critic_memory(text); }
+inline void parse_config_value(std::string_view text, critic_memory_mode& out) {
+  out = parse_critic_memory(text);
+}
 
 /// @brief Writes the configuration name of the mode.
 inline std::ostream& operator<<(std::ostream& os, critic_memory_mode m) { return os << to_string(m); }

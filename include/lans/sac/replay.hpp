@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
-#include <memory>
 #include <istream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -35,7 +35,9 @@ class rollout_history final : public window_history<float> {
   [[nodiscard]] float value(int b, int coordinate, int frame) const override {
     return sources[static_cast<std::size_t>(b)]->imputed(coordinate, frame);
   }
-  [[nodiscard]] episode_start start(int b) const override { return sources[static_cast<std::size_t>(b)]->start; }
+  [[nodiscard]] episode_start start(int b) const override {
+    return sources[static_cast<std::size_t>(b)]->start;
+  }
 };
 }  // namespace detail
 
@@ -49,7 +51,8 @@ struct replay_batch {
   Eigen::Array<float, 1, Eigen::Dynamic> terminated;  ///< 1 where the transition at t is absorbing
   Eigen::Array<float, 1, Eigen::Dynamic> mask;        ///< 1 where a transition t → t+1 is in the loss
   /// The rollouts the windows were cut from (`obs.history` points here).
-  std::shared_ptr<detail::rollout_history<rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>>> sources;
+  std::shared_ptr<detail::rollout_history<rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>>>
+      sources;
 };
 
 /// @brief Whole rollouts in arrival order, bounded by a capacity in frames (oldest leave first), and

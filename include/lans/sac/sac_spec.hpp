@@ -122,7 +122,9 @@ struct train_config {
 
   /// @brief Sets the field `key` from text; throws `std::invalid_argument` naming an unknown key, a
   /// value that does not parse or one out of range, and then leaves the configuration unchanged.
-  void set(std::string_view key, std::string_view value) { config_table<train_config>::set(*this, key, value); }
+  void set(std::string_view key, std::string_view value) {
+    config_table<train_config>::set(*this, key, value);
+  }
   /// @brief Checks every field; throws `std::invalid_argument` naming the first bad one.
   void validate() const { config_table<train_config>::validate(*this); }
   /// @brief `key = value` lines of every field, the run directory's resolved config.
@@ -153,9 +155,10 @@ struct spec_field_name {
 // Instantiated with the offending constant's name, which the compiler prints beside the message.
 template <spec_field_name Name>
 struct spec_constant_out_of_range {
-  static_assert(Name.text[0] == '\0',
-                "lans::sac spec: the constant named in this template's argument lies outside its train_config "
-                "range (train_config::fields() lists every range)");
+  static_assert(
+      Name.text[0] == '\0',
+      "lans::sac spec: the constant named in this template's argument lies outside its train_config "
+      "range (train_config::fields() lists every range)");
 };
 
 template <class S>

@@ -19,9 +19,12 @@ concept SignaledSpace = requires {
   { S::channel_dim(0) } -> std::convertible_to<int>;
   { S::offset(0) } -> std::convertible_to<int>;
   { S::channel_of_coordinate[0] } -> std::convertible_to<int>;
-  requires S::n_channels > 0;
-  requires S::dim > 0;
-  requires S::offset(0) == 0;
+  requires S::n_channels >
+  0;
+  requires S::dim >
+  0;
+  requires S::offset(0)
+  == 0;
 };
 
 }  // namespace lans
