@@ -36,12 +36,15 @@ def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
     return max(rows, key=lambda r: r["eval_return_mean"])
 
 
-def collect(roots: list[pathlib.Path], key: str):
-    """(groups, problems): groups maps (task, method, value) to its done runs, sorted by seed."""
+def collect(roots: list[pathlib.Path], key: str, methods: list[str] | None = None):
+    """(groups, problems): groups maps (task, method, value) to its done runs, sorted by seed; with
+    `methods`, runs of other methods are left out without comment."""
     problems, by_group = [], collections.defaultdict(list)
     for root in roots:
         for path in rundir.find_run_dirs(root):
             r = rundir.inspect(path)
+            if methods is not None and r.config is not None and r.config.get("method") not in methods:
+                continue
             where = str(path)
             if r.state == rundir.CORRUPT:
                 problems.append(f"corrupt: {where} ({r.problem})")
@@ -115,12 +118,13 @@ def markdown(groups, rows: list[dict], key: str, problems: list[str]) -> str:
     return text
 
 
-def run(roots: list[pathlib.Path], key: str, out: pathlib.Path | None, log=sys.stderr) -> int:
+def run(roots: list[pathlib.Path], key: str, out: pathlib.Path | None, methods: list[str] | None = None,
+        log=sys.stderr) -> int:
     """Writes OUT.md and OUT.csv (or prints the markdown); 0, or 1 when no ROOT holds a run directory."""
     if not any(rundir.find_run_dirs(r) for r in roots):
         print(f"lans-compare: no run directory below {', '.join(map(str, roots))}", file=log)
         return 1
-    groups, problems = collect(roots, key)
+    groups, problems = collect(roots, key, methods)
     rows = run_rows(groups, key)
     for p in problems:
         print(f"lans-compare: {p}", file=log)

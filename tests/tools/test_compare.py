@@ -102,6 +102,18 @@ class SyntheticComparison(unittest.TestCase):
         self.assertRegex(r.stdout, r"no `critic_memory` in config.txt: .*nokey/async-hopper/lans/seed-1")
         self.assertIn("(no finished run)", r.stdout)
 
+    def test_methods_filter(self):
+        r = synth.run([synth.COMPARE, str(pathlib.Path(self.tmp.name) / "replayed"), "--by", "critic_memory",
+                       "--methods", "gru_sac"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("| GRU+SAC | replayed | 3 |", r.stdout)
+        self.assertNotIn("| LANS |", r.stdout)
+        self.assertNotIn("seed-7", r.stdout)  # the corrupt LANS run is another method's: not named
+        r = synth.run([synth.COMPARE, str(pathlib.Path(self.tmp.name) / "replayed"), "--by", "critic_memory",
+                       "--methods", "lans,sac"])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown sac", r.stderr)
+
     def test_bad_arguments(self):
         tmp = pathlib.Path(self.tmp.name)
         (tmp / "empty").mkdir(exist_ok=True)
