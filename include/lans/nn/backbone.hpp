@@ -9,6 +9,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/dense.hpp"
+#include "lans/nn/detail/sequence_checks.hpp"
 #include "lans/nn/grad_mode.hpp"
 #include "lans/nn/gru.hpp"
 #include "lans/nn/network_concepts.hpp"
@@ -444,20 +445,7 @@ class backbone {
 
   void check_sequence(const char* where, const Eigen::Ref<const matrix<T>>& x, index batch,
                       const row_mask<T>* mask, const matrix<T>* h0) const {
-    if (x.rows() != in_dim()) {
-      throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_dim()));
-    }
-    if (batch <= 0) throw_invalid(where, "batch", batch, "must be positive");
-    if (x.cols() % batch != 0 || x.cols() == 0) {
-      throw_invalid(where, "x.cols()", x.cols(),
-                    "must be a positive multiple of batch " + std::to_string(batch));
-    }
-    if (mask != nullptr && mask->size() != x.cols()) {
-      throw_invalid(where, "mask.size()", mask->size(), "must equal x.cols() " + std::to_string(x.cols()));
-    }
-    if (h0 != nullptr && (h0->rows() != hidden || h0->cols() != batch)) {
-      throw_invalid(where, "h0.rows()", h0->rows(), "and h0.cols() must be hidden x batch");
-    }
+    detail::check_sequence_batch<T>(where, x, in_dim(), hidden, batch, mask, h0);
   }
 
   // dst (time-major, all B columns per step) from the shards' own column order.

@@ -8,6 +8,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/detail/gemm.hpp"
+#include "lans/nn/detail/sequence_checks.hpp"
 #include "lans/nn/layer_concepts.hpp"
 
 namespace lans::nn {
@@ -430,19 +431,7 @@ class gru {
   void check_shapes(const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
                     const matrix<T>* h0, index out_rows, index out_cols) const {
     constexpr const char* where = "lans::nn::gru::forward";
-    if (x.rows() != in_)
-      throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_));
-    if (batch <= 0) throw_invalid(where, "batch", batch, "must be positive");
-    if (x.cols() % batch != 0 || x.cols() == 0) {
-      throw_invalid(where, "x.cols()", x.cols(),
-                    "must be a positive multiple of batch " + std::to_string(batch));
-    }
-    if (mask != nullptr && mask->size() != x.cols()) {
-      throw_invalid(where, "mask.size()", mask->size(), "must equal x.cols() " + std::to_string(x.cols()));
-    }
-    if (h0 != nullptr && (h0->rows() != h_ || h0->cols() != batch)) {
-      throw_invalid(where, "h0.rows()", h0->rows(), "and h0.cols() must be hidden x batch");
-    }
+    detail::check_sequence_batch<T>(where, x, in_, h_, batch, mask, h0);
     if (out_rows != h_ || out_cols != x.cols())
       throw_invalid(where, "out.rows()", out_rows, "must be hidden x x.cols()");
   }
