@@ -200,6 +200,45 @@ def robustness_groups(c: Collected) -> tuple[dict, list[str]]:
     return out, problems
 
 
+def robustness_rows(rob: dict) -> list[dict]:
+    """One row per task, method and ω (the synchronous task as kind "sync", ω = 1): the mean over seeds
+    of each run's mean return, its std over seeds, and the seeds."""
+    rows = []
+    for task in sorted(rob):
+        for method in sorted(rob[task], key=figures.method_sort_key):
+            per_seed = rob[task][method]
+            keys = sorted({(r["kind"], r["omega"]) for rows_ in per_seed for r in rows_},
+                          key=lambda k: (k[0] == "sync", -k[1]))
+            for kind, omega in keys:
+                got = [r["mean"] for rows_ in per_seed for r in rows_ if (r["kind"], r["omega"]) == (kind, omega)]
+                rows.append({"task": task, "method": method, "kind": kind, "omega": omega, "seeds": len(got),
+                             "mean": stats.mean(got), "std": stats.std(got)})
+    return rows
+
+
+def robustness_markdown(rows: list[dict], task: str) -> list[str]:
+    """A task's robustness table: a row per method, a column per ω (then the synchronous task)."""
+    mine = [r for r in rows if r["task"] == task]
+    cols = []
+    for r in mine:
+        if (r["kind"], r["omega"]) not in cols:
+            cols.append((r["kind"], r["omega"]))
+    cols.sort(key=lambda k: (k[0] == "sync", -k[1]))
+    head = ["ω = " + f"{w:g}" if kind == "omega" else "synchronous" for kind, w in cols]
+    lines = ["| method | seeds | " + " | ".join(head) + " |", "|---|---|" + "---|" * len(cols)]
+    for method in dict.fromkeys(r["method"] for r in mine):
+        cells, seeds = [], set()
+        for key in cols:
+            r = next((x for x in mine if x["method"] == method and (x["kind"], x["omega"]) == key), None)
+            if r is None:
+                cells.append("–")
+            else:
+                seeds.add(r["seeds"])
+                cells.append(f"{fmt(r['mean'], 1)} ({fmt(r['std'], 1)})")
+        lines.append(f"| {paper.method_label(method)} | {'/'.join(map(str, sorted(seeds)))} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def budget_lines(c: Collected) -> list[str]:
     """One line per group: seeds, rollouts x gradient steps, renewal, learning frames reached."""
     lines = ["| task | method | seeds | rollouts × gradient steps | renewal | learning frames |",
@@ -266,16 +305,22 @@ def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.s
 
     rob, rob_problems = robustness_groups(c)
     md += ["## Robustness across ω", ""]
+    rob_rows = robustness_rows(rob)
     for task in sorted(rob):
         name = f"robustness-{task}.png"
         figures.robustness(task, rob[task], out / name)
-        md += [f"![robustness {task}]({name})", ""]
+        md += [f"![robustness {task}]({name})", ""] + robustness_markdown(rob_rows, task) + [""]
     if not rob:
         md += ["No finished run has robustness.csv: no figure.", ""]
     else:
-        md += ["Points: mean over seeds of each run's mean return on A[ω] (lans-train evaluate); error bars: "
-               "standard deviation over seeds (the run's standard error with one seed); star: the "
-               "synchronous task.", ""]
+        with open(out / "robustness.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, list(rob_rows[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()} for r in rob_rows)
+        md += ["Points and table: mean over seeds of each run's mean return on A[ω] (lans-train evaluate), "
+               "in parentheses the standard deviation over seeds (– with one seed); error bars: that standard "
+               "deviation (the run's standard error with one seed); star: the synchronous task. "
+               "[robustness.csv](robustness.csv)", ""]
 
     md += ["## What is missing", ""]
     missing = False

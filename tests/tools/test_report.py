@@ -122,6 +122,23 @@ class SyntheticReport(unittest.TestCase):
             if row["method"] == "gru_sac":
                 self.assertAlmostEqual(float(row["normalised_mean"]), 1.0, delta=1e-12)
 
+    def test_robustness_recomputed(self):
+        rows = synth.read_csv(self.out / "robustness.csv")
+        self.assertEqual(len(rows), len(TASKS) * len(METHODS) * 4)
+        for r in rows:
+            dirs = [self.root / r["task"] / r["method"] / f"seed-{s}" for s in SEEDS]
+            got = [float(x["mean"]) for d in dirs for x in synth.read_csv(d / "robustness.csv")
+                   if x["kind"] == r["kind"] and float(x["omega"]) == float(r["omega"])]
+            self.assertEqual(len(got), len(SEEDS))
+            self.assertEqual(int(r["seeds"]), len(SEEDS))
+            self.assertTrue(math.isclose(float(r["mean"]), statistics.fmean(got), rel_tol=1e-12))
+            self.assertTrue(math.isclose(float(r["std"]), statistics.stdev(got), rel_tol=1e-9))
+        # In report.md: a column per omega, highest first, then the synchronous task.
+        self.assertIn("| method | seeds | ω = 0.39 | ω = 0.2 | ω = 0.05 | synchronous |", self.md)
+        hopper_lans = [r for r in rows if r["task"] == "async-hopper" and r["method"] == "lans"]
+        cell = f"{float(hopper_lans[0]['mean']):,.1f} ({float(hopper_lans[0]['std']):,.1f})"
+        self.assertIn(f"| LANS | {len(SEEDS)} | {cell} |", self.md)
+
     def test_pictures(self):
         names = [f"fig2-{t}.png" for t in TASKS] + ["fig3.png"] + [f"robustness-{t}.png" for t in TASKS]
         for name in names:
