@@ -2,7 +2,7 @@
 # Installs dependencies, builds and runs the whole test suite: an optimised build, then an
 # AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
 # build's learning runs and are not memory-safety checks of other code; so are the Python tools'
-# tests, which run no C++ of their own), then, on a CPU with
+# tests, which run no C++ of their own, and the format check), then, on a CPU with
 # AVX-512, the neural-network and SAC tests once more in the build the benchmarks use
 # (-march=native register tiles, OpenMP halves), which the default x86-64 build does not take.
 set -euo pipefail
@@ -19,7 +19,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DL
   -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs|tools"
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs|tools|format"
 
 if grep -qw avx512f /proc/cpuinfo; then
   cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DLANS_NATIVE=ON -DLANS_OPENMP=ON \
