@@ -164,3 +164,42 @@ class SweepFiles(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class CommittedStudies(unittest.TestCase):
+    """The sweep files the repository's scripts run: they parse, the scripts name only files that exist,
+    and the critic-memory study differs from the HalfCheetah study in critic_memory alone."""
+
+    STUDIES = synth.SOURCE / "scripts" / "studies"
+
+    def test_every_study_file_parses(self):
+        files = sorted(self.STUDIES.glob("*.toml"))
+        self.assertGreaterEqual(len(files), 3)
+        with tempfile.TemporaryDirectory() as tmp:
+            for f in files:
+                r = synth.run([synth.SWEEP, "status", str(f), "--root", tmp])
+                self.assertEqual(r.returncode, 0, f"{f.name}: {r.stderr}")
+                self.assertIn("not started", r.stdout, f.name)
+
+    def test_scripts_name_existing_study_files(self):
+        import re
+        scripts = list((synth.SOURCE / "scripts").glob("*.sh")) + list(self.STUDIES.glob("*.sh"))
+        named = {m for s in scripts for m in re.findall(r"scripts/studies/[A-Za-z0-9_.-]+\.(?:toml|sh)", s.read_text())}
+        self.assertIn("scripts/studies/halfcheetah_sampled.toml", named)
+        for path in sorted(named):
+            self.assertTrue((synth.SOURCE / path).is_file(), f"{path} is named by a script but does not exist")
+
+    def test_critic_memory_study_pairs_the_halfcheetah_cells(self):
+        import sys
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import sweepfile
+        main = sweepfile.load(self.STUDIES / "halfcheetah.toml", root_override="/r")
+        sampled = sweepfile.load(self.STUDIES / "halfcheetah_sampled.toml", root_override="/r")
+        by_name = {c.name: c for c in main.cells}
+        self.assertEqual(len(sampled.cells), 4)
+        for c in sampled.cells:
+            twin = by_name[c.name]
+            extra = [a for a in c.train_args if a not in twin.train_args]
+            self.assertEqual(extra, ["--set", "critic_memory=sampled"], c.name)
+            self.assertEqual([a for a in c.train_args if a not in ("--set", "critic_memory=sampled")],
+                             [a for a in twin.train_args], c.name)
