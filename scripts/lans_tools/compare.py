@@ -56,16 +56,9 @@ def collect(roots: list[pathlib.Path], key: str, methods: list[str] | None = Non
                 by_group[(r.config["env"], r.config["method"], r.config[key])].append(r)
     groups = {}
     for g, runs in by_group.items():
-        configs = collections.Counter(r.config_without_seed() for r in runs)
-        common = max(sorted(configs), key=lambda c: configs[c])
-        keep = []
-        for r in runs:
-            if r.config_without_seed() == common:
-                keep.append(r)
-            else:
-                ref = dict(common)
-                diff = sorted(k for k in (set(ref) | set(r.config)) - {"seed"} if ref.get(k) != r.config.get(k))
-                problems.append(f"excluded, configuration differs from its group's in {', '.join(diff)}: {r.path}")
+        keep, excluded = rundir.split_by_common_config(runs)
+        problems += [f"excluded, configuration differs from its group's in {', '.join(diff)}: {r.path}"
+                     for r, diff in excluded]
         groups[g] = sorted(keep, key=lambda r: int(r.config["seed"]))
     order = sorted(groups, key=lambda g: (g[0], figures.method_sort_key(g[1]), g[2]))
     groups = {g: groups[g] for g in order}

@@ -48,16 +48,8 @@ class Collected:
             if r.state == rundir.DONE:
                 by_key[(r.config["env"], r.config["method"])].append(r)
         for key, runs in sorted(by_key.items(), key=lambda kv: (kv[0][0], figures.method_sort_key(kv[0][1]))):
-            configs = collections.Counter(r.config_without_seed() for r in runs)
-            best = max(sorted(configs), key=lambda c: configs[c])
-            keep = []
-            for r in runs:
-                if r.config_without_seed() == best:
-                    keep.append(r)
-                else:
-                    ref = dict(best)
-                    diff = sorted(k for k in set(ref) | set(r.config) - {"seed"} if ref.get(k) != r.config.get(k))
-                    self.excluded.append((r, diff))
+            keep, excluded = rundir.split_by_common_config(runs)
+            self.excluded += excluded
             self.groups[key] = sorted(keep, key=lambda r: int(r.config["seed"]))
 
     def rel(self, r) -> str:

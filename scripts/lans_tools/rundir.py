@@ -9,6 +9,7 @@ missing (lans-train could not resume it) or whose config.txt or metrics.csv cann
 
 from __future__ import annotations
 
+import collections
 import csv
 import dataclasses
 import math
@@ -154,3 +155,19 @@ def find_run_dirs(root) -> list[pathlib.Path]:
     found = {p.parent for name in ("config.txt", "metrics.csv") for p in root.rglob(name)}
     found |= {p.parent.parent for p in root.rglob("checkpoint/state.bin")}
     return sorted(p for p in found if not any(part.startswith(".") for part in p.relative_to(root).parts))
+
+
+def split_by_common_config(runs: list[RunDir]) -> tuple[list[RunDir], list[tuple[RunDir, list[str]]]]:
+    """Runs that share the configuration (without the seed) most of them have, and the others, each
+    with the keys in which it differs from that configuration (ties broken by the sorted configuration)."""
+    configs = collections.Counter(r.config_without_seed() for r in runs)
+    common = max(sorted(configs), key=lambda c: configs[c])
+    ref = dict(common)
+    keep, excluded = [], []
+    for r in runs:
+        if r.config_without_seed() == common:
+            keep.append(r)
+        else:
+            diff = sorted(k for k in (set(ref) | set(r.config)) - {"seed"} if ref.get(k) != r.config.get(k))
+            excluded.append((r, diff))
+    return keep, excluded
