@@ -21,13 +21,10 @@ import pathlib
 import sys
 
 from . import figures, paper, rundir, stats
+from .report import fmt
 
 RUN_COLUMNS = ["task", "method", "key", "value", "seed", "final_return", "best_return", "best_env_frames",
                "env_frames", "learning_frames", "path"]
-
-
-def _fmt(x: float) -> str:
-    return "–" if x != x else f"{x:,.1f}"
 
 
 def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
@@ -95,11 +92,11 @@ def markdown(groups, rows: list[dict], key: str, problems: list[str]) -> str:
         mine = [r for r in rows if (r["task"], r["method"], r["value"]) == (task, method, value)]
         finals = [r["final_return"] for r in mine]
         bests = [r["best_return"] for r in mine]
-        seeds = "; ".join(f"{r['seed']}: {_fmt(r['final_return'])} / {_fmt(r['best_return'])} "
+        seeds = "; ".join(f"{r['seed']}: {fmt(r['final_return'], 1)} / {fmt(r['best_return'], 1)} "
                           f"({r['best_env_frames']:,})" for r in mine)
         lines.append(f"| {paper.task_label(task)} | {paper.method_label(method)} | {value} | {len(mine)} "
-                     f"| {_fmt(stats.mean(finals))} ({_fmt(stats.std(finals))}) "
-                     f"| {_fmt(stats.mean(bests))} ({_fmt(stats.std(bests))}) | {seeds} |")
+                     f"| {fmt(stats.mean(finals), 1)} ({fmt(stats.std(finals), 1)}) "
+                     f"| {fmt(stats.mean(bests), 1)} ({fmt(stats.std(bests), 1)}) | {seeds} |")
     if not groups:
         lines.append("| (no finished run) | | | | | | |")
     text = "\n".join(lines) + "\n"

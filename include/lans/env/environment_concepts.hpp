@@ -13,6 +13,9 @@
 
 namespace lans {
 
+// clang-format 14 misparses requires-expressions (a `>` read as a template bracket, a compound
+// requirement split over lines); these concepts are formatted by hand.
+// clang-format off
 /// @brief A fully observed MDP with a signaled state space and a box action space.
 ///
 /// Requirements: `scalar_type` (float or double), `space_type` (a SignaledSpace),
@@ -31,18 +34,17 @@ concept Environment = requires {
   { E::action_dim } -> std::convertible_to<int>;
   requires std::floating_point<typename E::scalar_type>;
   requires SignaledSpace<typename E::space_type>;
-  requires E::action_dim >
-  0;
+  requires E::action_dim > 0;
   requires std::same_as<typename E::state_type,
                         Eigen::Matrix<typename E::scalar_type, E::space_type::dim, 1>>;
   requires std::same_as<typename E::action_type, Eigen::Matrix<typename E::scalar_type, E::action_dim, 1>>;
-}
-&&requires(E& e, const E& ce, rng& g, const typename E::action_type& a) {
+} && requires(E& e, const E& ce, rng& g, const typename E::action_type& a) {
   { e.reset(g) } -> std::same_as<typename E::state_type>;
   { e.step(a) } -> std::same_as<step_result<typename E::scalar_type, E::space_type::dim>>;
   { ce.action_low() } -> std::convertible_to<typename E::action_type>;
   { ce.action_high() } -> std::convertible_to<typename E::action_type>;
 };
+// clang-format on
 
 /// @brief Scalar type of an environment.
 template <Environment E>
