@@ -19,6 +19,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -644,8 +645,10 @@ options saved_run(const std::string& run) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Two-core work is split per network (lans::nn), not inside Eigen's GEMMs; see nn.hpp.
-  lans::nn::use_network_level_threading();
+  // Two-core work is split per network (lans::nn), not inside Eigen's GEMMs; see nn.hpp. OMP_NUM_THREADS,
+  // when set, wins over the default of 2, so that a sweep can run cells side by side on one core each
+  // (the results do not depend on the thread count).
+  lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
   lans::nn::keep_freed_memory();
   CLI::App app{"lans-train: LANS and its baselines (Algorithm 1) on asynchronous environments"};
   options o;
@@ -675,7 +678,8 @@ int main(int argc, char** argv) {
       "parameter; the "
       "last finite checkpoint is kept); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing "
       "a "
-      "checkpoint: rerun the same command to resume.");
+      "checkpoint: rerun the same command to resume. Threads: 2, or OMP_NUM_THREADS when it is set (same "
+      "results).");
   std::string run;
   diagnose_options dopt;
   auto* diag = app.add_subcommand("diagnose", "curvature (Sec. 5.3) and Prop. 2 of a saved policy");
