@@ -14,12 +14,22 @@ resumed).
 
 A failed step (an exit status other than 0 and 75) leaves `ROOT/.lans-sweep/failed/<cell>.<step>.txt`
 naming the step, the status and the log; a later successful run of that step removes it.
+
+Committed results (a sweep with `results`): once a cell has all its steps, its config.txt, metrics.csv,
+robustness.csv and diagnostics.txt are copied to RESULTS/runs/<cell> (`collect`), which is committed.
+A cell whose copy there is *finished* (training done, and the evaluation and diagnosis the sweep asks
+for present with the sweep's omegas, episodes and observations) and whose config.txt agrees with every
+setting the sweep file gives (env, method, seed, rollouts, gradient steps, renewal, each [set] key)
+needs no step, wherever its run directory is: a new machine with only the repository does not redo it.
+A copy whose config.txt disagrees is a *conflict*: `check_committed` names the cell, the key and both
+values, and the sweep refuses to run until the copy is moved away or the file is fixed.
 """
 
 from __future__ import annotations
 
 import datetime
 import os
+import re
 import pathlib
 import shutil
 import shlex
@@ -32,6 +42,11 @@ from .sweepfile import Cell, Sweep
 STOPPED = 75  # lans-train's exit status after SIGTERM/SIGINT: checkpointed, resume later
 LOG_NAMES = ("lans-train.stdout.log", "lans-train.stderr.log")
 DISPOSABLE = {"config.txt", "metrics.csv", "checkpoint", *LOG_NAMES}
+RESULT_FILES = ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")
+# lans-train flags and the config.txt keys they set.
+FLAG_KEYS = {"--env": "env", "--method": "method", "--seed": "seed", "--rollouts": "rollouts",
+             "--grad-steps": "grad_steps_per_rollout", "--renewal": "renewal"}
+DIAGNOSTICS_HEAD = re.compile(r"^diagnostics of (.*), (\d+) observations")
 STATE = pathlib.Path("checkpoint") / "state.bin"  # present once a run has a checkpoint to resume
 
 
@@ -51,8 +66,120 @@ def staged_logs(sweep: Sweep, cell: Cell) -> list[pathlib.Path]:
     return [base.with_name(f"{base.name}.{n.split('.')[1]}.log") for n in LOG_NAMES]
 
 
-def pending_steps(sweep: Sweep, cell: Cell, run: rundir.RunDir | None = None) -> list[str]:
-    """The steps `cell` still needs, in order: train, evaluate, diagnose."""
+def expected_config(cell: Cell) -> dict[str, str]:
+    """The config.txt values the sweep file fixes for `cell` (from its lans-train arguments)."""
+    out, args, i = {}, cell.train_args, 0
+    while i < len(args):
+        if args[i] in FLAG_KEYS and i + 1 < len(args):
+            out[FLAG_KEYS[args[i]]] = args[i + 1]
+        elif args[i] == "--set" and i + 1 < len(args):
+            key, _, value = args[i + 1].partition("=")
+            out[key] = value
+        i += 2 if args[i] in FLAG_KEYS or args[i] == "--set" else 1
+    return out
+
+
+def same_value(a: str, b: str) -> bool:
+    """Equal as numbers when both are numbers (config.txt writes 0.1 as 0.10000000000000001), else as text."""
+    try:
+        return float(a) == float(b)
+    except ValueError:
+        return a.strip() == b.strip()
+
+
+def config_conflicts(cell: Cell, config: dict[str, str]) -> list[str]:
+    """`key = value` disagreements between a config.txt and what the sweep file gives for `cell`."""
+    return [f"{k} = {config[k] if k in config else '(absent)'} where the sweep file gives {v}"
+            for k, v in expected_config(cell).items() if k not in config or not same_value(config[k], v)]
+
+
+def _robustness_matches(sweep: Sweep, path: pathlib.Path) -> bool:
+    try:
+        rows = rundir.read_robustness(path)
+    except (rundir.RunDirError, OSError, UnicodeDecodeError):
+        return False
+    got = {(r["kind"], r["omega"]) for r in rows}
+    want = {("omega", float(w)) for w in sweep.evaluate.omegas} | ({("sync", 1.0)} if sweep.evaluate.sync else set())
+    return want <= got and all(int(r["episodes"]) == sweep.evaluate.episodes for r in rows)
+
+
+def _diagnostics_match(sweep: Sweep, path: pathlib.Path) -> bool:
+    try:
+        text = path.read_text()
+        curvature = rundir.read_curvature(path)
+    except (rundir.RunDirError, OSError, UnicodeDecodeError):
+        return False
+    head = DIAGNOSTICS_HEAD.match(text)
+    if head is None or int(head.group(2)) != sweep.diagnose.observations:
+        return False
+    return curvature is not None or sweep.diagnose.what == "prop2"
+
+
+def committed_state(sweep: Sweep, cell: Cell) -> tuple[str, str]:
+    """("", "") without a committed copy, else ("finished" | "incomplete" | "conflict", why)."""
+    if cell.result_dir is None or not (cell.result_dir / "config.txt").exists():
+        return "", ""
+    run = rundir.inspect(cell.result_dir)
+    if run.config is None:
+        return "conflict", f"{cell.result_dir}: {run.problem}"
+    conflicts = config_conflicts(cell, run.config)
+    if conflicts:
+        return "conflict", f"{cell.result_dir / 'config.txt'}: " + "; ".join(conflicts)
+    if run.state != rundir.DONE:
+        return "incomplete", f"{cell.result_dir}: {run.problem or run.state}"
+    if sweep.evaluate and not _robustness_matches(sweep, cell.result_dir / "robustness.csv"):
+        return "incomplete", f"{cell.result_dir}: robustness.csv is missing or lacks the sweep's omegas/episodes"
+    if sweep.diagnose and not _diagnostics_match(sweep, cell.result_dir / "diagnostics.txt"):
+        return "incomplete", f"{cell.result_dir}: diagnostics.txt is missing or not the sweep's diagnosis"
+    return "finished", str(cell.result_dir)
+
+
+def check_committed(sweep: Sweep) -> list[str]:
+    """The conflicts among the committed copies (empty when there are none)."""
+    return [f"{cell.name}: {why}" for cell in sweep.cells
+            for state, why in [committed_state(sweep, cell)] if state == "conflict"]
+
+
+def collect(sweep: Sweep, cell: Cell) -> bool:
+    """Copies a complete cell's results into RESULTS/runs/<cell>; returns whether it copied anything.
+
+    diagnostics.txt names the run directory it was measured in; the copy names the cell instead, so that
+    a copy does not depend on the machine it was made on.
+    """
+    if cell.result_dir is None or not (cell.dir / "config.txt").exists() or pending_steps(sweep, cell, local=True):
+        return False
+    if committed_state(sweep, cell)[0] == "finished" and all(
+            not (cell.dir / f).exists() or _same_copy(cell, f) for f in RESULT_FILES):
+        return False
+    cell.result_dir.mkdir(parents=True, exist_ok=True)
+    for name in RESULT_FILES:
+        src = cell.dir / name
+        if not src.exists():
+            continue
+        text = src.read_text()
+        if name == "diagnostics.txt":
+            text = DIAGNOSTICS_HEAD.sub(lambda m: f"diagnostics of {cell.name}, {m.group(2)} observations", text, 1)
+        tmp = cell.result_dir / (name + ".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, cell.result_dir / name)
+    return True
+
+
+def _same_copy(cell: Cell, name: str) -> bool:
+    dst = cell.result_dir / name
+    if not dst.exists():
+        return False
+    src = (cell.dir / name).read_text()
+    if name == "diagnostics.txt":
+        src = DIAGNOSTICS_HEAD.sub(lambda m: f"diagnostics of {cell.name}, {m.group(2)} observations", src, 1)
+    return src == dst.read_text()
+
+
+def pending_steps(sweep: Sweep, cell: Cell, run: rundir.RunDir | None = None, local: bool = False) -> list[str]:
+    """The steps `cell` still needs, in order: train, evaluate, diagnose. None when its committed copy is
+    finished (unless `local`: then only the run directory counts)."""
+    if not local and committed_state(sweep, cell)[0] == "finished":
+        return []
     run = run or rundir.inspect(cell.dir)
     steps = [] if run.state == rundir.DONE else ["train"]
     if sweep.evaluate and (steps or not (cell.dir / "robustness.csv").exists()):
@@ -127,59 +254,91 @@ class StepResult:
         self.status, self.log, self.interrupted = status, log, interrupted
 
 
+class RunningStep:
+    """One lans-train step of a cell, started at construction, with its logs in the cell directory.
+
+    `env` (optional) is added to the child's environment (e.g. OMP_NUM_THREADS for cells side by side).
+    `poll()` returns the exit status once it has ended; `stop()` sends it SIGTERM (it checkpoints and
+    exits 75); `finish(interrupted)` moves staged logs and records or clears the failure.
+    """
+
+    def __init__(self, sweep: Sweep, cell: Cell, step: str, lans_train: str, env: dict | None = None):
+        self.sweep, self.cell, self.step = sweep, cell, step
+        self.fresh = step == "train" and not (cell.dir / STATE).exists()
+        if self.fresh:
+            clear_unresumable(sweep, cell)
+        else:
+            merge_staged_logs(sweep, cell)
+        self.logs = staged_logs(sweep, cell) if self.fresh else [cell.dir / n for n in LOG_NAMES]
+        for log in self.logs:
+            log.parent.mkdir(parents=True, exist_ok=True)
+        argv = [lans_train, *step_args(sweep, cell, step)]
+        header = f"==== {datetime.datetime.now().isoformat(timespec='seconds')} {step}: {shlex.join(argv)}\n"
+        self.child, self.status = None, None
+        with open(self.logs[0], "a") as out, open(self.logs[1], "a") as err:
+            out.write(header)
+            err.write(header)
+            out.flush()
+            err.flush()
+            try:
+                self.child = subprocess.Popen(argv, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
+                                              env={**os.environ, **env} if env else None)
+            except OSError as e:
+                err.write(f"lans-sweep: cannot run {argv[0]}: {e.strerror}\n")
+                self.status = 127
+
+    def poll(self, timeout: float = 0.0) -> int | None:
+        """The exit status, or None while it runs (waiting up to `timeout` seconds)."""
+        if self.status is None and self.child is not None:
+            try:
+                self.status = self.child.wait(timeout=timeout) if timeout > 0 else self.child.poll()
+            except subprocess.TimeoutExpired:
+                pass
+        return self.status
+
+    def stop(self) -> None:
+        """SIGTERM to lans-train, if it still runs."""
+        if self.child is not None and self.child.poll() is None:
+            self.child.send_signal(signal.SIGTERM)
+
+    def finish(self, interrupted: bool) -> StepResult:
+        """After the step has ended: logs into the cell, the failure record written or removed."""
+        status = self.status
+        logs = self.logs
+        if self.fresh:
+            merge_staged_logs(self.sweep, self.cell)
+            if (self.cell.dir / "config.txt").exists():
+                logs = [self.cell.dir / n for n in LOG_NAMES]
+        if status == 0:
+            failure_file(self.sweep, self.cell, self.step).unlink(missing_ok=True)
+        elif status != STOPPED and not interrupted:
+            record_failure(self.sweep, self.cell, self.step, status, logs[1])
+        return StepResult(status, logs[1], interrupted)
+
+
 def run_step(sweep: Sweep, cell: Cell, step: str, lans_train: str, on_poll=None) -> StepResult:
     """Runs one step of `cell` to its end; `on_poll()` is called about once a second meanwhile.
 
     SIGTERM received meanwhile is passed on to lans-train (SIGINT from a terminal reaches it
     directly); the step then counts as interrupted whatever its status.
     """
-    fresh = step == "train" and not (cell.dir / STATE).exists()
-    if fresh:
-        clear_unresumable(sweep, cell)
-    else:
-        merge_staged_logs(sweep, cell)
-    logs = staged_logs(sweep, cell) if fresh else [cell.dir / n for n in LOG_NAMES]
-    for log in logs:
-        log.parent.mkdir(parents=True, exist_ok=True)
-    argv = [lans_train, *step_args(sweep, cell, step)]
-    header = f"==== {datetime.datetime.now().isoformat(timespec='seconds')} {step}: {shlex.join(argv)}\n"
-    interrupted, child = [], None
+    interrupted, running = [], []
 
     def forward(signum, _frame):
         interrupted.append(signum)
-        if signum == signal.SIGTERM and child is not None and child.poll() is None:
-            child.send_signal(signal.SIGTERM)
+        if signum == signal.SIGTERM and running:
+            running[0].stop()
 
-    with open(logs[0], "a") as out, open(logs[1], "a") as err:
-        out.write(header)
-        err.write(header)
-        out.flush()
-        err.flush()
-        old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
-        try:
-            child = subprocess.Popen(argv, stdout=out, stderr=err, stdin=subprocess.DEVNULL)
-            while True:
-                try:
-                    status = child.wait(timeout=1.0)
-                    break
-                except subprocess.TimeoutExpired:
-                    if on_poll:
-                        on_poll()
-        except OSError as e:
-            err.write(f"lans-sweep: cannot run {argv[0]}: {e.strerror}\n")
-            status = 127
-        finally:
-            for s, h in old.items():
-                signal.signal(s, h)
-    if fresh:
-        merge_staged_logs(sweep, cell)
-        if (cell.dir / "config.txt").exists():
-            logs = [cell.dir / n for n in LOG_NAMES]
-    if status == 0:
-        failure_file(sweep, cell, step).unlink(missing_ok=True)
-    elif status != STOPPED and not interrupted:
-        record_failure(sweep, cell, step, status, logs[1])
-    return StepResult(status, logs[1], bool(interrupted))
+    old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        running.append(RunningStep(sweep, cell, step, lans_train))
+        while running[0].poll(timeout=1.0) is None:
+            if on_poll:
+                on_poll()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    return running[0].finish(bool(interrupted))
 
 
 def format_duration(seconds: float) -> str:

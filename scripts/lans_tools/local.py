@@ -1,25 +1,43 @@
-"""The local backend: runs every unfinished cell on this machine, one after the other.
+"""The local backend: runs every unfinished cell on this machine, `parallel` cells at a time.
 
-Each lans-train run already uses both cores, so cells run one at a time. A failed step is reported
-(cell, exit status, log) and recorded, and the sweep goes on: a failed train skips the cell's other
-steps, a failed evaluate or diagnose does not skip the other one; the exit status is then 1. An interrupted step (SIGINT/SIGTERM, or lans-train's
-status 75) stops the sweep with status 75: rerun it to resume.
+With `parallel` = 1 each lans-train uses its default two threads; with N > 1 each of the N cells side
+by side gets OMP_NUM_THREADS = max(1, cores // N) (lans-train's results do not depend on the thread
+count). A cell's steps run one after the other. A failed step is reported (cell, exit status, log) and
+recorded, and the sweep goes on: a failed train skips the cell's other steps, a failed evaluate or
+diagnose does not skip the other one; the exit status is then 1. An interrupted step (SIGINT/SIGTERM,
+or lans-train's status 75) stops the sweep with status 75 once every running cell has checkpointed:
+rerun it to resume. With `results`, each cell is copied there when its last step ends and
+RESULTS/status.md is rewritten whenever a cell starts or ends.
 """
 
 from __future__ import annotations
 
+import datetime
+import os
+import signal
 import sys
 import time
 
 from . import cellrun, rundir
 from .sweepfile import Sweep
 
+COMMITTED = "committed"  # state of a cell finished in RESULTS/runs, whatever its run directory holds
+
 
 def status_rows(sweep: Sweep) -> list[dict]:
-    """One row per cell: name, state (done / partial / not started / corrupt / failed), detail, steps left."""
+    """One row per cell: name, state (committed / done / partial / not started / corrupt / failed /
+    conflict), detail, steps left, run directory."""
     rows = []
     for cell in sweep.cells:
         run = rundir.inspect(cell.dir)
+        kept, why = cellrun.committed_state(sweep, cell)
+        if kept == "finished":
+            rows.append({"cell": cell.name, "state": COMMITTED, "detail": f"finished in {why}", "steps": [],
+                         "run": rundir.inspect(cell.result_dir)})
+            continue
+        if kept == "conflict":
+            rows.append({"cell": cell.name, "state": "conflict", "detail": why, "steps": ["train"], "run": run})
+            continue
         steps = cellrun.pending_steps(sweep, cell, run)
         state, detail = run.state, run.problem
         failures = cellrun.read_failures(sweep, cell, steps)
@@ -35,17 +53,63 @@ def status_rows(sweep: Sweep) -> list[dict]:
     return rows
 
 
-class Progress:
-    """An overall progress line with an ETA on stderr, counted in rollouts of the training steps."""
+def write_status(sweep: Sweep, running: dict[str, str] | None = None) -> None:
+    """RESULTS/status.md: every cell with its state (done / running / partial / not started / failed),
+    the rollouts reached, its final return and its training wall time. `running`: cell -> step."""
+    if sweep.results is None:
+        return
+    running = running or {}
+    rows = status_rows(sweep)
+    counts = {}
+    lines = ["| # | cell | state | rollouts | final return | train wall time |", "|---|---|---|---|---|---|"]
+    for k, r in enumerate(rows, 1):
+        state = f"running ({running[r['cell']]})" if r["cell"] in running else r["state"]
+        if r["state"] == COMMITTED:
+            state = "done"
+        elif r["state"] == rundir.DONE and not r["steps"]:
+            state = "done (not yet copied)"
+        counts[state.split(" ")[0]] = counts.get(state.split(" ")[0], 0) + 1
+        last = r["run"].last if r["run"] is not None else None
+        target = r["run"].config["rollouts"] if r["run"] is not None and r["run"].config else "?"
+        reached = f"{int(last['rollouts'])}/{target}" if last else "–"
+        final = f"{last['eval_return_mean']:.1f}" if last and state == "done" else "–"
+        wall = cellrun.format_duration(last["wall_time_s"]) if last else "–"
+        lines.append(f"| {k} | {r['cell']} | {state} | {reached} | {final} | {wall} |")
+    summary = ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+    head = [f"# Status of `{sweep.name}` ({sweep.path.name})", "",
+            f"Written by lans-sweep at {datetime.datetime.now().isoformat(timespec='seconds')}: "
+            f"{len(rows)} cells, {summary}. Cells run in the order below; a cell is done when its results "
+            "(config, metrics, robustness, diagnostics) are in `runs/`. Train wall time: metrics.csv's last "
+            "`wall_time_s` (the training run, evaluation and diagnosis not included).", ""]
+    sweep.results.mkdir(parents=True, exist_ok=True)
+    tmp = sweep.results / "status.md.tmp"
+    tmp.write_text("\n".join(head + lines) + "\n")
+    os.replace(tmp, sweep.results / "status.md")
 
-    def __init__(self, sweep: Sweep, todo: list, stream=sys.stderr):
+
+def collect_all(sweep: Sweep, stream=sys.stderr) -> int:
+    """Copies every complete cell not yet in RESULTS there and rewrites status.md; returns the count."""
+    if sweep.results is None:
+        return 0
+    copied = [c.name for c in sweep.cells if cellrun.collect(sweep, c)]
+    for name in copied:
+        print(f"lans-sweep: {name} copied to {sweep.results / 'runs' / name}", file=stream)
+    write_status(sweep)
+    return len(copied)
+
+
+class Progress:
+    """One overall progress line with an ETA on stderr, counted in rollouts of the training steps."""
+
+    def __init__(self, todo: list, stream=sys.stderr):
         self.stream, self.tty = stream, stream.isatty()
         self.start = time.monotonic()
         self.cells = len(todo)
         self.base = {c.name: self._reached(c) for c, _ in todo}
         self.total = sum(int(c.train_args[c.train_args.index("--rollouts") + 1]) - self.base[c.name]
                          for c, steps in todo if "train" in steps)
-        self.finished = 0  # rollouts of cells already left behind
+        self.finished = 0       # rollouts of cells already left behind
+        self.cells_done = 0
         self.last_line = -1e9
 
     @staticmethod
@@ -53,57 +117,118 @@ class Progress:
         run = rundir.inspect(cell.dir)
         return int(run.last["rollouts"]) if run.last else 0
 
-    def show(self, index: int, cell, step: str, final=False, poll=False):
-        done = self.finished + self._reached(cell) - self.base[cell.name]
+    def show(self, active: list, final=False, poll=False):
+        """`active`: (cell, step) pairs running now."""
+        done = self.finished + sum(self._reached(c) - self.base[c.name] for c, _ in active)
         elapsed = time.monotonic() - self.start
         eta = f"ETA {cellrun.format_duration(elapsed / done * (self.total - done))}" if done > 0 else "ETA ?"
-        line = (f"lans-sweep: cell {index + 1}/{self.cells} {cell.name} {step} | rollouts {done}/{self.total} "
-                f"| {cellrun.format_duration(elapsed)} elapsed, {eta}")
+        now = ", ".join(f"{c.name} {s}" for c, s in active) or "none"
+        line = (f"lans-sweep: {self.cells_done}/{self.cells} cells done, running {now} | rollouts "
+                f"{done}/{self.total} | {cellrun.format_duration(elapsed)} elapsed, {eta}")
         if self.tty:
             self.stream.write("\r\033[K" + line + ("\n" if final else ""))
         elif final or time.monotonic() - self.last_line >= 30 or not poll:
-            self.stream.write(line + "\n")  # not a terminal: a line per step and every 30 s
+            self.stream.write(line + "\n")  # not a terminal: a line per event and every 30 s
             self.last_line = time.monotonic()
         self.stream.flush()
 
     def cell_done(self, cell):
         self.finished += self._reached(cell) - self.base[cell.name]
+        self.cells_done += 1
 
 
-def run(sweep: Sweep, lans_train: str, stream=sys.stderr) -> int:
-    """Runs every unfinished step of every cell; returns 0, 1 (some step failed) or 75 (interrupted)."""
+def threads_per_cell(parallel: int) -> int:
+    """Each of `parallel` cells' share of this process's cores (at least one)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:
+        cores = os.cpu_count() or 1
+    return max(1, cores // parallel)
+
+
+def run(sweep: Sweep, lans_train: str, parallel: int = 1, stream=sys.stderr) -> int:
+    """Runs every unfinished step of every cell, `parallel` cells at a time; returns 0, 1 (some step
+    failed), 2 (a committed copy conflicts with the sweep file) or 75 (interrupted)."""
+    conflicts = cellrun.check_committed(sweep)
+    if conflicts:
+        print(f"lans-sweep: {len(conflicts)} committed cell(s) of {sweep.results} disagree with {sweep.path}; "
+              "move them away or fix the sweep file:", file=stream)
+        for c in conflicts:
+            print(f"  {c}", file=stream)
+        return 2
+    collect_all(sweep, stream)
     todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c))]
     if not todo:
         print(f"lans-sweep: all {len(sweep.cells)} cells of {sweep.path} are complete; nothing to do",
               file=stream)
         return 0
-    print(f"lans-sweep: {len(todo)} of {len(sweep.cells)} cells of {sweep.path} to run under {sweep.root}",
-          file=stream)
-    progress = Progress(sweep, todo, stream)
-    failures = []
-    for index, (cell, steps) in enumerate(todo):
-        for step in steps:
-            progress.show(index, cell, step)
-            try:
-                result = cellrun.run_step(sweep, cell, step, lans_train,
-                                          on_poll=lambda: progress.show(index, cell, step, poll=True))
-            except RuntimeError as e:
-                failures.append(f"{cell.name} {step}: {e}")
-                print(f"\nlans-sweep: {cell.name}: {e}", file=stream)
+    committed = sum(1 for c in sweep.cells if cellrun.committed_state(sweep, c)[0] == "finished")
+    extra = f" ({committed} finished in {sweep.results})" if sweep.results else ""
+    side = f", {parallel} at a time with {threads_per_cell(parallel)} thread(s) each" if parallel > 1 else ""
+    print(f"lans-sweep: {len(todo)} of {len(sweep.cells)} cells of {sweep.path} to run under {sweep.root}"
+          f"{extra}{side}", file=stream)
+    env = {"OMP_NUM_THREADS": str(threads_per_cell(parallel))} if parallel > 1 else None
+    progress = Progress(todo, stream)
+    queue = list(todo)
+    active = []  # [cell, remaining steps, RunningStep]
+    failures, interrupted = [], []
+
+    def on_signal(signum, _frame):
+        interrupted.append(signum)
+        if signum == signal.SIGTERM:  # SIGINT from a terminal reaches the children directly
+            for _, _, step in active:
+                step.stop()
+
+    def start(cell, steps):
+        step = cellrun.RunningStep(sweep, cell, steps[0], lans_train, env)
+        active.append([cell, steps[1:], step])
+        write_status(sweep, {c.name: s.step for c, _, s in active})
+        progress.show([(c, s.step) for c, _, s in active])
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        while queue or active:
+            while queue and len(active) < parallel and not interrupted:
+                cell, steps = queue.pop(0)
+                start(cell, steps)
+            time.sleep(1.0 if active else 0)
+            for entry in list(active):
+                cell, rest, step = entry
+                if step.poll() is None:
+                    continue
+                active.remove(entry)
+                result = step.finish(bool(interrupted))
+                if result.interrupted or result.status == cellrun.STOPPED:
+                    interrupted.append(result.status)
+                    print(f"\nlans-sweep: interrupted during {cell.name} {step.step} (exit {result.status})",
+                          file=stream)
+                    continue
+                if result.status != 0:
+                    msg = f"{cell.name} {step.step} failed with exit status {result.status}; log {result.log}"
+                    failures.append(msg)
+                    print(f"\nlans-sweep: {msg}", file=stream)
+                    if step.step == "train":
+                        rest = []
+                if rest and not interrupted:
+                    start(cell, rest)
+                    continue
+                if not rest:
+                    progress.cell_done(cell)
+                    if cellrun.collect(sweep, cell):
+                        print(f"\nlans-sweep: {cell.name} finished; copied to {cell.result_dir}", file=stream)
+                    write_status(sweep, {c.name: s.step for c, _, s in active})
+            if interrupted and not active:
                 break
-            if result.interrupted or result.status == cellrun.STOPPED:
-                progress.show(index, cell, step, final=True)
-                print(f"lans-sweep: interrupted during {cell.name} {step} (exit {result.status}); "
-                      "rerun the same command to resume", file=stream)
-                return cellrun.STOPPED
-            if result.status != 0:
-                msg = f"{cell.name} {step} failed with exit status {result.status}; log {result.log}"
-                failures.append(msg)
-                print(f"\nlans-sweep: {msg}", file=stream)
-                if step == "train":
-                    break
-        progress.show(index, cell, "done", final=index == len(todo) - 1)
-        progress.cell_done(cell)
+            progress.show([(c, s.step) for c, _, s in active], poll=True)
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    progress.show([], final=True)
+    write_status(sweep)
+    if interrupted:
+        print("lans-sweep: interrupted; every running cell checkpointed: rerun the same command to resume",
+              file=stream)
+        return cellrun.STOPPED
     if failures:
         print(f"lans-sweep: {len(failures)} cell(s) failed:", file=stream)
         for msg in failures:

@@ -161,7 +161,19 @@ def script(sweep: Sweep, lans_train: str, todo: list) -> str:
 
 
 def submit(sweep: Sweep, lans_train: str, dry_run: bool, out) -> int:
-    """Writes the array script of the unfinished cells and submits it (or prints it with dry_run)."""
+    """Writes the array script of the unfinished cells and submits it (or prints it with dry_run).
+    Cells finished in the sweep's `results` are left out; a conflicting copy there refuses (status 2).
+    Copying finished cells into `results` is `lans-sweep collect` (or the next `run`)."""
+    conflicts = cellrun.check_committed(sweep)
+    if conflicts:
+        print(f"lans-sweep: {len(conflicts)} committed cell(s) of {sweep.results} disagree with {sweep.path}; "
+              "move them away or fix the sweep file:", file=out)
+        for c in conflicts:
+            print(f"  {c}", file=out)
+        return 2
+    if sweep.results is not None and not dry_run:
+        from . import local
+        local.collect_all(sweep, out)
     todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c))]
     if not todo:
         print(f"lans-sweep: all {len(sweep.cells)} cells of {sweep.path} are complete; nothing to submit",

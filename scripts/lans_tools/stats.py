@@ -38,3 +38,38 @@ def iqm(xs) -> float:
     xs = np.sort(np.asarray(xs, dtype=float))
     k = len(xs) // 4
     return float(np.mean(xs[k:len(xs) - k]))
+
+
+def difference_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMPLES, seed=BOOTSTRAP_SEED) -> tuple[float, float, float]:
+    """mean(xs) - mean(ys) and its percentile bootstrap interval: each group's seeds are resampled with
+    replacement on their own (a stratified bootstrap, as rliable does), `resamples` times."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    rng = np.random.default_rng(seed)
+    dx = xs[rng.integers(0, len(xs), size=(resamples, len(xs)))].mean(axis=1)
+    dy = ys[rng.integers(0, len(ys), size=(resamples, len(ys)))].mean(axis=1)
+    lo, hi = np.quantile(dx - dy, [(1 - level) / 2, (1 + level) / 2])
+    return float(xs.mean() - ys.mean()), float(lo), float(hi)
+
+
+def probability_of_improvement(xs, ys) -> float:
+    """P(X > Y) over all pairs of a run of X and a run of Y, ties counting one half: the Mann-Whitney U
+    statistic divided by n m (rliable's probability of improvement for one task)."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    greater = (xs[:, None] > ys[None, :]).sum()
+    ties = (xs[:, None] == ys[None, :]).sum()
+    return float((greater + 0.5 * ties) / (len(xs) * len(ys)))
+
+
+def probability_of_improvement_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMPLES,
+                                  seed=BOOTSTRAP_SEED) -> tuple[float, float]:
+    """Percentile bootstrap interval of probability_of_improvement, resampling each group's seeds on their
+    own (rliable's stratified bootstrap). With three seeds a side it can take only a few values."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    rng = np.random.default_rng(seed)
+    bx = xs[rng.integers(0, len(xs), size=(resamples, len(xs)))]
+    by = ys[rng.integers(0, len(ys), size=(resamples, len(ys)))]
+    greater = (bx[:, :, None] > by[:, None, :]).sum(axis=(1, 2))
+    ties = (bx[:, :, None] == by[:, None, :]).sum(axis=(1, 2))
+    pois = (greater + 0.5 * ties) / (len(xs) * len(ys))
+    lo, hi = np.quantile(pois, [(1 - level) / 2, (1 + level) / 2])
+    return float(lo), float(hi)

@@ -20,6 +20,13 @@ A sweep file::
     [tasks."point-mass".set]            # optional: overrides the global [set] for this task
     lans_c = 0.5
 
+    phases = [["lans"], ["gru_sac"]]    # optional: run the cells in these groups of methods, phase by phase;
+                                        # within a phase seed by seed, then task, then method (every method
+                                        # in exactly one phase). Without it: task, method, seed.
+    results = "results/point_mass"     # optional: finished cells are copied to RESULTS/runs/<cell> and
+                                        # RESULTS/status.md lists every cell; a cell finished there under
+                                        # the same configuration counts as done (see cellrun)
+
     [evaluate]                          # optional: lans-train evaluate on each finished cell
     omegas = [0.39, 0.3, 0.2, 0.1, 0.05]
     sync = true
@@ -69,6 +76,7 @@ class Cell:
     seed: int
     dir: pathlib.Path
     train_args: tuple[str, ...]
+    result_dir: pathlib.Path | None = None  # RESULTS/runs/<cell>, when the sweep has `results`
 
     @property
     def name(self) -> str:
@@ -126,6 +134,7 @@ class Sweep:
     evaluate: Evaluate | None
     diagnose: Diagnose | None
     slurm: SlurmSettings
+    results: pathlib.Path | None = None
 
 
 def _num(x) -> str:
@@ -202,8 +211,8 @@ def load(path, root_override=None) -> Sweep:
     except tomllib.TOMLDecodeError as e:
         raise SweepError(f"{path}: is not valid TOML ({e})") from None
     top = _Reader(path, data)
-    top.check_keys(["name", "root", "methods", "seeds", "renewal", "budget", "set", "tasks",
-                    "evaluate", "diagnose", "slurm"])
+    top.check_keys(["name", "root", "methods", "seeds", "renewal", "phases", "results", "budget", "set",
+                    "tasks", "evaluate", "diagnose", "slurm"])
     name = top.get("name", str, default=path.stem)
     if not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
         top.fail("name", f"= {name!r} may only hold letters, digits, '_', '.' and '-'")
@@ -227,6 +236,12 @@ def load(path, root_override=None) -> Sweep:
     if len(set(seeds)) != len(seeds):
         top.fail("seeds", f"= {seeds!r} names a seed twice")
 
+    phases = _phases(top, methods)
+    results = top.get("results", str)
+    if results is not None and not results.strip():
+        top.fail("results", "must not be empty")
+    results = pathlib.Path(results) if results is not None else None
+
     budget = top.sub("budget", required=True)
     budget.check_keys(["rollouts", "grad_steps"])
     rollouts = budget.get("rollouts", int, required=True)
@@ -242,28 +257,55 @@ def load(path, root_override=None) -> Sweep:
     if not tasks.table:
         tasks.fail("", "must hold at least one task table, e.g. [tasks.\"point-mass\"]")
 
-    cells = []
+    per_task = {}
     for task in tasks.table:
         if task not in KNOWN_TASKS:
             tasks.fail(task, f"is not a task; known: {', '.join(KNOWN_TASKS)}")
         t = tasks.sub(task)
         t.check_keys(["renewal", "set"])
-        renewal = _renewal(t, global_renewal)
-        task_set = global_set + _set_args(t.sub("set"))
-        for method in methods:
-            for seed in seeds:
-                run_dir = root / task / method / f"seed-{seed}"
-                args = ["--env", task, "--method", method, "--seed", str(seed), "--out", str(run_dir),
-                        "--rollouts", str(rollouts)]
-                if grad_steps is not None:
-                    args += ["--grad-steps", str(grad_steps)]
-                if renewal is not None:
-                    args += ["--renewal", renewal]
-                args += task_set + ["--quiet"]
-                cells.append(Cell(task, method, seed, run_dir, tuple(args)))
+        per_task[task] = (_renewal(t, global_renewal), global_set + _set_args(t.sub("set")))
+
+    def cell(task, method, seed):
+        renewal, task_set = per_task[task]
+        name = pathlib.Path(task) / method / f"seed-{seed}"
+        run_dir = root / name
+        args = ["--env", task, "--method", method, "--seed", str(seed), "--out", str(run_dir),
+                "--rollouts", str(rollouts)]
+        if grad_steps is not None:
+            args += ["--grad-steps", str(grad_steps)]
+        if renewal is not None:
+            args += ["--renewal", renewal]
+        args += task_set + ["--quiet"]
+        return Cell(task, method, seed, run_dir, tuple(args), results / "runs" / name if results else None)
+
+    if phases is None:
+        cells = [cell(t, m, s) for t in per_task for m in methods for s in seeds]
+    else:
+        cells = [cell(t, m, s) for phase in phases for s in seeds for t in per_task for m in phase]
 
     return Sweep(path, name, root, tuple(cells), _evaluate(top.sub("evaluate")),
-                 _diagnose(top.sub("diagnose")), _slurm(top.sub("slurm")))
+                 _diagnose(top.sub("diagnose")), _slurm(top.sub("slurm")), results)
+
+
+def _phases(top: _Reader, methods: list[str]) -> list[list[str]] | None:
+    """The `phases` list: groups of the file's methods, each method in exactly one."""
+    phases = top.get("phases", list)
+    if phases is None:
+        return None
+    seen = []
+    for phase in phases:
+        if not isinstance(phase, list) or not phase:
+            top.fail("phases", f"holds {phase!r}; each phase is a non-empty list of methods")
+        for m in phase:
+            if m not in methods:
+                top.fail("phases", f"holds {m!r}, which `methods` does not list")
+            if m in seen:
+                top.fail("phases", f"names {m!r} twice")
+            seen.append(m)
+    missing = [m for m in methods if m not in seen]
+    if missing:
+        top.fail("phases", f"leaves out {', '.join(map(repr, missing))}; every method runs in one phase")
+    return phases
 
 
 def _evaluate(r: _Reader | None) -> Evaluate | None:
