@@ -27,12 +27,6 @@ RUN_COLUMNS = ["task", "method", "key", "value", "seed", "final_return", "best_r
                "env_frames", "learning_frames", "path"]
 
 
-def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
-    """The row with the largest evaluation return after the untrained one (the first on ties)."""
-    rows = metrics[1:] or metrics
-    return max(rows, key=lambda r: r["eval_return_mean"])
-
-
 def collect(roots: list[pathlib.Path], key: str, methods: list[str] | None = None):
     """(groups, problems): groups maps (task, method, value) to its done runs, sorted by seed; with
     `methods`, runs of other methods are left out without comment."""
@@ -76,7 +70,7 @@ def run_rows(groups, key: str) -> list[dict]:
     rows = []
     for (task, method, value), runs in groups.items():
         for r in runs:
-            b = best_row(r.metrics)
+            b = rundir.best_row(r.metrics)
             rows.append({"task": task, "method": method, "key": key, "value": value, "seed": int(r.config["seed"]),
                          "final_return": r.last["eval_return_mean"], "best_return": b["eval_return_mean"],
                          "best_env_frames": int(b["env_frames"]), "env_frames": int(r.last["env_frames"]),

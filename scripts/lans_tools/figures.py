@@ -56,9 +56,11 @@ def learning_curves(task: str, groups: dict, path) -> None:
     plt.close(fig)
 
 
-def curvature_bars(rows: list[dict], path) -> None:
+def curvature_bars(rows: list[dict], path, stuck: dict | None = None) -> None:
     """Fig. 3: per task, LANS and GRU+SAC mean curvature divided by GRU+SAC's mean, std over seeds as
-    error bars (same divisor). `rows`: task, method, values (one curvature mean per seed)."""
+    error bars (same divisor). `rows`: task, method, values (one curvature mean per seed). `stuck`: task ->
+    methods that never left the untrained return, flagged under the task's name."""
+    stuck = stuck or {}
     tasks = sorted({r["task"] for r in rows})
     methods = [m for m in ("lans", "gru_sac") if any(r["method"] == m for r in rows)]
     fig, ax = plt.subplots(figsize=(max(7, 1.8 * len(tasks) + 2), 4.8))
@@ -73,7 +75,8 @@ def curvature_bars(rows: list[dict], path) -> None:
         ax.bar(x + (j - (len(methods) - 1) / 2) * width, heights, width, yerr=errors, capsize=4,
                color=COLORS.get(method), label=method_label(method))
     ax.axhline(1.0, color="gray", lw=0.8, ls="--")
-    ax.set_xticks(x, [task_label(t) for t in tasks])
+    ax.set_xticks(x, [task_label(t) + (f"\n† {', '.join(method_label(m) for m in stuck[t])}\nnever left untrained"
+                                       if t in stuck else "") for t in tasks])
     ax.set_title("Policy curvature (Sec. 5.3)\nmean ‖Hessian of tanh(μ)‖_F over observations, "
                  "divided by GRU+SAC's mean of the task", fontsize=10)
     ax.set_ylabel("normalised curvature (GRU+SAC = 1)")
@@ -114,6 +117,37 @@ def robustness(task: str, groups: dict, path) -> None:
     ax.set_xlabel("ω, mean fraction of channels observed per step (log scale)")
     ax.set_ylabel("evaluation return per episode")
     ax.grid(alpha=0.3)
+    ax.legend(fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def overview(rows: list[dict], path) -> None:
+    """Every task's final returns by method in one panel, normalised per task as
+    (R - R_untrained) / (R_best - R_untrained); points are seeds, bars the means over seeds."""
+    df = pd.DataFrame(rows)
+    df = df[np.isfinite(df["normalised"])]
+    tasks = sorted(df["task"].unique())
+    methods = sorted(df["method"].unique(), key=method_sort_key)
+    fig, ax = plt.subplots(figsize=(max(7, 1.9 * len(tasks) + 2), 4.8))
+    width = 0.8 / max(len(methods), 1)
+    x = np.arange(len(tasks))
+    for j, method in enumerate(methods):
+        pos = x + (j - (len(methods) - 1) / 2) * width
+        color = COLORS.get(method)
+        means = [df[(df["task"] == t) & (df["method"] == method)]["normalised"].mean() for t in tasks]
+        ax.bar(pos, means, width * 0.9, color=color, alpha=0.45, label=method_label(method))
+        for p, t in zip(pos, tasks):
+            pts = df[(df["task"] == t) & (df["method"] == method)]["normalised"]
+            ax.plot(np.full(len(pts), p), pts, "o", color=color, ms=4)
+    ax.axhline(0.0, color="gray", lw=0.8)
+    ax.axhline(1.0, color="gray", lw=0.8, ls="--")
+    ax.set_xticks(x, [task_label(t) for t in tasks])
+    ax.set_ylabel("(R − R_untrained) / (R_best − R_untrained)")
+    ax.set_title("Final return per task, normalised: 0 = untrained policy, 1 = best method's mean\n"
+                 "(bars: mean over seeds; points: seeds)", fontsize=10)
+    ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

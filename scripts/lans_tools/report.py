@@ -1,8 +1,10 @@
 """lans-report: Table 1, Fig. 2, Fig. 3 and robustness plots from a tree of lans-train run directories.
 
 Rules:
-* A run directory is any directory below ROOT holding config.txt, metrics.csv or checkpoint/state.bin
-  (hidden directories such as ROOT/.lans-sweep are skipped).
+* A run directory is any directory below a ROOT holding config.txt, metrics.csv or checkpoint/state.bin
+  (hidden directories such as ROOT/.lans-sweep are skipped). Several ROOTs make one report. With
+  --study FILE (a lans-sweep file) the ROOT defaults to the study's RESULTS/runs (else its root), and
+  the table gives each group's finished seeds out of those the study plans.
 * Only *done* runs (metrics.csv's last row at config.txt's rollouts) enter Table 1 and the figures.
   Incomplete runs are listed in report.md under "Incomplete runs" with their last evaluation;
   corrupt ones (config.txt or metrics.csv unreadable) under "Corrupt run directories"; both also on
@@ -13,8 +15,22 @@ Rules:
 * Final return of a run: eval_return_mean of its last metrics row. Table 1 gives over seeds the mean,
   the sample standard deviation, a 95% percentile-bootstrap interval of the mean (stats.py, fixed
   seed) and the interquartile mean, the learning frames of the last row, and the paper's value.
+  Its `setting` column is the method's own hyperparameter as the runs used it (LANS c, DAE ν,
+  GAUSSNOISE σ), so a per-task override (the paper's c = 0.1 on Hopper) shows in the row.
+* LANS vs GRU+SAC (comparison.csv, in table1.md): per task with both, the difference of the mean final
+  returns with a 95% stratified bootstrap interval (each method's seeds resampled on their own), and the
+  probability of improvement P(LANS > GRU+SAC) over all seed pairs, ties counting one half (rliable's
+  definition), with its bootstrap interval; the same for the best return a run reached (the largest
+  evaluation after the untrained one).
+* A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
+  metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
+  GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
 * Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
   error bars the std over seeds) by the GRU+SAC mean of the same task.
+* overview.png: every task's final returns by method in one panel, each normalised as
+  (R − R_untrained) / (R_best − R_untrained): R_untrained is the mean untrained return of the task's
+  runs, R_best the best method's mean final return on the task (so the best method is at 1 and the
+  untrained policy at 0); points are seeds, bars the means.
 """
 
 from __future__ import annotations
@@ -28,17 +44,24 @@ import sys
 
 from . import figures, paper, rundir, stats
 
-TABLE_COLUMNS = ["task", "method", "seeds", "seed_list", "final_return_mean", "final_return_std",
-                 "ci95_low", "ci95_high", "final_return_iqm", "learning_frames", "rollouts",
-                 "grad_steps_per_rollout", "paper_mean", "paper_spread"]
+TABLE_COLUMNS = ["task", "method", "setting", "seeds", "seeds_planned", "seed_list", "final_return_mean",
+                 "final_return_std", "ci95_low", "ci95_high", "final_return_iqm", "per_seed",
+                 "best_return_mean", "learning_frames", "rollouts", "grad_steps_per_rollout", "paper_mean",
+                 "paper_spread"]
+COMPARISON_COLUMNS = ["task", "measure", "lans_seeds", "gru_sac_seeds", "lans_mean", "gru_sac_mean",
+                      "difference", "difference_ci95_low", "difference_ci95_high", "p_improvement",
+                      "p_improvement_ci95_low", "p_improvement_ci95_high"]
+# The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
+METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
 
 class Collected:
     """Every run directory below a root, sorted into groups and problems."""
 
-    def __init__(self, root: pathlib.Path):
-        self.root = root
-        self.runs = [rundir.inspect(p) for p in rundir.find_run_dirs(root)]
+    def __init__(self, roots: list[pathlib.Path], planned: dict | None = None):
+        self.roots = roots
+        self.planned = planned or {}  # (task, method) -> seeds the study plans
+        self.runs = [rundir.inspect(p) for root in roots for p in rundir.find_run_dirs(root)]
         self.incomplete = [r for r in self.runs if r.state in (rundir.PARTIAL, rundir.NOT_STARTED)]
         self.corrupt = [r for r in self.runs if r.state == rundir.CORRUPT]
         self.excluded = []  # (run, differing keys)
@@ -53,11 +76,35 @@ class Collected:
             self.groups[key] = sorted(keep, key=lambda r: int(r.config["seed"]))
 
     def rel(self, r) -> str:
-        """A run's path relative to the root."""
-        return str(r.path.relative_to(self.root)) or "."
+        """A run's path relative to its root (prefixed by the root with several)."""
+        for root in self.roots:
+            try:
+                rel = str(r.path.relative_to(root)) or "."
+            except ValueError:
+                continue
+            return rel if len(self.roots) == 1 else f"{root}/{rel}"
+        return str(r.path)
 
     def tasks(self) -> list[str]:
         return sorted({t for t, _ in self.groups})
+
+
+def method_setting(method: str, config: dict[str, str]) -> str:
+    """The method's own hyperparameter as a run used it, e.g. `c = 0.1`; empty for GRU+SAC."""
+    if method not in METHOD_SETTINGS or METHOD_SETTINGS[method][0] not in config:
+        return ""
+    key, symbol = METHOD_SETTINGS[method]
+    return f"{symbol} = {float(config[key]):g}"
+
+
+def finals(runs) -> list[float]:
+    """Each run's final return."""
+    return [r.last["eval_return_mean"] for r in runs]
+
+
+def bests(runs) -> list[float]:
+    """Each run's best return (the largest evaluation after the untrained one)."""
+    return [rundir.best_row(r.metrics)["eval_return_mean"] for r in runs]
 
 
 def table_rows(c: Collected) -> list[dict]:
@@ -65,14 +112,17 @@ def table_rows(c: Collected) -> list[dict]:
     ref = paper.table1()
     rows = []
     for (task, method), runs in c.groups.items():
-        finals = [r.last["eval_return_mean"] for r in runs]
+        final = finals(runs)
         frames = sorted({int(r.last["learning_frames"]) for r in runs})
-        lo, hi = stats.bootstrap_ci(finals)
+        lo, hi = stats.bootstrap_ci(final)
         p = ref.get((task, method))
-        rows.append({"task": task, "method": method, "seeds": len(runs),
+        planned = c.planned.get((task, method))
+        rows.append({"task": task, "method": method, "setting": method_setting(method, runs[0].config),
+                     "seeds": len(runs), "seeds_planned": len(planned) if planned else "",
                      "seed_list": " ".join(r.config["seed"] for r in runs),
-                     "final_return_mean": stats.mean(finals), "final_return_std": stats.std(finals),
-                     "ci95_low": lo, "ci95_high": hi, "final_return_iqm": stats.iqm(finals),
+                     "final_return_mean": stats.mean(final), "final_return_std": stats.std(final),
+                     "ci95_low": lo, "ci95_high": hi, "final_return_iqm": stats.iqm(final),
+                     "per_seed": " ".join(f"{x:.9g}" for x in final), "best_return_mean": stats.mean(bests(runs)),
                      "learning_frames": "/".join(str(f) for f in frames),
                      "rollouts": runs[0].config["rollouts"],
                      "grad_steps_per_rollout": runs[0].config.get("grad_steps_per_rollout", ""),
@@ -89,28 +139,80 @@ def fmt(x, digits=2) -> str:
     return f"{x:,.{digits}f}" if isinstance(x, float) else str(x)
 
 
-def write_table(rows: list[dict], out: pathlib.Path) -> str:
-    """Writes table1.csv and table1.md; returns the markdown table."""
-    with open(out / "table1.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, TABLE_COLUMNS, lineterminator="\n")
+def write_csv(path: pathlib.Path, columns: list[str], rows: list[dict]) -> None:
+    """A CSV of `rows` (floats in their shortest round-trip form)."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, columns, lineterminator="\n")
         w.writeheader()
         for r in rows:
             w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
-    lines = ["| task | method | seeds | final return, mean (std) | 95% CI of the mean | IQM | learning frames "
-             "| paper, mean (spread) at 400M frames |", "|---|---|---|---|---|---|---|---|"]
+
+
+def comparison_rows(c: Collected) -> list[dict]:
+    """Per task with finished LANS and GRU+SAC runs, for the final and the best return: the difference
+    of means with its stratified bootstrap interval and P(LANS > GRU+SAC) with its interval."""
+    rows = []
+    for task in c.tasks():
+        lans, base = c.groups.get((task, "lans")), c.groups.get((task, "gru_sac"))
+        if not lans or not base:
+            continue
+        for measure, get in (("final", finals), ("best", bests)):
+            x, y = get(lans), get(base)
+            diff, lo, hi = stats.difference_ci(x, y)
+            plo, phi = stats.probability_of_improvement_ci(x, y)
+            rows.append({"task": task, "measure": measure, "lans_seeds": len(x), "gru_sac_seeds": len(y),
+                         "lans_mean": stats.mean(x), "gru_sac_mean": stats.mean(y), "difference": diff,
+                         "difference_ci95_low": lo, "difference_ci95_high": hi,
+                         "p_improvement": stats.probability_of_improvement(x, y),
+                         "p_improvement_ci95_low": plo, "p_improvement_ci95_high": phi})
+    return rows
+
+
+def comparison_markdown(rows: list[dict]) -> list[str]:
+    """The LANS vs GRU+SAC table."""
+    lines = ["| task | return | seeds (LANS / GRU+SAC) | LANS − GRU+SAC | 95% CI | P(LANS > GRU+SAC) | 95% CI |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {paper.task_label(r['task'])} | {r['measure']} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
+                     f"| {fmt(r['difference'], 1)} | [{fmt(r['difference_ci95_low'], 1)}, "
+                     f"{fmt(r['difference_ci95_high'], 1)}] | {fmt(r['p_improvement'])} | "
+                     f"[{fmt(r['p_improvement_ci95_low'])}, {fmt(r['p_improvement_ci95_high'])}] |")
+    return lines
+
+
+def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None) -> str:
+    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv; returns the markdown."""
+    write_csv(out / "table1.csv", TABLE_COLUMNS, rows)
+    planned = any(r["seeds_planned"] != "" for r in rows)
+    lines = ["| task | method | setting | seeds | final return, mean (std) | 95% CI of the mean | IQM | per seed "
+             "| learning frames | paper, mean (spread) at 400M frames |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ours = f"{fmt(r['final_return_mean'])} ({fmt(r['final_return_std'])})"
         theirs = f"{fmt(r['paper_mean'], 1)} ({fmt(r['paper_spread'], 1)})" if r["paper_mean"] != "" else "–"
-        lines.append(f"| {paper.task_label(r['task'])} | {paper.method_label(r['method'])} | {r['seeds']} | {ours} "
-                     f"| [{fmt(r['ci95_low'])}, {fmt(r['ci95_high'])}] | {fmt(r['final_return_iqm'])} "
-                     f"| {r['learning_frames']} | {theirs} |")
+        seeds = f"{r['seeds']} of {r['seeds_planned']}" if planned and r["seeds_planned"] != "" else str(r["seeds"])
+        per_seed = ", ".join(f"{float(x):,.1f}" for x in r["per_seed"].split())
+        lines.append(f"| {paper.task_label(r['task'])} | {paper.method_label(r['method'])} | {r['setting'] or '–'} "
+                     f"| {seeds} | {ours} | [{fmt(r['ci95_low'])}, {fmt(r['ci95_high'])}] "
+                     f"| {fmt(r['final_return_iqm'])} | {per_seed} | {r['learning_frames']} | {theirs} |")
     text = "\n".join(lines) + "\n"
     notes = ("\nFinal return: the last evaluation of each finished run (eval_return_mean, deterministic policy, "
              "no reward scaling). std: sample standard deviation over seeds (– with one seed). 95% CI: "
              f"percentile bootstrap of the mean over seeds ({stats.BOOTSTRAP_RESAMPLES} resamples, seed "
              f"{stats.BOOTSTRAP_SEED}). IQM: mean of the middle half of the seeds (the mean below four seeds). "
              "Paper: Table 1 after 400M learning frames over five runs, in return units; its parenthesised "
-             "spread is what the paper calls the variance.\n")
+             "spread is what the paper calls the variance. setting: the method's own hyperparameter as the "
+             "runs used it (LANS c, DAE ν, GAUSSNOISE σ).\n")
+    if comparison:
+        write_csv(out / "comparison.csv", COMPARISON_COLUMNS, comparison)
+        notes += ("\n## LANS vs GRU+SAC\n\n" + "\n".join(comparison_markdown(comparison)) + "\n\n"
+                  "final: the last evaluation; best: the largest evaluation after the untrained one. LANS − GRU+SAC: "
+                  "difference of the means over seeds; its 95% CI is a stratified percentile bootstrap (each "
+                  f"method's seeds resampled on their own, {stats.BOOTSTRAP_RESAMPLES} resamples, seed "
+                  f"{stats.BOOTSTRAP_SEED}). P(LANS > GRU+SAC): the fraction of (LANS seed, GRU+SAC seed) pairs in "
+                  "which LANS scores higher, ties counting one half (rliable's probability of improvement), with "
+                  "the same bootstrap's interval. With three seeds a side there are nine pairs: P = 1 means every "
+                  "LANS seed beat every GRU+SAC seed, which three seeds can show; an interval that reaches 0.5 "
+                  "means they cannot tell the methods apart. [comparison.csv](comparison.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
 
@@ -243,9 +345,39 @@ def budget_lines(c: Collected) -> list[str]:
     return lines
 
 
-def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.stderr) -> int:
-    """Writes the whole report; returns 0, or 1 when ROOT holds no run directory at all."""
-    c = Collected(root)
+def stuck_methods(c: Collected) -> dict[str, list[str]]:
+    """task -> the methods among LANS and GRU+SAC none of whose runs left the untrained return."""
+    out = {}
+    for task in c.tasks():
+        stuck = [m for m in ("lans", "gru_sac") if c.groups.get((task, m))
+                 and not any(rundir.left_untrained(r.metrics) for r in c.groups[(task, m)])]
+        if stuck:
+            out[task] = stuck
+    return out
+
+
+def overview_rows(c: Collected) -> list[dict]:
+    """Per task and method: each seed's final return normalised by the task's untrained and best mean."""
+    rows = []
+    for task in c.tasks():
+        groups = {m: runs for (t, m), runs in c.groups.items() if t == task}
+        untrained = stats.mean([r.metrics[0]["eval_return_mean"] for runs in groups.values() for r in runs])
+        best = max(stats.mean(finals(runs)) for runs in groups.values())
+        span = best - untrained
+        for method, runs in groups.items():
+            for r in runs:
+                final = r.last["eval_return_mean"]
+                rows.append({"task": task, "method": method, "seed": int(r.config["seed"]), "final_return": final,
+                             "untrained": untrained, "best_mean": best,
+                             "normalised": (final - untrained) / span if span > 0 else math.nan})
+    return rows
+
+
+def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planned: dict | None = None) -> int:
+    """Writes the whole report; returns 0, or 1 when no ROOT holds a run directory at all."""
+    roots = [roots] if isinstance(roots, pathlib.Path) else list(roots)
+    root = roots[0] if len(roots) == 1 else " ".join(map(str, roots))
+    c = Collected(roots, planned)
     if not c.runs:
         print(f"lans-report: no run directory (config.txt / metrics.csv) below {root}", file=log)
         return 1
@@ -265,7 +397,7 @@ def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.s
     if c.groups:
         md += ["## Seeds and budgets", ""] + budget_lines(c) + [""]
         md += ["## Table 1", "", "[table1.md](table1.md), [table1.csv](table1.csv)", "",
-               write_table(table_rows(c), out)]
+               write_table(table_rows(c), out, comparison_rows(c))]
         md += ["## Fig. 2: learning curves", ""]
         for task in c.tasks():
             name = f"fig2-{task}.png"
@@ -275,20 +407,34 @@ def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.s
         write_table([], out)
         md += ["No finished run: no table and no figures.", ""]
 
+    if c.groups:
+        ov = overview_rows(c)
+        figures.overview(ov, out / "overview.png")
+        write_csv(out / "overview.csv", list(ov[0]), ov)
+        md += ["## Overview: every task's final returns", "", "![overview](overview.png) ([overview.csv](overview.csv))",
+               "", "Each point is a seed's final return normalised per task as (R − R_untrained) / (R_best − "
+               "R_untrained): R_untrained is the mean untrained return of the task's runs, R_best the best method's "
+               "mean final return there; bars are the means over seeds. A task where no method beat the untrained "
+               "policy is left out (its normalised values are not defined).", ""]
+
     diag_problems = ensure_diagnostics(c, lans_train, log)
     curv = curvature_rows(c)
+    stuck = stuck_methods(c)
     md += ["## Fig. 3: policy curvature", ""]
     if curv:
-        figures.curvature_bars(curv, out / "fig3.png")
-        with open(out / "fig3.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, list(curv[0]), lineterminator="\n")
-            w.writeheader()
-            w.writerows({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()} for r in curv)
+        figures.curvature_bars(curv, out / "fig3.png", stuck)
+        write_csv(out / "fig3.csv", list(curv[0]), curv)
         md += ["![curvature](fig3.png) ([fig3.csv](fig3.csv))", "",
                "Each bar: mean over seeds of the run's mean Frobenius norm of the Hessian of tanh(μ) with "
                "respect to the observed values (diagnostics.txt), divided by the mean of GRU+SAC on the same "
-               "task (so GRU+SAC is 1); error bars: standard deviation over seeds, divided the same way.", "",
-               "| task | method | seeds | curvature mean (std) | normalised mean (std) |", "|---|---|---|---|---|"]
+               "task (so GRU+SAC is 1); error bars: standard deviation over seeds, divided the same way.", ""]
+        if stuck:
+            md += ["Flagged (†) in the figure: tasks where a method has no run that left the untrained return (its "
+                   "best evaluation never exceeded the untrained one by twice that evaluation's spread), so the "
+                   "comparison there is between a policy that acts and one that does not: " +
+                   "; ".join(f"{paper.task_label(t)} ({', '.join(paper.method_label(m) for m in ms)})"
+                             for t, ms in stuck.items()) + ".", ""]
+        md += ["| task | method | seeds | curvature mean (std) | normalised mean (std) |", "|---|---|---|---|---|"]
         md += [f"| {r['task']} | {paper.method_label(r['method'])} | {r['seeds']} | {r['mean']:.4g} "
                f"({fmt(r['std'], 4)}) | {r['normalised_mean']:.3f} ({fmt(r['normalised_std'], 3)}) |" for r in curv]
         md.append("")
@@ -305,10 +451,7 @@ def run(root: pathlib.Path, out: pathlib.Path, lans_train: str | None, log=sys.s
     if not rob:
         md += ["No finished run has robustness.csv: no figure.", ""]
     else:
-        with open(out / "robustness.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, list(rob_rows[0]), lineterminator="\n")
-            w.writeheader()
-            w.writerows({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()} for r in rob_rows)
+        write_csv(out / "robustness.csv", list(rob_rows[0]), rob_rows)
         md += ["Points and table: mean over seeds of each run's mean return on A[ω] (lans-train evaluate), "
                "in parentheses the standard deviation over seeds (– with one seed); error bars: that standard "
                "deviation (the run's standard error with one seed); star: the synchronous task. "

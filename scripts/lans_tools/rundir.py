@@ -149,6 +149,22 @@ def inspect(path) -> RunDir:
     return RunDir(path, PARTIAL, f"last evaluation at rollout {reached} of {target}", config, metrics)
 
 
+def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
+    """The row with the largest evaluation return after the untrained one (the first on ties)."""
+    rows = metrics[1:] or metrics
+    return max(rows, key=lambda r: r["eval_return_mean"])
+
+
+def left_untrained(metrics: list[dict[str, float]]) -> bool:
+    """Whether a run's best evaluation after the untrained one exceeds the untrained return by more than
+    twice the untrained evaluation's episode spread (its eval_return_std): the run did something its
+    initial policy does not."""
+    if len(metrics) < 2:
+        return False
+    first = metrics[0]
+    return best_row(metrics)["eval_return_mean"] > first["eval_return_mean"] + 2 * first["eval_return_std"]
+
+
 def find_run_dirs(root) -> list[pathlib.Path]:
     """Every directory below `root` (itself included) holding config.txt or metrics.csv, sorted."""
     root = pathlib.Path(root)

@@ -17,6 +17,7 @@ TINY = """\
 root = "{root}"
 methods = ["lans", "gru_sac"]
 seeds = [{seeds}]
+{top}
 [budget]
 rollouts = {rollouts}
 grad_steps = 5
@@ -48,9 +49,9 @@ class RealRuns(unittest.TestCase):
     def tearDownClass(cls):
         cls.tmp.cleanup()
 
-    def sweep(self, name, rollouts=3, seeds="1, 2", extra=""):
+    def sweep(self, name, rollouts=3, seeds="1, 2", extra="", top=""):
         path = self.dir / f"{name}.toml"
-        path.write_text(TINY.format(root=self.dir / name, rollouts=rollouts, seeds=seeds, extra=extra))
+        path.write_text(TINY.format(root=self.dir / name, rollouts=rollouts, seeds=seeds, extra=extra, top=top))
         return path
 
     def run_sweep(self, path, lans_train=None, *more):
@@ -170,6 +171,79 @@ class RealRuns(unittest.TestCase):
         log = (cell / "lans-train.stdout.log").read_text()
         self.assertEqual(log.count(" train: "), 2, log)  # the killed attempt's log was kept
         self.assertIn("resuming", (cell / "lans-train.stderr.log").read_text())
+
+    def test_parallel_cells_give_the_serial_numbers_and_commit_their_results(self):
+        extra = '[evaluate]\nomegas = [0.3]\nepisodes = 2\n[diagnose]\nobservations = 20\n'
+        serial = self.sweep("serial", extra=extra)
+        self.assertEqual(self.run_sweep(serial).returncode, 0)
+        side = self.sweep("side", extra=extra, top=f'results = "{self.dir / "side-results"}"')
+        r = self.run_sweep(side, None, "--parallel", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("2 at a time with 1 thread(s) each", r.stderr)
+        self.assertRegex(r.stderr, r"running point-mass/\w+/seed-\d \w+, point-mass/\w+/seed-\d \w+")
+        committed = self.dir / "side-results" / "runs"
+        for cell in ("point-mass/lans/seed-1", "point-mass/lans/seed-2", "point-mass/gru_sac/seed-1",
+                     "point-mass/gru_sac/seed-2"):
+            a, b, c = self.dir / "serial" / cell, self.dir / "side" / cell, committed / cell
+            self.assertEqual(metrics_without_wall_time(a / "metrics.csv"), metrics_without_wall_time(b / "metrics.csv"))
+            for name in ("config.txt", "metrics.csv", "robustness.csv"):
+                self.assertEqual((c / name).read_bytes(), (b / name).read_bytes(), f"{cell} {name}")
+            self.assertEqual((a / "robustness.csv").read_text(), (b / "robustness.csv").read_text(), cell)
+            self.assertTrue((c / "diagnostics.txt").read_text().startswith(f"diagnostics of {cell}, 20 observations"))
+        status = (self.dir / "side-results" / "status.md").read_text()
+        self.assertIn("4 cells, 4 done", status)
+        self.assertEqual(status.count("| done |"), 4)
+        # A new machine: only the committed results. Nothing runs (the stub would fail), status says so.
+        import shutil
+        shutil.rmtree(self.dir / "side")
+        stub = self.dir / "never-called"
+        stub.write_text("#!/bin/sh\nexit 9\n")
+        stub.chmod(0o755)
+        again = self.run_sweep(side, stub, "--parallel", "2")
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn("nothing to do", again.stderr)
+        self.assertTrue(all(l.startswith("committed") for l in self.status(side).values()), self.status(side))
+        # A committed copy made under another configuration is refused, naming the key and both values.
+        conf = committed / "point-mass/gru_sac/seed-2/config.txt"
+        conf.write_text(conf.read_text().replace("rollouts = 3", "rollouts = 4"))
+        refused = self.run_sweep(side, stub)
+        self.assertEqual(refused.returncode, 2, refused.stderr)
+        self.assertIn("point-mass/gru_sac/seed-2", refused.stderr)
+        self.assertIn("rollouts = 4 where the sweep file gives 3", refused.stderr)
+        self.assertIn("conflict", self.status(side)["point-mass/gru_sac/seed-2"])
+        # Without its robustness.csv a committed cell is not finished: it runs again, locally.
+        conf.write_text(conf.read_text().replace("rollouts = 4", "rollouts = 3"))
+        (committed / "point-mass/gru_sac/seed-2/robustness.csv").unlink()
+        rerun = self.run_sweep(side, None, "--parallel", "2")
+        self.assertEqual(rerun.returncode, 0, rerun.stderr)
+        self.assertIn("1 of 4 cells", rerun.stderr)
+        self.assertTrue((committed / "point-mass/gru_sac/seed-2/robustness.csv").exists())
+
+    def test_sigterm_stops_parallel_cells_and_they_resume_to_the_same_csv(self):
+        path = self.sweep("term", rollouts=60)
+        p = subprocess.Popen([synth.PYTHON, synth.SWEEP, "run", str(path), "--lans-train", self.lans_train,
+                              "--parallel", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        cells = [self.dir / "term/point-mass/lans" / f"seed-{s}" for s in (1, 2)]
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if all((c / "checkpoint/state.bin").exists() and len(metrics_without_wall_time(c / "metrics.csv")) > 3
+                   for c in cells):
+                break
+            time.sleep(0.01)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=60)
+        self.assertEqual(p.returncode, 75, err)
+        self.assertIn("every running cell checkpointed", err)
+        for c in cells:
+            self.assertIn("stopped cleanly on SIGTERM", (c / "lans-train.stderr.log").read_text())
+        r = self.run_sweep(path, None, "--parallel", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for seed, c in zip((1, 2), cells):
+            ref = self.dir / f"term-reference-{seed}"
+            subprocess.run([self.lans_train, "--env", "point-mass", "--method", "lans", "--seed", str(seed), "--out",
+                            str(ref), "--rollouts", "60", "--grad-steps", "5", "--set", "eval_every=5", "--set",
+                            "eval_episodes=2", "--quiet"], check=True, capture_output=True, timeout=120)
+            self.assertEqual(metrics_without_wall_time(c / "metrics.csv"), metrics_without_wall_time(ref / "metrics.csv"))
 
     def test_run_dead_before_first_checkpoint_restarts(self):
         path = self.sweep("stale", seeds="1")

@@ -23,6 +23,24 @@ def independent_bootstrap(xs, resamples=20000, seed=99):
     return means[int(0.025 * resamples)], means[int(0.975 * resamples) - 1]
 
 
+def independent_difference_ci(xs, ys, resamples=20000, seed=98):
+    """Stratified percentile bootstrap of mean(xs) - mean(ys) with Python's random module."""
+    rng = random.Random(seed)
+    d = sorted(statistics.fmean(rng.choices(xs, k=len(xs))) - statistics.fmean(rng.choices(ys, k=len(ys)))
+               for _ in range(resamples))
+    return d[int(0.025 * resamples)], d[int(0.975 * resamples) - 1]
+
+
+def pairs_probability(xs, ys):
+    """P(X > Y) by counting the pairs, ties one half."""
+    wins = sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in xs for y in ys)
+    return wins / (len(xs) * len(ys))
+
+
+def best_after_untrained(run_dir):
+    return max(float(r["eval_return_mean"]) for r in synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:])
+
+
 class SyntheticReport(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -91,7 +109,7 @@ class SyntheticReport(unittest.TestCase):
         for row in self.table:
             self.assertEqual((float(row["paper_mean"]), float(row["paper_spread"])),
                              ref[(row["task"], row["method"])])
-        self.assertIn("| Async-Hopper | LANS | 5 |", (self.out / "table1.md").read_text())
+        self.assertIn("| Async-Hopper | LANS | c = 0.5 | 5 |", (self.out / "table1.md").read_text())
 
     def test_deterministic(self):
         again = pathlib.Path(self.tmp.name) / "again"
@@ -153,6 +171,110 @@ class SyntheticReport(unittest.TestCase):
             self.assertGreater(synth.fraction_near(flat, (255, 127, 14), 20), 1e-4, name)
             if not name.startswith("fig3"):
                 self.assertGreater(synth.fraction_near(flat, (44, 160, 44), 20), 1e-4, name)  # DAE
+
+    def test_lans_against_gru_sac(self):
+        rows = synth.read_csv(self.out / "comparison.csv")
+        self.assertEqual(len(rows), 2 * len(TASKS))
+        for row in rows:
+            task, measure = row["task"], row["measure"]
+            get = synth.final_return if measure == "final" else best_after_untrained
+            x = [get(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [get(self.root / task / "gru_sac" / f"seed-{s}") for s in SEEDS]
+            diff = statistics.fmean(x) - statistics.fmean(y)
+            self.assertAlmostEqual(float(row["difference"]), diff, delta=1e-9)
+            self.assertAlmostEqual(float(row["p_improvement"]), pairs_probability(x, y), delta=1e-12)
+            lo, hi = float(row["difference_ci95_low"]), float(row["difference_ci95_high"])
+            self.assertLess(lo, diff)
+            self.assertLess(diff, hi)
+            ilo, ihi = independent_difference_ci(x, y)
+            # Two bootstraps of 10,000 and 20,000 resamples: their 2.5% quantiles differ by Monte-Carlo
+            # error, about 1% of the interval's width here; 4% leaves room without hiding a wrong method.
+            self.assertAlmostEqual(lo, ilo, delta=0.04 * (ihi - ilo))
+            self.assertAlmostEqual(hi, ihi, delta=0.04 * (ihi - ilo))
+            plo, phi = float(row["p_improvement_ci95_low"]), float(row["p_improvement_ci95_high"])
+            self.assertLessEqual(plo, float(row["p_improvement"]))
+            self.assertLessEqual(float(row["p_improvement"]), phi)
+            self.assertTrue(0 <= plo <= phi <= 1)
+        text = (self.out / "table1.md").read_text()
+        self.assertIn("## LANS vs GRU+SAC", text)
+        self.assertIn("| Async-Hopper | best | 5 / 5 |", text)
+
+    def test_overview_normalised_per_task(self):
+        rows = synth.read_csv(self.out / "overview.csv")
+        self.assertEqual(len(rows), len(TASKS) * len(METHODS) * len(SEEDS))
+        defined = 0
+        for task in TASKS:
+            mine = [r for r in rows if r["task"] == task]
+            untrained = statistics.fmean(float(synth.read_csv(self.root / task / m / f"seed-{s}/metrics.csv")[0]
+                                               ["eval_return_mean"]) for m in METHODS for s in SEEDS)
+            best = max(statistics.fmean(synth.final_return(self.root / task / m / f"seed-{s}") for s in SEEDS)
+                       for m in METHODS)
+            if best <= untrained:  # no method beat the untrained policy: not defined, left out of the figure
+                self.assertTrue(all(math.isnan(float(r["normalised"])) for r in mine), task)
+                continue
+            defined += 1
+            for r in mine:
+                want = (synth.final_return(self.root / task / r["method"] / f"seed-{r['seed']}") - untrained) / (best - untrained)
+                self.assertAlmostEqual(float(r["normalised"]), want, delta=1e-9)
+            means = [statistics.fmean(float(r["normalised"]) for r in mine if r["method"] == m) for m in METHODS]
+            self.assertAlmostEqual(max(means), 1.0, delta=1e-9)  # the best method sits at 1
+        self.assertGreaterEqual(defined, 1)  # the synthetic data must exercise the normalisation
+        h, w, colours, flat = synth.png_stats(self.out / "overview.png")
+        self.assertGreater(colours, 50)
+        self.assertGreater(synth.fraction_near(flat, (31, 119, 180), 20), 1e-4)
+        self.assertIn("(overview.png)", self.md)
+
+    def test_per_seed_and_setting_columns(self):
+        for row in self.table:
+            finals = [synth.final_return(self.root / row["task"] / row["method"] / f"seed-{s}") for s in SEEDS]
+            self.assertEqual([float(x) for x in row["per_seed"].split()], finals)
+            self.assertEqual(row["setting"], "c = 0.5" if row["method"] == "lans" else "")
+
+    def test_stuck_method_flagged_in_fig3(self):
+        tmp = pathlib.Path(self.tmp.name)
+        root = tmp / "stuck"
+        for method in ("lans", "gru_sac"):
+            for seed in (1, 2):
+                d = root / "async-ant" / method / f"seed-{seed}"
+                synth.write_run(d, env="async-ant", method=method, seed=seed, rng_seed=seed, curvature=0.1 * seed)
+                if method == "gru_sac":  # every evaluation below the untrained one
+                    lines = (d / "metrics.csv").read_text().splitlines()
+                    first = lines[1].split(",")
+                    first[4], first[5] = "5000", "1"
+                    lines[1] = ",".join(first)
+                    (d / "metrics.csv").write_text("\n".join(lines) + "\n")
+        out = tmp / "stuck-out"
+        r = synth.run([synth.REPORT, str(root), "--out", str(out)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = (out / "report.md").read_text()
+        self.assertIn("Flagged (†)", md)
+        self.assertIn("Async-Ant (GRU+SAC)", md)
+        self.assertNotIn("Flagged (†)", self.md)  # the synthetic runs all rise above their first evaluation
+
+    def test_several_roots_and_a_study(self):
+        tmp = pathlib.Path(self.tmp.name)
+        a, b = tmp / "root-a", tmp / "root-b"
+        synth.write_run(a / "async-hopper/lans/seed-1", env="async-hopper", seed=1, rng_seed=1)
+        synth.write_run(b / "async-hopper/lans/seed-2", env="async-hopper", seed=2, rng_seed=2)
+        out = tmp / "two-roots"
+        r = synth.run([synth.REPORT, str(a), str(b), "--out", str(out)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        row = synth.read_csv(out / "table1.csv")[0]
+        self.assertEqual(row["seed_list"], "1 2")
+        self.assertEqual(row["seeds_planned"], "")
+        study = tmp / "study.toml"
+        study.write_text(f'root = "{tmp / "nowhere"}"\nresults = "{tmp / "res"}"\nmethods = ["lans"]\n'
+                         'seeds = [1, 2, 3]\n[budget]\nrollouts = 8\n[tasks."async-hopper"]\n')
+        synth.write_run(tmp / "res/runs/async-hopper/lans/seed-3", env="async-hopper", seed=3, rng_seed=3)
+        out = tmp / "study-out"
+        r = synth.run([synth.REPORT, "--study", str(study), "--out", str(out)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        row = synth.read_csv(out / "table1.csv")[0]
+        self.assertEqual((row["seed_list"], row["seeds_planned"]), ("3", "3"))
+        self.assertIn("| 1 of 3 |", (out / "table1.md").read_text())
+        bad = synth.run([synth.REPORT, "--study", str(tmp / "absent.toml"), "--out", str(out)])
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("absent.toml", bad.stderr)
 
     def test_missing_diagnostics_listed(self):
         tmp = pathlib.Path(self.tmp.name)

@@ -149,6 +149,54 @@ class SweepFiles(unittest.TestCase):
                        "--lans-train", str(stub)])
         self.assertIn("#SBATCH --array=0-6%1", r.stdout)
 
+    def test_phases_order_the_cells(self):
+        import sys
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import sweepfile
+        text = GOOD.replace('methods = ["lans", "gru_sac"]', 'methods = ["lans", "gru_sac", "dae"]\n'
+                            'phases = [["lans", "gru_sac"], ["dae"]]')
+        sweep = sweepfile.load(self.sweep_file(text))
+        names = [c.name for c in sweep.cells]
+        # Phase by phase; within a phase seed by seed, then task, then method.
+        self.assertEqual(names[:4], ["async-hopper/lans/seed-1", "async-hopper/gru_sac/seed-1",
+                                     "point-mass/lans/seed-1", "point-mass/gru_sac/seed-1"])
+        self.assertEqual(names[4], "async-hopper/lans/seed-2")
+        self.assertTrue(all("/dae/" in n for n in names[8:]))
+        self.assertEqual(len(names), 12)
+        self.assertEqual(sorted(names), sorted(c.name for c in sweepfile.load(self.sweep_file(
+            GOOD.replace('methods = ["lans", "gru_sac"]', 'methods = ["lans", "gru_sac", "dae"]'), "plain.toml")).cells))
+        for phases, problem in (('[["lans"], ["gru_sac", "lans"]]', "twice"), ('[["lans"]]', "leaves out 'gru_sac'"),
+                                ('[["lans", "sac"], ["gru_sac"]]', "'sac'"), ('[[], ["lans", "gru_sac"]]', "non-empty"),
+                                ('["lans"]', "'lans'")):
+            with self.subTest(phases=phases):
+                path = self.sweep_file(GOOD.replace("seeds = [1, 2]", f"seeds = [1, 2]\nphases = {phases}"), "bad.toml")
+                r = synth.run([synth.SWEEP, "status", str(path)])
+                self.assertEqual(r.returncode, 2, r.stdout)
+                self.assertIn("`phases`", r.stderr)
+                self.assertIn(problem, r.stderr)
+
+    def test_committed_cell_counts_and_status_md(self):
+        results = self.dir / "results"
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", "")
+                               .replace('renewal = "gamma"', f'renewal = "gamma"\nresults = "{results}"'))
+        synth.write_run(results / "runs/async-hopper/lans/seed-1", env="async-hopper", seed=1, rollouts=8,
+                        extra={"lans_c": "0.10000000000000001", "grad_steps_per_rollout": 10})
+        st = self.status(path)
+        self.assertTrue(st["async-hopper/lans/seed-1"].startswith("committed"), st)
+        self.assertTrue(st["async-hopper/lans/seed-2"].startswith("not started"))
+        # Another lans_c than the sweep file's (0.1 on Hopper) is a conflict, named with both values.
+        (results / "runs/async-hopper/lans/seed-1/config.txt").write_text(
+            (results / "runs/async-hopper/lans/seed-1/config.txt").read_text().replace("0.10000000000000001", "0.5"))
+        line = self.status(path)["async-hopper/lans/seed-1"]
+        self.assertTrue(line.startswith("conflict"), line)
+        self.assertIn("lans_c = 0.5 where the sweep file gives 0.1", line)
+        r = synth.run([synth.SWEEP, "collect", str(path)])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("conflict, not copied: async-hopper/lans/seed-1", r.stderr)
+        status = (results / "status.md").read_text()
+        self.assertIn("| 1 | async-hopper/lans/seed-1 | conflict |", status)
+        self.assertIn("8 cells", status)
+
     def test_root_override_and_help(self):
         path = self.sweep_file(GOOD)
         other = self.dir / "elsewhere"
