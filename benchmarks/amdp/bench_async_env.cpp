@@ -30,10 +30,11 @@ void wrapped(benchmark::State& state) {
   lans::rng g(1);
   amdp.reset(g);
   Eigen::Matrix<double, 1, 1> a(0.3);
-  Eigen::Matrix<float, decltype(amdp)::input_dim, 1> x;
+  const lans::encoding_for<decltype(amdp)> enc;
+  Eigen::Matrix<float, enc.dim, 1> x;
   for (auto _ : state) {
     auto r = amdp.step(a);
-    amdp.encoding().encode(r.observation, x);
+    enc.encode(r.observation, x);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(x);
     a[0] = -a[0];

@@ -1,8 +1,9 @@
 // The matrix work of one recurrent SAC gradient step at the paper's shape, as the PyTorch reference
-// (gru_sac_step.py) performs it: actor forward, twin target critics, twin critic forward+backward and
-// Adam, twin frozen critics (input gradient only) for the actor loss, actor backward and Adam, the
-// entropy temperature, Polyak averaging. The loss arithmetic is the real SAC arithmetic; the training
-// issue owns the production version.
+// performs it (its gru_sac_step.py is outside material, not in this repository: benchmarks/nn/README.md
+// and compare_torch.py say how to run it): actor forward, twin target critics, twin critic
+// forward+backward and Adam, twin frozen critics (input gradient only) for the actor loss, actor
+// backward and Adam, the entropy temperature, Polyak averaging. The loss arithmetic is the real SAC
+// arithmetic; the production step is lans::sac::agent::update (include/lans/sac/agent.hpp).
 #pragma once
 
 #include <array>
@@ -73,7 +74,8 @@ struct sac_step_work {
     mask = row_mask<float>::Ones(N);
   }
 
-  // SAC targets y_t = rs r_t + g (1 - d_t) (min Q'_{t+1} - alpha logp_{t+1}), t < L-1 (App. B / NOTES 11).
+  // SAC targets y_t = rs r_t + g (1 - d_t) (min Q'_{t+1} - alpha logp_{t+1}), t < L-1 (App. B,
+  // docs/paper-readings.md §11).
   void targets(float alpha) {
     y.setZero(N);
     const Eigen::Index M = N - B;

@@ -17,6 +17,7 @@
 
 #include <lans_mujoco/half_cheetah.hpp>
 
+#include "lans/data/input_encoding.hpp"
 #include "lans/sac/agent.hpp"
 #include "lans/sac/checkpoint.hpp"
 #include "lans/sac/replay.hpp"
@@ -32,7 +33,8 @@ using spec = lans::sac::default_spec;
 // What save_checkpoint needs of a trainer: the real agent and replay, a TRNR-sized state record.
 struct bench_trainer {
   using replay_type = lans::sac::sequence_replay<space, act_dim, history>;
-  lans::sac::agent<spec> agent{input_dim, act_dim, 7, lans::sac::train_config::from_spec<spec>()};
+  lans::sac::agent<spec> agent{lans::input_encoding<space, act_dim, history>().layout(), 7,
+                               lans::sac::train_config::from_spec<spec>()};
   replay_type rep;
   explicit bench_trainer(std::int64_t capacity) : rep(capacity) {}
   void save_state(std::ostream& os) const {
@@ -97,7 +99,8 @@ void gradient_step(benchmark::State& state) {
                                          terminated, mask;
   terminated.setZero(n);
   mask.setOnes(n);
-  lans::sac::agent<spec> a(input_dim, act_dim, 7, lans::sac::train_config::from_spec<spec>());
+  lans::sac::agent<spec> a(lans::input_encoding<space, act_dim, history>().layout(), 7,
+                           lans::sac::train_config::from_spec<spec>());
   a.update(obs, actions, rewards, terminated, mask, 32, g);  // warm-up
   for (auto _ : state) benchmark::DoNotOptimize(a.update(obs, actions, rewards, terminated, mask, 32, g));
 }

@@ -9,6 +9,7 @@
 
 #include "lans/data/input_encoding.hpp"
 #include "lans/noise/lans_masking.hpp"
+#include "lans/renewal/discrete_gamma.hpp"
 #include "lans/sac/agent.hpp"
 #include "lans/sac/replay.hpp"
 #include "lans/space/signaled_space.hpp"
@@ -44,7 +45,7 @@ lans::sac::train_config config(lans::sac::critic_memory_mode m) {
 
 void run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
   const batch_data d;
-  lans::sac::agent<> a(obs_dim, act_dim, 7, config(m));
+  lans::sac::agent<> a(lans::input_layout::flat(obs_dim, act_dim), 7, config(m));
   lans::rng g(3);
   for (int k = 0; k < 2; ++k) a.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, g);  // warm-up
   for (auto _ : state) {
@@ -70,8 +71,10 @@ BENCHMARK(sac_update_sampled)->Unit(benchmark::kMillisecond)->UseRealTime()->Min
 // the time reported is that of one pair, the counters split it.
 void sac_update_alternating(benchmark::State& state) {
   const batch_data d;
-  lans::sac::agent<> r(obs_dim, act_dim, 7, config(lans::sac::critic_memory_mode::replayed));
-  lans::sac::agent<> s(obs_dim, act_dim, 7, config(lans::sac::critic_memory_mode::sampled));
+  lans::sac::agent<> r(lans::input_layout::flat(obs_dim, act_dim), 7,
+                       config(lans::sac::critic_memory_mode::replayed));
+  lans::sac::agent<> s(lans::input_layout::flat(obs_dim, act_dim), 7,
+                       config(lans::sac::critic_memory_mode::sampled));
   lans::rng gr(3), gs(3);
   for (int k = 0; k < 2; ++k) {
     r.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, gr);
@@ -116,9 +119,16 @@ void data_path(benchmark::State& state) {
   lans::nn::matrix<float> input;
   const lans::lans_masking noise(0.5);
   const lans::input_encoding<ant_space, 8, 1> encoding;
+  // The paper's interval law on every channel, for what lies before an episode (never reached here:
+  // the rollouts start with every channel read).
+  struct paper_law {
+    [[nodiscard]] int sample_interval(int, lans::rng& r) const {
+      return lans::renewal::discrete_gamma::paper().sample_interval(r);
+    }
+  } law;
   for (auto _ : state) {
     rep.sample(B, Lw - 1, 0, g, b);
-    noise.apply(b.obs, g);
+    noise.apply(b.obs, g, lans::sac::replay_window_history(b, law));
     input.resize(ant_space::dim + ant_space::n_channels + 8, b.obs.imputed.cols());
     encoding.encode(b.obs, b.history, input);
     benchmark::DoNotOptimize(input.data());

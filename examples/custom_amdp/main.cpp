@@ -76,7 +76,7 @@ int main() {
     }
   }
   std::printf("custom AMDP: %d channels, network input of %d values\n", decltype(amdp)::n_channels,
-              decltype(amdp)::input_dim);
+              lans::encoding_for<decltype(amdp)>::dim);
   std::printf("  thermometer rate: exact %.4f, measured %.4f\n", amdp.rates()[0],
               double(received[0]) / steps);
   std::printf("  IMU rate:         exact %.4f, measured %.4f\n", amdp.rates()[1],

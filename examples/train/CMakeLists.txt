@@ -18,6 +18,10 @@ if(LANS_BUILD_TESTS)
   # Clean stops (SIGTERM, SIGINT, --time-limit), divergence and extension.
   add_test(NAME program_stop COMMAND bash ${_program_tests}/program_stop.sh $<TARGET_FILE:lans-train>
                                      ${CMAKE_CURRENT_BINARY_DIR}/test_stop)
+  # fit-renewal (issue 18): a generated log's laws round-trip through the --renewal string; bad logs exit 2.
+  add_test(NAME program_fit_renewal COMMAND bash ${_program_tests}/program_fit_renewal.sh $<TARGET_FILE:lans-train>
+                                            ${CMAKE_CURRENT_BINARY_DIR}/test_fit_renewal)
+  set_tests_properties(program_fit_renewal PROPERTIES LABELS "program" TIMEOUT 300)
   set_tests_properties(program_resume PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_stop PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_bad_input PROPERTIES LABELS "program" TIMEOUT 300)

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "fit_renewal_command.hpp"
 #include "run_dir.hpp"
 
 #ifdef LANS_TRAIN_WITH_MUJOCO
@@ -423,13 +424,14 @@ int train(const options& opts, Task task) {
   return exit_ok;
 }
 
-// The agent of a saved run (networks only: the replay stays on disk).
+// The agent of a saved run (networks only: the replay stays on disk), refused when its input does not
+// fit the AMDP.
 template <class Spec, class Amdp>
 lans::sac::agent<Spec> saved_agent(const run_config& rc, const fs::path& dir) {
   const fs::path ckpt = dir / "checkpoint";
   if (!lans::sac::checkpoint_exists(ckpt))
     throw usage_error("run directory " + dir.string() + " has no checkpoint (checkpoint/state.bin)");
-  lans::sac::agent<Spec> a(Amdp::input_dim, Amdp::action_dim, rc.o.seed, rc.train);
+  lans::sac::agent<Spec> a(lans::encoding_for<Amdp>(rc.train.delta_scale).layout(), rc.o.seed, rc.train);
   lans::sac::load_agent(ckpt, a);
   return a;
 }
@@ -449,10 +451,12 @@ int diagnose(const options& opts, const diagnose_options& d, Task task) {
     throw usage_error("--coords = \"" + d.coords + "\" is unknown; known: values, all");
   const fs::path dir = rc.o.out;
   const auto agent = saved_agent<Spec, amdp_t>(rc, dir);
+  const auto policy = lans::policy_for<amdp_t>(agent.actor(), agent.layout());
   const auto& pi = agent.actor();
   using T = float;
   lans::rng g(d.seed);
-  const auto rec = lans::analysis::record_inputs(pi, amdp, d.observations, rc.train.max_rollout_frames, g);
+  const auto rec =
+      lans::analysis::record_inputs(policy, amdp, d.observations, rc.train.max_rollout_frames, g);
   std::ostringstream report;
   report << "diagnostics of " << dir.string() << ", " << rec.samples.size()
          << " observations of the deterministic policy\n";
@@ -470,7 +474,7 @@ int diagnose(const options& opts, const diagnose_options& d, Task task) {
     lans::analysis::penalty_options po;
     po.samples = d.samples;
     const auto p = lans::analysis::lans_step_penalty(pi, rec.samples, rec.masked, rc.noise.lans_c,
-                                                     amdp.encoding().groups(), g, po);
+                                                     policy.encoding().groups(), g, po);
     report << "Prop. 2 (one-step LANS noise, c = " << rc.noise.lans_c << "): Var[pi(o*)] = " << p.variance
            << " ± " << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), "
            << p.trace_sampled << " (sampled covariance); ratio " << p.ratio_model() << "\n";
@@ -498,6 +502,7 @@ int evaluate(const options& opts, const evaluate_options& ev, Task task) {
   }
   const fs::path dir = rc.o.out;
   const auto agent = saved_agent<Spec, amdp_t>(rc, dir);
+  const auto policy = lans::policy_for<amdp_t>(agent.actor(), agent.layout());
   std::string csv = "kind,omega,mean,std,stderr,episodes\n";
   auto row = [&](const char* kind, double w, const lans::eval_result& r) {
     char buf[256];
@@ -513,13 +518,12 @@ int evaluate(const options& opts, const evaluate_options& ev, Task task) {
     auto noisier = lans::at_omega(target, w);  // refuses ω above the target's, naming it
     lans::rng g(ev.seed);
     row("omega", noisier.omega(),
-        lans::evaluate(agent.actor(), noisier, ev.episodes, rc.train.max_rollout_frames, g));
+        lans::evaluate(policy, noisier, ev.episodes, rc.train.max_rollout_frames, g));
   }
   if (ev.sync) {
     amdp_t sync = make_amdp(std::move(task), "always");
     lans::rng g(ev.seed);
-    row("sync", sync.omega(),
-        lans::evaluate(agent.actor(), sync, ev.episodes, rc.train.max_rollout_frames, g));
+    row("sync", sync.omega(), lans::evaluate(policy, sync, ev.episodes, rc.train.max_rollout_frames, g));
   }
   lans::write_file_atomically(dir / "robustness.csv", csv);
   std::printf("wrote %s\n", (dir / "robustness.csv").string().c_str());
@@ -568,7 +572,7 @@ void estimate_task(const std::string& name, Task task, const fs::path& scratch) 
   tr.run_rollout();
   lans::rng g(2);
   auto t0 = clock::now();
-  const auto r = lans::collect_rollout(amdp, tr.learner().actor(), g, cfg.max_rollout_frames);
+  const auto r = lans::collect_rollout(amdp, tr.policy(), g, cfg.max_rollout_frames);
   const double env_step = secs(t0) / r.transitions();
   tr.train_step();  // warm-up: first-touch allocations
   std::vector<double> steps;
@@ -700,12 +704,15 @@ int main(int argc, char** argv) {
                  "also evaluate on the synchronous task (every channel read every step)");
   eval->add_option("--episodes", eopt.episodes, "deterministic episodes per omega");
   eval->add_option("--seed", eopt.seed, "seed of the evaluation episodes (the same for every omega)");
+  lans_train::fit_renewal_options fopt;
+  auto* fit_renewal = lans_train::add_fit_renewal_command(app, fopt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
+    if (fit_renewal->parsed()) return lans_train::run_fit_renewal(fopt);
     if (diag->parsed()) {
       const options so = saved_run(run);
       return with_env(so, [&](auto spec, auto task) {

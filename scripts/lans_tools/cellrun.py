@@ -140,6 +140,17 @@ def check_committed(sweep: Sweep) -> list[str]:
             for state, why in [committed_state(sweep, cell)] if state == "conflict"]
 
 
+def refuse_conflicts(sweep: Sweep, stream) -> bool:
+    """Prints the committed cells that disagree with the sweep file and returns True if there are any."""
+    conflicts = check_committed(sweep)
+    if conflicts:
+        print(f"lans-sweep: {len(conflicts)} committed cell(s) of {sweep.results} disagree with {sweep.path}; "
+              "move them away or fix the sweep file:", file=stream)
+        for c in conflicts:
+            print(f"  {c}", file=stream)
+    return bool(conflicts)
+
+
 def collect(sweep: Sweep, cell: Cell) -> bool:
     """Copies a complete cell's results into RESULTS/runs/<cell>; returns whether it copied anything.
 

@@ -144,11 +144,15 @@ def overview(rows: list[dict], path) -> None:
     ax.axhline(0.0, color="gray", lw=0.8)
     ax.axhline(1.0, color="gray", lw=0.8, ls="--")
     ax.set_xticks(x, [task_label(t) for t in tasks])
+    if not tasks:
+        ax.text(0.5, 0.5, "no task yet where a method's mean final return\nis above the untrained policy's",
+                ha="center", va="center", transform=ax.transAxes)
     ax.set_ylabel("(R − R_untrained) / (R_best − R_untrained)")
     ax.set_title("Final return per task, normalised: 0 = untrained policy, 1 = best method's mean\n"
                  "(bars: mean over seeds; points: seeds)", fontsize=10)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=9)
+    if methods:
+        ax.legend(fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

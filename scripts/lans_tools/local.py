@@ -149,12 +149,7 @@ def threads_per_cell(parallel: int) -> int:
 def run(sweep: Sweep, lans_train: str, parallel: int = 1, stream=sys.stderr) -> int:
     """Runs every unfinished step of every cell, `parallel` cells at a time; returns 0, 1 (some step
     failed), 2 (a committed copy conflicts with the sweep file) or 75 (interrupted)."""
-    conflicts = cellrun.check_committed(sweep)
-    if conflicts:
-        print(f"lans-sweep: {len(conflicts)} committed cell(s) of {sweep.results} disagree with {sweep.path}; "
-              "move them away or fix the sweep file:", file=stream)
-        for c in conflicts:
-            print(f"  {c}", file=stream)
+    if cellrun.refuse_conflicts(sweep, stream):
         return 2
     collect_all(sweep, stream)
     todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c))]

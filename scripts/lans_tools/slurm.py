@@ -164,12 +164,7 @@ def submit(sweep: Sweep, lans_train: str, dry_run: bool, out) -> int:
     """Writes the array script of the unfinished cells and submits it (or prints it with dry_run).
     Cells finished in the sweep's `results` are left out; a conflicting copy there refuses (status 2).
     Copying finished cells into `results` is `lans-sweep collect` (or the next `run`)."""
-    conflicts = cellrun.check_committed(sweep)
-    if conflicts:
-        print(f"lans-sweep: {len(conflicts)} committed cell(s) of {sweep.results} disagree with {sweep.path}; "
-              "move them away or fix the sweep file:", file=out)
-        for c in conflicts:
-            print(f"  {c}", file=out)
+    if cellrun.refuse_conflicts(sweep, out):
         return 2
     if sweep.results is not None and not dry_run:
         from . import local

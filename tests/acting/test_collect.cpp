@@ -13,11 +13,13 @@
 namespace {
 using env_t = lans::point_mass<double>;
 using amdp_t = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
+using enc_t = lans::encoding_for<amdp_t>;
 amdp_t target(int steps) { return amdp_t(env_t(steps), lans::renewal::discrete_gamma::paper()); }
 }  // namespace
 
 TEST_CASE("collect_rollout: records the observations, actions and rewards the AMDP produced") {
-  const lans_test::small_actor pi(amdp_t::input_dim, 1, 2);
+  const lans_test::small_actor actor(enc_t::dim, 1, 2);
+  const lans::encoded_policy pi(actor, enc_t{});
   auto a = target(50);
   lans::rng g(4);
   const auto r = lans::collect_rollout(a, pi, g, 30);
@@ -33,7 +35,7 @@ TEST_CASE("collect_rollout: records the observations, actions and rewards the AM
     CHECK((r.received.col(t) == o.received).all());
     CHECK((r.delta.col(t).cast<int>() == o.delta).all());
     Eigen::Matrix<float, 2, 1> hist;
-    b.encoding().encode_history(o, hist);
+    pi.encoding().encode_history(o, hist);
     CHECK(r.history.col(t) == hist);
     if (t == 30) break;
     CHECK(std::abs(r.actions(0, t)) <= 1.f);
@@ -44,7 +46,8 @@ TEST_CASE("collect_rollout: records the observations, actions and rewards the AM
 }
 
 TEST_CASE("collect_rollout: same seed, same rollout; random mode; early end at the time limit") {
-  const lans_test::small_actor pi(amdp_t::input_dim, 1, 2);
+  const lans_test::small_actor actor(enc_t::dim, 1, 2);
+  const lans::encoded_policy pi(actor, enc_t{});
   auto a = target(12);
   lans::rng g1(7), g2(7), g3(7);
   const auto r1 = lans::collect_rollout(a, pi, g1, 100);

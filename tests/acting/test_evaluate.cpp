@@ -15,6 +15,7 @@
 namespace {
 using env_t = lans::point_mass<double>;
 using amdp_t = lans::async_env<env_t>;
+using enc_t = lans::encoding_for<amdp_t>;
 
 amdp_t target() { return amdp_t(env_t(40), lans::renewal::discrete_gamma::paper()); }
 
@@ -23,13 +24,14 @@ template <class A>
 std::vector<double> reference_returns(const lans_test::small_actor& pi, A& amdp, int episodes, int max_frames,
                                       lans::rng& g) {
   std::vector<double> out;
-  Eigen::MatrixXf x(A::input_dim, 1);
+  const lans::encoding_for<A> enc;
+  Eigen::MatrixXf x(enc.dim, 1);
   for (int e = 0; e < episodes; ++e) {
     amdp.reset(g);
     auto st = pi.make_step_state();
     double ret = 0;
     for (int t = 0; t < max_frames; ++t) {
-      amdp.encoding().encode(amdp.observation(), x.col(0));
+      enc.encode(amdp.observation(), x.col(0));
       const auto r = amdp.step(lans::to_env_action(pi.act_deterministic(x, st).col(0), amdp));
       ret += r.reward;
       if (r.terminated || r.truncated) break;
@@ -41,14 +43,15 @@ std::vector<double> reference_returns(const lans_test::small_actor& pi, A& amdp,
 }  // namespace
 
 TEST_CASE("evaluate: the definition's returns, on the target and on A[ω] in one call each") {
-  const lans_test::small_actor pi(amdp_t::input_dim, 1, 5);
+  const lans_test::small_actor actor(enc_t::dim, 1, 5);
+  const lans::encoded_policy pi(actor, enc_t{});
   auto a = target();
   auto noisy = lans::at_omega(target(), 0.1);
   for (int max_frames : {40, 25}) {
     CAPTURE(max_frames);
     lans::rng g1(3), g2(3), g3(3), g4(3);
     const auto r = lans::evaluate(pi, a, 6, max_frames, g1);
-    const auto ref = reference_returns(pi, a, 6, max_frames, g2);
+    const auto ref = reference_returns(actor, a, 6, max_frames, g2);
     CHECK(r.returns == ref);
     CHECK(r.episodes == 6);
     double m = 0, v = 0;
@@ -58,13 +61,14 @@ TEST_CASE("evaluate: the definition's returns, on the target and on A[ω] in one
     CHECK(r.stddev == doctest::Approx(std::sqrt(v)).epsilon(1e-9));
     CHECK(r.stderr_mean == doctest::Approx(std::sqrt(v * 6 / 5) / std::sqrt(6.0)).epsilon(1e-9));
     const auto rn = lans::evaluate(pi, noisy, 6, max_frames, g3);
-    CHECK(rn.returns == reference_returns(pi, noisy, 6, max_frames, g4));
+    CHECK(rn.returns == reference_returns(actor, noisy, 6, max_frames, g4));
     CHECK(rn.returns != r.returns);  // other readings, other actions
   }
 }
 
 TEST_CASE("evaluate: the hook sees every observation before it is acted on, the last one included") {
-  const lans_test::small_actor pi(amdp_t::input_dim, 1, 6);
+  const lans_test::small_actor actor(enc_t::dim, 1, 6);
+  const lans::encoded_policy pi(actor, enc_t{});
   auto a = target();
   lans::rng g(8);
   std::vector<int> per_episode(3, 0);
@@ -75,8 +79,8 @@ TEST_CASE("evaluate: the hook sees every observation before it is acted on, the 
         CHECK(s.t == per_episode[static_cast<std::size_t>(s.episode)]);
         ++per_episode[static_cast<std::size_t>(s.episode)];
         lasts += s.last;
-        Eigen::MatrixXf x(amdp_t::input_dim, 1);
-        a.encoding().encode(s.observation, x.col(0));
+        Eigen::MatrixXf x(enc_t::dim, 1);
+        pi.encoding().encode(s.observation, x.col(0));
         inputs_match = inputs_match && x == s.input;
         return true;
       });
@@ -93,8 +97,44 @@ TEST_CASE("evaluate: the hook sees every observation before it is acted on, the 
   CHECK(stopped.returns[0] == r.returns[0]);
 }
 
+TEST_CASE("evaluate: the policy's own δ scale, not a default, shapes its input") {
+  const lans_test::small_actor actor(enc_t::dim, 1, 5);
+  auto a = target();
+  lans::rng g1(3), g2(3);
+  const auto r1 = lans::evaluate(lans::encoded_policy(actor, enc_t(0.25)), a, 4, 40, g1);
+  const auto r2 = lans::evaluate(lans::encoded_policy(actor, enc_t(1.0)), a, 4, 40, g2);
+  CHECK(r1.returns != r2.returns);
+}
+
+TEST_CASE("policy_for: a policy is rebuilt from its layout, and refused for an AMDP of another shape") {
+  const lans_test::small_actor actor(enc_t::dim, 1, 5);
+  const lans::input_layout saved = enc_t(0.5).layout();
+  const auto p = lans::policy_for<amdp_t>(actor, saved);
+  CHECK(p.encoding().delta_scale() == 0.5);
+  CHECK(p.layout() == saved);
+  using k2_t = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
+  CHECK_THROWS_WITH_AS(
+      (void)lans::policy_for<k2_t>(actor, saved),
+      "lans::policy_for: the policy's input does not fit this AMDP: the policy reads the last 1 "
+      "actions (k), the AMDP's observation 2",
+      std::invalid_argument);
+  lans::input_layout wide = saved;
+  wide.channel_dims[1] = 3;
+  CHECK_THROWS_WITH_AS(
+      (void)lans::policy_for<amdp_t>(actor, wide),
+      "lans::policy_for: the policy's input does not fit this AMDP: channel 1 has dimension 3 in "
+      "the policy, 1 in the AMDP",
+      std::invalid_argument);
+  lans::input_layout fewer = saved;
+  fewer.channel_dims.pop_back();
+  CHECK_THROWS_WITH_AS((void)lans::policy_for<amdp_t>(actor, fewer),
+                       doctest::Contains("the policy reads 1 channels, the AMDP has 2"),
+                       std::invalid_argument);
+}
+
 TEST_CASE("evaluate: bad counts are errors naming them") {
-  const lans_test::small_actor pi(amdp_t::input_dim, 1, 1);
+  const lans_test::small_actor actor(enc_t::dim, 1, 1);
+  const lans::encoded_policy pi(actor, enc_t{});
   auto a = target();
   lans::rng g(1);
   CHECK_THROWS_WITH_AS(lans::evaluate(pi, a, 0, 10, g), "lans::evaluate: episodes = 0 must be at least 1",

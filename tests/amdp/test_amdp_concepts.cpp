@@ -20,22 +20,24 @@ struct minimal {
   using space_type = inner::space_type;
   using action_type = inner::action_type;
   using observation_type = inner::observation_type;
-  using encoding_type = inner::encoding_type;
   using step_type = inner::step_type;
-  static constexpr int action_dim = inner::action_dim, history = 0, input_dim = inner::input_dim;
+  static constexpr int action_dim = inner::action_dim, history = 0;
   inner a{lans::point_mass<float>(10), lans::renewal::bernoulli(0.5)};
   const observation_type& reset(lans::rng& g) { return a.reset(g); }
   step_type step(const action_type& u) { return a.step(u); }
   [[nodiscard]] const observation_type& observation() const { return a.observation(); }
-  [[nodiscard]] const encoding_type& encoding() const { return a.encoding(); }
   [[nodiscard]] double omega() const { return a.omega(); }
   [[nodiscard]] lans::episode_start start_mode() const { return a.start_mode(); }
   [[nodiscard]] int sample_interval(int i, lans::rng& g) const { return a.sample_interval(i, g); }
   [[nodiscard]] action_type action_low() const { return a.action_low(); }
   [[nodiscard]] action_type action_high() const { return a.action_high(); }
 };
-struct no_encoding : minimal {
-  void encoding() const {}
+struct no_start_mode : minimal {
+  void start_mode() const {}
+};
+// An observation of another action history than the AMDP declares is not an AMDP's.
+struct wrong_history : minimal {
+  static constexpr int history = 2;
 };
 }  // namespace
 
@@ -44,19 +46,24 @@ static_assert(lans::AsyncMdp<thinned_t>, "A[omega] must be trainable and evaluab
 static_assert(!std::is_same_v<thinned_t, amdp_t>);
 static_assert(lans::AsyncMdp<mixed_t>);
 static_assert(lans::AsyncMdp<minimal>);
-static_assert(!lans::AsyncMdp<no_encoding>);
+static_assert(!lans::AsyncMdp<no_start_mode>);
+static_assert(!lans::AsyncMdp<wrong_history>);
 static_assert(!lans::AsyncMdp<pm>, "a fully observed MDP is not an AMDP");
 static_assert(!lans::AsyncMdp<int>);
 
+// The policy's input for any AMDP: encoding_for reads its observations.
 template <lans::AsyncMdp A>
-int input_rows(const A& a) {
-  return static_cast<int>(a.encoding().groups().size());
+int input_rows(const A&) {
+  return static_cast<int>(lans::encoding_for<A>().groups().size());
 }
 
 TEST_CASE("AsyncMdp: a constrained function takes the target, A[ω] and a user's AMDP") {
   const amdp_t a(pm(10), lans::renewal::discrete_gamma::paper());
-  CHECK(input_rows(a) == amdp_t::input_dim);
-  CHECK(input_rows(lans::at_omega(a, 0.2)) == amdp_t::input_dim);
-  CHECK(input_rows(minimal{}) == minimal::input_dim);
+  constexpr int rows = 3 + 2 + 1;  // the point mass's values, one δ per channel, k = 1 action
+  CHECK(input_rows(a) == rows);
+  CHECK(input_rows(lans::at_omega(a, 0.2)) == rows);
+  CHECK(input_rows(minimal{}) == 3 + 2);
   CHECK(lans::omega(lans::at_omega(a, 0.2)) == doctest::Approx(0.2).epsilon(1e-12));
+  static_assert(std::is_same_v<lans::encoding_for<amdp_t>, lans::encoding_for<thinned_t>>,
+                "A[omega] reads like its target: one policy acts on both");
 }

@@ -47,7 +47,9 @@ TEST_CASE_TEMPLATE("async_env: Eq. 2 semantics of values, δ, imputation and his
   using env_t = lans::point_mass<T>;
   using amdp_t = lans::async_env<env_t, lans::renewal::bernoulli, 3>;
   amdp_t amdp(env_t(300), lans::renewal::bernoulli(0.4));
-  static_assert(amdp_t::input_dim == 3 + 2 + 3 * 1);
+  using enc_t = lans::encoding_for<amdp_t>;
+  static_assert(enc_t::dim == 3 + 2 + 3 * 1);
+  const enc_t enc;
   lans::rng g(5);
   auto o = amdp.reset(g);
   // Default start: every channel read at t = 0.
@@ -77,8 +79,8 @@ TEST_CASE_TEMPLATE("async_env: Eq. 2 semantics of values, δ, imputation and his
       CHECK(ob.delta[i] == delta[static_cast<std::size_t>(i)]);
       for (int j = off; j < off + dim; ++j) CHECK(ob.imputed[j] == last_reading[j]);
     }
-    Eigen::Matrix<T, amdp_t::input_dim, 1> x;
-    amdp.encoding().encode(ob, x);
+    Eigen::Matrix<T, enc_t::dim, 1> x;
+    enc.encode(ob, x);
     CHECK(x.template head<3>() == ob.imputed);
     CHECK(x[3] == doctest::Approx(0.25 * ob.delta[0]));
     CHECK(x[4] == doctest::Approx(0.25 * ob.delta[1]));
@@ -158,8 +160,4 @@ TEST_CASE("async_env: non-finite states and actions are errors naming the coordi
   ok.reset(g);
   CHECK_THROWS_WITH_AS(ok.step(Eigen::Matrix<double, 1, 1>(std::numeric_limits<double>::infinity())),
                        doctest::Contains("action[0] = inf"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(
-      (lans::async_env<lans::point_mass<double>>(lans::point_mass<double>{}, discrete_gamma::paper(),
-                                                 {lans::episode_start::all_read, -1.0})),
-      doctest::Contains("delta_scale = -1"), std::invalid_argument);
 }

@@ -422,16 +422,18 @@ TEST_CASE_TEMPLATE("jacobian_penalty and hold_last_penalty on recorded actor ste
 
 // The network input of an observation and its one-step masked form, as the library encodes them.
 template <class A>
-vector<typename A::scalar_type> input_of(const A& amdp, const typename A::observation_type& o) {
-  vector<typename A::scalar_type> x(A::input_dim);
-  amdp.encoding().encode(o, x);
+vector<typename A::scalar_type> input_of(const A&, const typename A::observation_type& o) {
+  const lans::encoding_for<A> enc;
+  vector<typename A::scalar_type> x(enc.dim);
+  enc.encode(o, x);
   return x;
 }
 template <class A>
-vector<typename A::scalar_type> masked_of(const A& amdp, const typename A::observation_type& prev,
+vector<typename A::scalar_type> masked_of(const A&, const typename A::observation_type& prev,
                                           const typename A::observation_type& cur) {
-  vector<typename A::scalar_type> x(A::input_dim);
-  amdp.encoding().encode_masked(prev, cur, x);
+  const lans::encoding_for<A> enc;
+  vector<typename A::scalar_type> x(enc.dim);
+  enc.encode_masked(prev, cur, x);
   return x;
 }
 
@@ -439,7 +441,7 @@ TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_p
   using env_t = lans::point_mass<double>;
   lans::async_env<env_t, lans::renewal::discrete_gamma, 1> amdp(env_t(300),
                                                                 lans::renewal::discrete_gamma::paper());
-  const small_actor<double> pi(decltype(amdp)::input_dim, 1, 4);
+  const small_actor<double> pi(lans::encoding_for<decltype(amdp)>::dim, 1, 4);
   auto st = pi.make_step_state();
   lans::rng g(12);
   auto prev = amdp.reset(g);
@@ -459,7 +461,7 @@ TEST_CASE("end to end on an async_env rollout: hold_last_penalty and lans_step_p
   an::penalty_options opt;
   opt.samples = 2000;
   lans::rng r(1);
-  const auto groups = amdp.encoding().groups();
+  const auto groups = lans::encoding_for<decltype(amdp)>().groups();
   const auto hl = an::hold_last_penalty(pi, rec, masked, 0.25, groups, r, opt);
   const auto ls = an::lans_step_penalty(pi, rec, masked, 0.5, groups, r, opt);
   MESSAGE("point-mass rollout, " << rec.size() << " steps: hold-last p = 0.25: (a) " << hl.variance << " ± "

@@ -66,20 +66,21 @@ lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_batch(
   return batch;
 }
 
-// The recorded episodes of a batch's windows, as a noise policy reads them (lans::window_history).
+// The recorded episodes behind a batch's windows, as a noise policy reads them (a lans::WindowHistory).
 template <class A>
-class episode_history final : public lans::window_history<typename A::scalar_type> {
+class episode_history {
  public:
   using S = typename A::scalar_type;
+  static constexpr bool available = true;
   std::vector<const recorded_episode<A>*> sources;  // one per window
+  std::vector<int> starts;                          // each window's first frame
   lans::episode_start mode = lans::episode_start::all_read;
-  [[nodiscard]] int delta(int b, int channel, int frame) const override {
-    return at(b, frame).delta[channel];
-  }
-  [[nodiscard]] S value(int b, int coordinate, int frame) const override {
-    return at(b, frame).imputed[coordinate];
-  }
-  [[nodiscard]] lans::episode_start start(int) const override { return mode; }
+  const A* amdp = nullptr;  // its renewal laws lie before a stationary start
+  [[nodiscard]] int delta(int b, int channel, int frame) const { return at(b, frame).delta[channel]; }
+  [[nodiscard]] S value(int b, int coordinate, int frame) const { return at(b, frame).imputed[coordinate]; }
+  [[nodiscard]] lans::episode_start start(int) const { return mode; }
+  [[nodiscard]] int window_start(int b) const { return starts[static_cast<std::size_t>(b)]; }
+  [[nodiscard]] int pre_episode_interval(int i, lans::rng& g) const { return amdp->sample_interval(i, g); }
 
  private:
   const typename A::observation_type& at(int b, int frame) const {
@@ -87,24 +88,29 @@ class episode_history final : public lans::window_history<typename A::scalar_typ
   }
 };
 
-// Window b of `eps[b]` starting at frame `starts[b]` (length L), with its history and prefix as a
-// replay cuts it; the prefix before frame 0 is ⊥ with δ_0 − 1 for a channel unread at a stationary start.
+// Window b of `eps[b]` starting at frame `starts[b]` (length L), with its prefix as a replay cuts it;
+// the prefix before frame 0 is ⊥ with δ_0 − 1 for a channel unread at a stationary start.
 template <class A>
 lans::sequence_batch<typename A::scalar_type, typename A::space_type> cut_windows(
-    const std::vector<recorded_episode<A>>& eps, const std::vector<int>& starts, int L, const A& amdp) {
+    const std::vector<recorded_episode<A>>& eps, const std::vector<int>& starts, int L, const A& /*amdp*/) {
   const int B = static_cast<int>(eps.size());
   lans::sequence_batch<typename A::scalar_type, typename A::space_type> batch;
   batch.resize(B, L);
-  auto h = std::make_shared<episode_history<A>>();
-  h->mode = amdp.start_mode();
-  batch.window_start = starts;
-  for (int b = 0; b < B; ++b) {
-    h->sources.push_back(&eps[static_cast<std::size_t>(b)]);
+  for (int b = 0; b < B; ++b)
     copy_window(batch, b, eps[static_cast<std::size_t>(b)], starts[static_cast<std::size_t>(b)]);
-  }
-  batch.history = h;
-  batch.pre_episode_interval = [&amdp](int i, lans::rng& g) { return amdp.sample_interval(i, g); };
   return batch;
+}
+
+// The history behind the windows cut_windows(eps, starts, L, amdp) made (eps and amdp must outlive it).
+template <class A>
+episode_history<A> history_of(const std::vector<recorded_episode<A>>& eps, const std::vector<int>& starts,
+                              const A& amdp) {
+  episode_history<A> h;
+  h.mode = amdp.start_mode();
+  h.starts = starts;
+  h.amdp = &amdp;
+  for (const auto& e : eps) h.sources.push_back(&e);
+  return h;
 }
 
 // Hold-last by definition: search backwards for the last received reading, into the prefix. Returns

@@ -27,7 +27,21 @@ TEST_CASE_TEMPLATE("recompute_imputation: equals the hold-last definition after 
   lans_test::check_against_brute_force(recorded, batch);
 }
 
-TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix; missing inputs are named") {
+static_assert(
+    lans::WindowHistory<lans_test::episode_history<lans::async_env<lans::point_mass<double>>>, double>);
+static_assert(!lans::WindowHistory<lans::no_window_history, double>, "no history is not a history");
+namespace {
+struct without_law {  // everything but the interval law before an episode
+  static constexpr bool available = true;
+  int delta(int, int, int) const;
+  double value(int, int, int) const;
+  lans::episode_start start(int) const;
+  int window_start(int) const;
+};
+}  // namespace
+static_assert(!lans::WindowHistory<without_law, double>, "a history must say what lies before an episode");
+
+TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix") {
   for (auto start : {lans::episode_start::all_read, lans::episode_start::stationary}) {
     using env_t = lans::point_mass<double>;
     using amdp_t = lans::async_env<env_t, lans::renewal::bernoulli>;
@@ -40,8 +54,9 @@ TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix; missing inputs 
     }
     const std::vector<int> starts{0, 0, 0, 1, 2, 3, 5, 8, 13, 21, 30, 40};
     const auto recorded = lans_test::cut_windows(eps, starts, 5, a);
+    const auto history = lans_test::history_of(eps, starts, a);
     auto thinned = recorded;
-    for (int b = 0; b < 12; ++b) lans::thin_prefix(thinned, b, 1.0, g);
+    for (int b = 0; b < 12; ++b) lans::thin_prefix(thinned, history, b, 1.0, g);
     CHECK((thinned.prefix_delta == recorded.prefix_delta).all());
     CHECK(thinned.prefix_imputed == recorded.prefix_imputed);
     // Recomputing from that prefix gives the recording back.
@@ -50,15 +65,9 @@ TEST_CASE("thin_prefix: keep = 1 reproduces the recorded prefix; missing inputs 
     CHECK((again.delta == recorded.delta).all());
     CHECK(again.imputed == recorded.imputed);
 
-    auto no_history = recorded;
-    no_history.history.reset();
-    CHECK_THROWS_WITH_AS(lans::thin_prefix(no_history, 0, 0.5, g), doctest::Contains("has no history"),
+    auto bad = history;
+    bad.starts[0] = -1;
+    CHECK_THROWS_WITH_AS(lans::thin_prefix(thinned, bad, 0, 0.5, g), doctest::Contains("window_start = -1"),
                          std::invalid_argument);
-    if (start == lans::episode_start::stationary) {
-      auto no_law = recorded;
-      no_law.pre_episode_interval = nullptr;
-      CHECK_THROWS_WITH_AS(lans::thin_prefix(no_law, 0, 1e-9, g),
-                           doctest::Contains("set the batch's pre_episode_interval"), std::invalid_argument);
-    }
   }
 }

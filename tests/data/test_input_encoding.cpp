@@ -20,9 +20,10 @@ TEST_CASE_TEMPLATE("input_encoding: a recorded episode encoded as a batch equals
                    float, double) {
   using env_t = lans::point_mass<T>;
   using amdp_t = lans::async_env<env_t, lans::renewal::bernoulli, 2>;
-  amdp_t amdp(env_t(60), lans::renewal::bernoulli(0.5), {lans::episode_start::all_read, 0.3});
-  const auto& enc = amdp.encoding();
-  static_assert(amdp_t::input_dim == 3 + 2 + 2 * 1);
+  amdp_t amdp(env_t(60), lans::renewal::bernoulli(0.5));
+  using enc_t = lans::encoding_for<amdp_t>;
+  const enc_t enc(0.3);
+  static_assert(enc_t::dim == 3 + 2 + 2 * 1);
   CHECK(enc.delta_scale() == 0.3);
   lans::rng g(4);
   const auto ep = lans_test::record_episode(amdp, g);
@@ -47,10 +48,10 @@ TEST_CASE_TEMPLATE("input_encoding: a recorded episode encoded as a batch equals
   int nonzero_delta = 0;
   for (int t = 0; t < L; ++t) {
     const auto& o = ep.obs[static_cast<std::size_t>(t)];
-    Eigen::Matrix<T, amdp_t::input_dim, 1> x;
+    Eigen::Matrix<T, enc_t::dim, 1> x;
     enc.encode(o, x);
     CHECK(out.col(t) == x);
-    Eigen::Matrix<float, amdp_t::input_dim, 1> xf;
+    Eigen::Matrix<float, enc_t::dim, 1> xf;
     enc.encode(o, xf);
     CHECK(xf == x.template cast<float>());
     CHECK(x.template head<3>() == o.imputed);
@@ -68,7 +69,7 @@ TEST_CASE_TEMPLATE(
   using space = typename env_t::space_type;
   lans::async_env<env_t, lans::renewal::discrete_gamma, 2> amdp(env_t(300),
                                                                 lans::renewal::discrete_gamma::paper());
-  const auto& enc = amdp.encoding();
+  const lans::encoding_for<decltype(amdp)> enc;
   CHECK(enc.groups() == std::vector<Eigen::Index>{0, 0, 1, 0, 1, 2, 3});
   lans::rng g(7);
   auto prev = amdp.reset(g);

@@ -147,7 +147,7 @@ inline int run_one(const std::uint8_t* data, std::size_t size) {
         fs::create_directories(d);
         fix_checksums(in, 12);
         put(d / "state.bin", in);
-        lans::sac::agent<tiny_spec> a(amdp_t::input_dim, amdp_t::action_dim, 3,
+        lans::sac::agent<tiny_spec> a(lans::encoding_for<amdp_t>().layout(), 3,
                                       lans::sac::train_config::from_spec<tiny_spec>());
         lans::sac::load_agent(d / "state.bin", a);
         break;

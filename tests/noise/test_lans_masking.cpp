@@ -138,8 +138,9 @@ TEST_CASE("lans_masking with the history: a masked window is an exact sample of 
         std::vector<lans_test::recorded_episode<clock_amdp>> eps;
         clock_amdp a = target;
         for (int k = 0; k < 50; ++k) eps.push_back(clock_episode(a, g, w + L));
-        auto batch = lans_test::cut_windows(eps, std::vector<int>(50, w), L, a);
-        lans::lans_masking(c).apply(batch, g);
+        const std::vector<int> starts(50, w);
+        auto batch = lans_test::cut_windows(eps, starts, L, a);
+        lans::lans_masking(c).apply(batch, g, lans_test::history_of(eps, starts, a));
         for (int b = 0; b < 50; ++b)
           for (int t = 0; t < L; ++t)
             for (int i = 0; i < 2; ++i) {
@@ -191,11 +192,12 @@ TEST_CASE("every noise policy at c = 1 (ν = 0, σ = 0) is the identity on repla
       starts.push_back(k % 4 == 0 ? 0 : static_cast<int>(lans::random::uniform_index(g, 60)));
     }
     const auto recorded = lans_test::cut_windows(eps, starts, 16, a);
+    const auto history = lans_test::history_of(eps, starts, a);
     auto lans_b = recorded, none_b = recorded, dae_b = recorded, gauss_b = recorded;
-    lans::lans_masking(1.0).apply(lans_b, g);
-    lans::no_noise{}.apply(none_b, g);
-    lans::dae_masking(0.0).apply(dae_b, g);
-    lans::gaussian_noise(0.0).apply(gauss_b, g);
+    lans::lans_masking(1.0).apply(lans_b, g, history);
+    lans::no_noise{}.apply(none_b, g, history);
+    lans::dae_masking(0.0).apply(dae_b, g, history);
+    lans::gaussian_noise(0.0).apply(gauss_b, g, history);
     for (const auto* b : {&lans_b, &none_b, &dae_b, &gauss_b}) {
       CHECK((b->received == recorded.received).all());
       CHECK((b->delta == recorded.delta).all());

@@ -190,7 +190,8 @@ TEST_CASE("agent: same seed, same updates; a fixed regression target is learnt")
   auto cfg = lans::sac::train_config::from_spec<tiny>();
   cfg.gamma = 0.0;  // targets are the scaled rewards: a plain regression the critics must fit
   cfg.lr = 3e-3;
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg), b(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg),
+      b(lans::input_layout::flat(f.in, f.act), 3, cfg);
   lans::rng ga(1), gb(1);
   double first = 0, last = 0;
   for (int k = 0; k < 500; ++k) {
@@ -209,7 +210,8 @@ TEST_CASE("agent: same seed, same updates; a fixed regression target is learnt")
 TEST_CASE("agent: masked columns do not influence the update") {
   fixture f;
   const auto cfg = lans::sac::train_config::from_spec<tiny>();
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg), b(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg),
+      b(lans::input_layout::flat(f.in, f.act), 3, cfg);
   auto rewards2 = f.rewards;
   rewards2.tail(f.B) = 1000.f;  // only masked columns change
   lans::rng ga(2), gb(2);
@@ -222,7 +224,8 @@ TEST_CASE("agent: masked columns do not influence the update") {
 TEST_CASE("agent: termination stops bootstrapping, truncation does not") {
   fixture f;
   auto cfg = lans::sac::train_config::from_spec<tiny>();
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg), b(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg),
+      b(lans::input_layout::flat(f.in, f.act), 3, cfg);
   auto term = f.terminated;
   term.setOnes();
   lans::rng ga(4), gb(4);
@@ -234,12 +237,12 @@ TEST_CASE("agent: termination stops bootstrapping, truncation does not") {
 TEST_CASE("agent: save/load continues bit for bit") {
   fixture f;
   const auto cfg = lans::sac::train_config::from_spec<tiny>();
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg);
   lans::rng g(6);
   for (int k = 0; k < 5; ++k) a.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, g);
   std::stringstream ss;
   a.save(ss);
-  lans::sac::agent<tiny> b(f.in, f.act, 99, cfg);
+  lans::sac::agent<tiny> b(lans::input_layout::flat(f.in, f.act), 99, cfg);
   b.load(ss);
   lans::rng g2 = g;
   const auto sa = a.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, g);
@@ -254,7 +257,7 @@ TEST_CASE("agent: save/load continues bit for bit") {
 TEST_CASE("agent: critic_memory = sampled is the starting commit's update, bit for bit") {
   fixture f;
   const auto cfg = config_with(lans::sac::critic_memory_mode::sampled);
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg);
   reference_sac r(f.in, f.act, 3, cfg);
   lans::rng ga(7), gr(7);
   for (int k = 0; k < 8; ++k) {
@@ -273,7 +276,7 @@ TEST_CASE("agent: critic_memory = sampled is the starting commit's update, bit f
 TEST_CASE("agent: critic_memory = replayed evaluates Q_t from the replayed state, step by step") {
   fixture f;
   const auto cfg = config_with(lans::sac::critic_memory_mode::replayed);
-  lans::sac::agent<tiny> a(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg);
   reference_sac r(f.in, f.act, 3, cfg);
   lans::rng ga(8), gr(8);
   // The branch and the step-by-step forwards agree to the last bit on the builds tested (see
@@ -292,8 +295,9 @@ TEST_CASE("agent: critic_memory = replayed evaluates Q_t from the replayed state
   CHECK((a.critic1().params() - r.q1.params()).cwiseAbs().maxCoeff() <= 1e-5f);
   // The two options are different algorithms: after the first step the critics have moved, and the
   // sampled window's states differ from the replayed ones.
-  lans::sac::agent<tiny> s(f.in, f.act, 3, config_with(lans::sac::critic_memory_mode::sampled));
-  lans::sac::agent<tiny> p(f.in, f.act, 3, cfg);
+  lans::sac::agent<tiny> s(lans::input_layout::flat(f.in, f.act), 3,
+                           config_with(lans::sac::critic_memory_mode::sampled));
+  lans::sac::agent<tiny> p(lans::input_layout::flat(f.in, f.act), 3, cfg);
   lans::rng gs(9), gp(9);
   s.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, gs);
   p.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, gp);
@@ -322,7 +326,7 @@ TEST_CASE("agent: updates do not depend on the number of OpenMP threads, in both
   for (const auto m : {lans::sac::critic_memory_mode::replayed, lans::sac::critic_memory_mode::sampled}) {
     auto run = [&](int threads) {
       omp_set_num_threads(threads);
-      lans::sac::agent<tiny> a(f.in, f.act, 3, config_with(m));
+      lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, config_with(m));
       lans::rng g(10);
       lans::sac::update_stats s;
       for (int k = 0; k < 4; ++k) s = a.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, g);

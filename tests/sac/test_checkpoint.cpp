@@ -196,7 +196,7 @@ TEST_CASE("checkpoint: the agent alone loads without the replay and equals the t
   tr.run_rollout();
   lans::sac::save_checkpoint(dir, tr);
   for (const fs::path& p : {dir, lans::sac::state_path(dir)}) {
-    lans::sac::agent<quick> a(amdp_t::input_dim, amdp_t::action_dim, 1234, tiny());
+    lans::sac::agent<quick> a(lans::encoding_for<amdp_t>().layout(), 1234, tiny());
     CHECK(a.actor().params() != tr.learner().actor().params());
     lans::sac::load_agent(p, a);
     CHECK(a.actor().params() == tr.learner().actor().params());
@@ -205,9 +205,19 @@ TEST_CASE("checkpoint: the agent alone loads without the replay and equals the t
   }
   // The replay is not read: the agent loads with its segment gone.
   fs::remove(lans::sac::segment_path(dir, 0));
-  lans::sac::agent<quick> a(amdp_t::input_dim, amdp_t::action_dim, 1234, tiny());
+  lans::sac::agent<quick> a(lans::encoding_for<amdp_t>().layout(), 1234, tiny());
   lans::sac::load_agent(dir, a);
   CHECK(a.actor().params() == tr.learner().actor().params());
+  CHECK(a.layout() == tr.learner().layout());
+  // A policy saved for one AMDP is refused by an agent for another, naming the difference.
+  lans::sac::agent<quick> k2(
+      lans::encoding_for<lans::async_env<lans::point_mass<double>, lans::renewal::discrete_gamma, 2>>()
+          .layout(),
+      1, tiny());
+  CHECK_THROWS_WITH_AS(lans::sac::load_agent(dir, k2),
+                       doctest::Contains("the saved policy does not fit this agent's input: the policy reads "
+                                         "the last 1 actions (k), the AMDP's observation 2"),
+                       lans::record_error);
 }
 
 TEST_CASE(

@@ -161,15 +161,21 @@ TEST_CASE(
   }
   replay_t::batch_type b;
   rep.sample(64, 6, 0, g, b);
-  REQUIRE(b.obs.history != nullptr);
-  REQUIRE(b.obs.window_start.size() == 64);
-  int from_start = 0, aged = 0;
+  REQUIRE(b.sources.size() == 64);
+  REQUIRE(b.window_start.size() == 64);
+  const lans::sac::replay_window_history history(b, a);
+  static_assert(lans::WindowHistory<decltype(history), float>);
+  int from_start = 0, aged = 0, law_draws = 0;
   for (int w = 0; w < 64; ++w) {
-    const int s = b.obs.window_start[static_cast<std::size_t>(w)];
-    CHECK(b.obs.history->start(w) == lans::episode_start::stationary);
+    const int s = b.window_start[static_cast<std::size_t>(w)];
+    CHECK(history.window_start(w) == s);
+    CHECK(history.start(w) == lans::episode_start::stationary);
     // The history is the window's own recording: its first step agrees with the batch.
-    for (int i = 0; i < 2; ++i) CHECK(b.obs.history->delta(w, i, s) == b.obs.delta(i, b.obs.column(0, w)));
-    CHECK(b.obs.history->value(w, 0, s) == b.obs.imputed(0, b.obs.column(0, w)));
+    for (int i = 0; i < 2; ++i) CHECK(history.delta(w, i, s) == b.obs.delta(i, b.obs.column(0, w)));
+    CHECK(history.value(w, 0, s) == b.obs.imputed(0, b.obs.column(0, w)));
+    // Before the episode: the target's interval law (the paper's: 2 … 5 steps).
+    const int d = history.pre_episode_interval(w % 2, g);
+    law_draws += d >= 2 && d <= 5;
     if (s == 0) {
       ++from_start;
       aged += (b.obs.delta.col(b.obs.column(0, w)) > 0).any();
@@ -177,13 +183,14 @@ TEST_CASE(
   }
   CHECK(from_start > 0);
   CHECK(aged > 0);
+  CHECK(law_draws == 64);
   // Recomputing from the replay's prefixes reproduces every recorded step (padding past an episode's
   // end aside), frame-0 windows' ages included.
   auto copy = b.obs;
   lans::recompute_imputation(copy);
   int mismatches = 0;
   for (int w = 0; w < 64; ++w)
-    for (int t = 0; t < 7 && b.obs.window_start[static_cast<std::size_t>(w)] + t <= 20; ++t) {
+    for (int t = 0; t < 7 && b.window_start[static_cast<std::size_t>(w)] + t <= 20; ++t) {
       const auto c = b.obs.column(t, w);
       mismatches +=
           !(copy.delta.col(c) == b.obs.delta.col(c)).all() || copy.imputed.col(c) != b.obs.imputed.col(c);

@@ -12,6 +12,9 @@ set_tests_properties(tools_readme_results PROPERTIES LABELS "tools" TIMEOUT 60)
 set_tests_properties(tools_sweep PROPERTIES LABELS "tools" TIMEOUT 120)
 set_tests_properties(tools_compare PROPERTIES LABELS "tools" TIMEOUT 120)
 set_tests_properties(tools_report PROPERTIES LABELS "tools" TIMEOUT 180)
+# scripts/lans-log2csv on bags written in the real formats (rosbag2 SQLite; ROS 1 via python3-rosbag).
+add_test(NAME tools_log2csv COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_log2csv WORKING_DIRECTORY ${_tools_dir})
+set_tests_properties(tools_log2csv PROPERTIES LABELS "tools" TIMEOUT 120)
 
 # The tests that run lans-train. tests/ is configured before examples/, so whether the target exists
 # is asked at the end of the top-level directory (the tests are registered there).
@@ -21,7 +24,7 @@ function(lans_tools_add_program_tests python tools_dir source_dir)
   endif()
   add_test(NAME tools_real_runs COMMAND ${python} -B -m unittest -v test_real_runs
            WORKING_DIRECTORY ${tools_dir})
-  set_tests_properties(tools_real_runs PROPERTIES LABELS "tools" TIMEOUT 300
+  set_tests_properties(tools_real_runs PROPERTIES LABELS "tools" TIMEOUT 420
                        ENVIRONMENT "LANS_TRAIN=$<TARGET_FILE:lans-train>")
   # A real one-node Slurm cluster on localhost (munged, slurmctld, slurmd); needs root.
   add_test(NAME tools_slurm COMMAND bash ${tools_dir}/test_slurm.sh $<TARGET_FILE:lans-train> ${source_dir})

@@ -4,5 +4,6 @@
 
 #include "lans/acting/action_map.hpp"
 #include "lans/acting/collect.hpp"
+#include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/evaluate.hpp"
 #include "lans/acting/policy_concepts.hpp"

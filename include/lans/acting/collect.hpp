@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "lans/acting/action_map.hpp"
+#include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/policy_concepts.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
 #include "lans/core/error.hpp"
@@ -21,22 +22,25 @@ using rollout_of = rollout<A::space_type::dim, A::space_type::n_channels, A::act
 /// @brief How to act while collecting.
 enum class collect_mode {
   policy,  ///< sample the policy's actions
-  random,  ///< uniform actions in [−1, 1]^|A| (the random rollouts before learning)
+  random,  ///< uniform actions in [−1, 1]^|A| (the random rollouts before learning, docs/paper-readings.md
+           ///< §12)
 };
 
 /// @brief Runs one episode of at most `max_frames` steps from `amdp.reset(g)` and records it.
 ///
 /// Every random draw (reset, policy noise, random actions) comes from `g`, in that order per step, so
-/// the same seed records the same rollout. The stored actions are the policy's [−1, 1] actions; the
-/// environment receives `to_env_action` of them. Ends early on termination or truncation, and records
-/// whether the last transition is absorbing.
-template <AsyncMdp A, StochasticPolicy P>
+/// the same seed records the same rollout. The observations are encoded with the policy's encoding.
+/// The stored actions are the policy's [−1, 1] actions; the environment receives `to_env_action` of
+/// them. Ends early on termination or truncation, and records whether the last transition is absorbing.
+template <AsyncMdp A, PolicyFor<A> P>
+requires StochasticPolicy<typename P::actor_type>
 [[nodiscard]] rollout_of<A> collect_rollout(A& amdp, const P& policy, rng& g, int max_frames,
                                             collect_mode mode = collect_mode::policy) {
   if (max_frames < 1) throw_invalid("lans::collect_rollout", "max_frames", max_frames, "must be at least 1");
-  using scalar = typename P::scalar;
+  using scalar = typename P::actor_type::scalar;
   constexpr int sd = A::space_type::dim, nc = A::space_type::n_channels, na = A::action_dim;
-  const auto& enc = amdp.encoding();
+  const auto& enc = policy.encoding();
+  const auto& actor = policy.actor();
   const int T = max_frames;
   rollout_of<A> r;
   r.start = amdp.start_mode();
@@ -53,8 +57,8 @@ template <AsyncMdp A, StochasticPolicy P>
     enc.encode_history(o, r.history.col(f));
   };
   record(0, amdp.reset(g));
-  auto st = policy.make_step_state();
-  Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic> x(A::input_dim, 1);
+  auto st = actor.make_step_state();
+  Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic> x(P::encoding_type::dim, 1);
   int t = 0;
   for (; t < T; ++t) {
     Eigen::Matrix<float, na, 1> a;
@@ -62,7 +66,7 @@ template <AsyncMdp A, StochasticPolicy P>
       for (int j = 0; j < na; ++j) a[j] = random::uniform<float>(g, -1.f, 1.f);
     } else {
       enc.encode(amdp.observation(), x.col(0));
-      a = policy.act(x, st, g).col(0).template cast<float>();
+      a = actor.act(x, st, g).col(0).template cast<float>();
     }
     const auto res = amdp.step(to_env_action(a, amdp));
     r.actions.col(t) = a;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "lans/acting/action_map.hpp"
+#include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/policy_concepts.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
 #include "lans/core/error.hpp"
@@ -33,7 +34,7 @@ struct eval_step {
   int episode;                                      ///< episode index, from 0
   int t;                                            ///< step of the episode; o_0 is the reset observation
   const typename A::observation_type& observation;  ///< o_t
-  /// The network input of o_t (input_dim × 1).
+  /// The network input of o_t (the encoding's dim × 1).
   const Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic>& input;
   const typename P::step_state& state;  ///< the policy's state before consuming o_t (h_{t−1})
   bool last;                            ///< o_t ends the episode (terminal, truncated or the step limit)
@@ -51,17 +52,21 @@ struct no_eval_hook {
 /// @brief Runs `episodes` episodes of at most `max_frames` steps with the deterministic policy and
 /// returns their returns.
 ///
-/// Resets draw from `g` (the policy draws nothing). `hook(eval_step)` is called at every observation of
-/// every episode, the final one included, before the policy acts on it; returning false ends the
-/// evaluation there (the result then covers the completed episodes). Allocates once, not per step.
-template <AsyncMdp A, DeterministicPolicy P, class Hook = no_eval_hook>
+/// The action is tanh(μ) (docs/paper-readings.md §18). Observations are encoded with the policy's
+/// encoding. Resets draw from `g` (the policy draws nothing).
+/// `hook(eval_step)` is called at every observation of every episode, the final one included, before
+/// the policy acts on it; returning false ends the evaluation there (the result then covers the
+/// completed episodes). Allocates once, not per step.
+template <AsyncMdp A, PolicyFor<A> P, class Hook = no_eval_hook>
 eval_result evaluate(const P& policy, A& amdp, int episodes, int max_frames, rng& g, Hook&& hook = {}) {
+  using actor_type = typename P::actor_type;
   if (episodes < 1) throw_invalid("lans::evaluate", "episodes", episodes, "must be at least 1");
   if (max_frames < 1) throw_invalid("lans::evaluate", "max_frames", max_frames, "must be at least 1");
   constexpr bool hooked = !std::is_same_v<std::remove_cvref_t<Hook>, no_eval_hook>;
-  const auto& enc = amdp.encoding();
-  auto st = policy.make_step_state();
-  Eigen::Matrix<typename P::scalar, Eigen::Dynamic, Eigen::Dynamic> x(A::input_dim, 1);
+  const auto& enc = policy.encoding();
+  const actor_type& actor = policy.actor();
+  auto st = actor.make_step_state();
+  Eigen::Matrix<typename actor_type::scalar, Eigen::Dynamic, Eigen::Dynamic> x(P::encoding_type::dim, 1);
   eval_result res;
   double sum = 0, sum2 = 0;
   bool stop = false;
@@ -74,13 +79,13 @@ eval_result evaluate(const P& policy, A& amdp, int episodes, int max_frames, rng
       const bool last = ended || t == max_frames;
       if (!last || hooked) enc.encode(amdp.observation(), x.col(0));
       if constexpr (hooked) {
-        if (!hook(eval_step<A, P>{e, t, amdp.observation(), x, st, last})) {
+        if (!hook(eval_step<A, actor_type>{e, t, amdp.observation(), x, st, last})) {
           stop = true;
           break;
         }
       }
       if (last) break;
-      const auto& a = policy.act_deterministic(x, st);
+      const auto& a = actor.act_deterministic(x, st);
       const auto r = amdp.step(to_env_action(a.col(0), amdp));
       ret += static_cast<double>(r.reward);
       ended = r.terminated || r.truncated;

@@ -5,6 +5,7 @@
 #include <concepts>
 
 #include "lans/core/random.hpp"
+#include "lans/data/input_encoding.hpp"
 #include "lans/data/observation.hpp"
 #include "lans/space/space_concepts.hpp"
 
@@ -13,14 +14,15 @@ namespace lans {
 // clang-format 14 breaks the `} && requires(...)` of a conjunction of requirements.
 // clang-format off
 /// @brief An asynchronous MDP (Def. 2) as the learner sees it: observations with ⊥, δ and the last k
-/// actions, their network-input encoding, exact ω, and a box action space.
+/// actions, exact ω, and a box action space.
 ///
-/// Requires the types `scalar_type`, `space_type` (a SignaledSpace), `action_type`, `observation_type`,
-/// `encoding_type` (an `input_encoding` that reads `observation_type`) and `step_type` (with
-/// `observation`, `reward`, `terminated`, `truncated`); the constants `action_dim`, `history` and
-/// `input_dim`; `reset(lans::rng&)` and `step(action)`, `observation()`, `encoding()`, `omega()`,
-/// `start_mode()` (what channels show at t = 0), `sample_interval(i, g)` (an interval of channel i's
-/// renewal process), `action_low()` and `action_high()`. Nothing else: a user type with these members can be
+/// Requires the types `scalar_type`, `space_type` (a SignaledSpace), `action_type`, `observation_type`
+/// (the `async_observation` of the space, the action size and k) and `step_type` (with `observation`,
+/// `reward`, `terminated`, `truncated`); the constants `action_dim` and `history` (k); `reset(lans::rng&)`
+/// and `step(action)`, `observation()`, `omega()`, `start_mode()` (what channels show at t = 0),
+/// `sample_interval(i, g)` (an interval of channel i's renewal process), `action_low()` and
+/// `action_high()`: what producing observations needs. How observations become network inputs is the
+/// policy's (`encoding_for<A>`, kept by the agent). Nothing else: a user type with these members can be
 /// trained and evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that
 /// `lans::at_omega` returns.
 template <class A>
@@ -29,15 +31,13 @@ concept AsyncMdp = requires {
   typename A::space_type;
   typename A::action_type;
   typename A::observation_type;
-  typename A::encoding_type;
   typename A::step_type;
   { A::action_dim } -> std::convertible_to<int>;
   { A::history } -> std::convertible_to<int>;
-  { A::input_dim } -> std::convertible_to<int>;
   requires SignaledSpace<typename A::space_type>;
-  requires A::input_dim == A::encoding_type::dim;
   requires std::same_as<typename A::observation_type,
-                        typename A::encoding_type::template observation_type<typename A::scalar_type>>;
+                        async_observation<typename A::scalar_type, A::space_type::dim, A::space_type::n_channels,
+                                          A::action_dim, A::history>>;
 } && requires(A& a, const A& ca, rng& g, const typename A::action_type& u, const typename A::step_type& r) {
   { a.reset(g) } -> std::convertible_to<const typename A::observation_type&>;
   { a.step(u) } -> std::same_as<typename A::step_type>;
@@ -46,7 +46,6 @@ concept AsyncMdp = requires {
   { r.terminated } -> std::convertible_to<bool>;
   { r.truncated } -> std::convertible_to<bool>;
   { ca.observation() } -> std::convertible_to<const typename A::observation_type&>;
-  { ca.encoding() } -> std::convertible_to<const typename A::encoding_type&>;
   { ca.omega() } -> std::convertible_to<double>;
   { ca.start_mode() } -> std::convertible_to<episode_start>;
   { ca.sample_interval(0, g) } -> std::convertible_to<int>;
@@ -54,5 +53,9 @@ concept AsyncMdp = requires {
   { ca.action_high() } -> std::convertible_to<typename A::action_type>;
 };
 // clang-format on
+
+/// @brief The network-input encoding a policy acting on AMDP `A` uses (its space, action size and k).
+template <AsyncMdp A>
+using encoding_for = input_encoding<typename A::space_type, A::action_dim, A::history>;
 
 }  // namespace lans

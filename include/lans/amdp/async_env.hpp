@@ -12,23 +12,22 @@
 
 #include <Eigen/Core>
 
+#include "lans/amdp/amdp_concepts.hpp"
 #include "lans/amdp/per_channel.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
-#include "lans/data/input_encoding.hpp"
 #include "lans/data/observation.hpp"
 #include "lans/env/environment_concepts.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/renewal/renewal_concepts.hpp"
 #include "lans/renewal/stationary.hpp"
+#include "lans/renewal/thinned.hpp"
 
 namespace lans {
 
 /// @brief Run-time options of `async_env`.
 struct async_options {
   episode_start start = episode_start::all_read;  ///< see `episode_start`
-  /// δ factor of the network input (`input_encoding`, docs/paper-readings.md §14); 0.25 maps δ ≤ 4 to [0, 1].
-  double delta_scale = 0.25;
 };
 
 /// @brief Valid second arguments of `async_env`: one process type for all channels, or `per_channel`.
@@ -45,20 +44,18 @@ class async_env {
  public:
   static_assert(HistoryK >= 0, "lans::async_env: the action history length HistoryK must be non-negative");
 
-  using env_type = Env;                                                    ///< wrapped MDP
-  using scalar_type = typename Env::scalar_type;                           ///< re-exported
-  using space_type = typename Env::space_type;                             ///< re-exported
-  using state_type = typename Env::state_type;                             ///< re-exported
-  using action_type = typename Env::action_type;                           ///< re-exported
-  using renewals_type = Renewals;                                          ///< channel processes
-  static constexpr int action_dim = Env::action_dim;                       ///< re-exported
-  static constexpr int state_dim = space_type::dim;                        ///< Σ dim S_i
-  static constexpr int n_channels = space_type::n_channels;                ///< n
-  static constexpr int history = HistoryK;                                 ///< k of Def. 2
-  using encoding_type = input_encoding<space_type, action_dim, HistoryK>;  ///< network-input layout
-  static constexpr int input_dim = encoding_type::dim;                     ///< network input size
+  using env_type = Env;                                      ///< wrapped MDP
+  using scalar_type = typename Env::scalar_type;             ///< re-exported
+  using space_type = typename Env::space_type;               ///< re-exported
+  using state_type = typename Env::state_type;               ///< re-exported
+  using action_type = typename Env::action_type;             ///< re-exported
+  using renewals_type = Renewals;                            ///< channel processes
+  static constexpr int action_dim = Env::action_dim;         ///< re-exported
+  static constexpr int state_dim = space_type::dim;          ///< Σ dim S_i
+  static constexpr int n_channels = space_type::n_channels;  ///< n
+  static constexpr int history = HistoryK;                   ///< k of Def. 2
   /// @brief What the agent sees at one step.
-  using observation_type = typename encoding_type::template observation_type<scalar_type>;
+  using observation_type = async_observation<scalar_type, state_dim, n_channels, action_dim, HistoryK>;
 
   /// @brief One AMDP transition.
   struct step_type {
@@ -70,10 +67,7 @@ class async_env {
 
   /// @brief Wraps `env`; a single process is copied to every channel, a `per_channel` list is used as is.
   async_env(Env env, Renewals renewals, async_options options = {})
-      : env_(std::move(env)),
-        renewals_(expand(std::move(renewals))),
-        options_(options),
-        encoding_(options.delta_scale) {
+      : env_(std::move(env)), renewals_(expand(std::move(renewals))), options_(options) {
     clear_observation();
   }
 
@@ -82,7 +76,7 @@ class async_env {
   /// @brief Wraps `env` with one process of the same type but its own parameters per channel.
   async_env(Env env, std::array<Renewals, static_cast<std::size_t>(n_channels)> renewals,
             async_options options = {}) requires RenewalProcess<Renewals>
-      : env_(std::move(env)), renewals_(std::move(renewals)), options_(options), encoding_(options.delta_scale) {
+      : env_(std::move(env)), renewals_(std::move(renewals)), options_(options) {
     clear_observation();
   }
   // clang-format on
@@ -144,9 +138,6 @@ class async_env {
   /// @brief The current observation.
   [[nodiscard]] const observation_type& observation() const noexcept { return obs_; }
 
-  /// @brief How observations become network inputs (its δ scale is `options().delta_scale`).
-  [[nodiscard]] const encoding_type& encoding() const noexcept { return encoding_; }
-
   /// @brief How channels start an episode (`options().start`).
   [[nodiscard]] episode_start start_mode() const noexcept { return options_.start; }
 
@@ -187,6 +178,27 @@ class async_env {
   [[nodiscard]] Env& env() noexcept { return env_; }
   /// @brief The channel processes (`std::array` or `std::tuple`).
   [[nodiscard]] const auto& renewals() const noexcept { return renewals_; }
+
+  /// @brief The same AMDP with every channel's process thinned by keep probability c ∈ (0, 1]
+  /// (`renewal::thinned`): each λ_i becomes c·λ_i, so ω becomes c·ω (Eq. 5; what `at_omega` calls).
+  [[nodiscard]] auto thinned(double c) const {
+    constexpr auto n = static_cast<std::size_t>(n_channels);
+    if constexpr (is_per_channel_v<Renewals>) {
+      return [&]<std::size_t... I>(std::index_sequence<I...>) {
+        using thinned_set =
+            per_channel<renewal::thinned<std::tuple_element_t<I, std::decay_t<decltype(renewals_)>>>...>;
+        return async_env<Env, thinned_set, HistoryK>(
+            env_, thinned_set(renewal::thinned(std::get<I>(renewals_), c)...), options_);
+      }
+      (std::make_index_sequence<n>{});
+    } else {
+      return [&]<std::size_t... I>(std::index_sequence<I...>) {
+        std::array<renewal::thinned<Renewals>, n> thin{renewal::thinned<Renewals>(renewals_[I], c)...};
+        return async_env<Env, renewal::thinned<Renewals>, HistoryK>(env_, std::move(thin), options_);
+      }
+      (std::make_index_sequence<n>{});
+    }
+  }
   /// @brief Options given at construction.
   [[nodiscard]] const async_options& options() const noexcept { return options_; }
 
@@ -264,7 +276,6 @@ class async_env {
   Env env_;
   storage_type renewals_;
   async_options options_;
-  encoding_type encoding_;
   rng renewal_rng_{};
   std::array<int, static_cast<std::size_t>(n_channels)> countdown_{};
   observation_type obs_{};

@@ -2,15 +2,12 @@
 /// @brief The noise family A[ω] (Eq. 4, 5): ω of an AMDP, and A[ω] for ω ≤ ω̃ by thinning.
 #pragma once
 
-#include <array>
-#include <cstddef>
-#include <tuple>
-#include <utility>
+#include <algorithm>
+#include <concepts>
 
 #include "lans/amdp/amdp_concepts.hpp"
 #include "lans/amdp/async_env.hpp"
 #include "lans/core/error.hpp"
-#include "lans/renewal/thinned.hpp"
 
 namespace lans {
 
@@ -34,28 +31,25 @@ template <AsyncMdp A>
   return std::min(1.0, omega / omega_target);
 }
 
+// clang-format off
+/// @brief An `AsyncMdp` whose renewal processes can be thinned: `thinned(c)` returns the same AMDP with
+/// every channel's readings kept with probability c ∈ (0, 1] independently, an `AsyncMdp` with the same
+/// observation type whose ω is c·ω (Eq. 5). What `at_omega` needs.
+///
+/// Satisfied by every `lans::async_env` (its renewal types wrapped in `renewal::thinned`) and by user
+/// AMDPs with such a member.
+template <class A>
+concept ThinnableAsyncMdp = AsyncMdp<A> && requires(const A& a, double c) {
+  { a.thinned(c) } -> AsyncMdp;
+  requires std::same_as<typename decltype(a.thinned(c))::observation_type, typename A::observation_type>;
+};
+// clang-format on
+
 /// @brief A[ω] (Eq. 5): the same AMDP with every channel thinned by c = ω/ω̃, so each λ_i becomes c·λ_i
-/// and the result has exactly ω.
-template <class Env, class R, int K>
-[[nodiscard]] auto at_omega(const async_env<Env, R, K>& amdp, double omega) {
-  const double c = thinning_for_omega(amdp.omega(), omega);
-  const auto& procs = amdp.renewals();
-  constexpr std::size_t n = static_cast<std::size_t>(async_env<Env, R, K>::n_channels);
-  if constexpr (is_per_channel_v<R>) {
-    return [&]<std::size_t... I>(std::index_sequence<I...>) {
-      using thinned_set =
-          per_channel<renewal::thinned<std::tuple_element_t<I, std::decay_t<decltype(procs)>>>...>;
-      return async_env<Env, thinned_set, K>(
-          amdp.env(), thinned_set(renewal::thinned(std::get<I>(procs), c)...), amdp.options());
-    }
-    (std::make_index_sequence<n>{});
-  } else {
-    return [&]<std::size_t... I>(std::index_sequence<I...>) {
-      std::array<renewal::thinned<R>, n> thin{renewal::thinned<R>(procs[I], c)...};
-      return async_env<Env, renewal::thinned<R>, K>(amdp.env(), std::move(thin), amdp.options());
-    }
-    (std::make_index_sequence<n>{});
-  }
+/// and the result has exactly ω. Throws `std::invalid_argument` naming ω unless 0 < ω ≤ ω̃.
+template <ThinnableAsyncMdp A>
+[[nodiscard]] auto at_omega(const A& amdp, double omega) {
+  return amdp.thinned(thinning_for_omega(amdp.omega(), omega));
 }
 
 }  // namespace lans

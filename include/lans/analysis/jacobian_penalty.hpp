@@ -406,9 +406,9 @@ void check_previous_list(const char* where, const std::vector<policy_sample<T>>&
 /// previous[k] with probability p, the coordinates of one group together (no groups: Σ_G of Eq. 39).
 /// @param pi the actor
 /// @param samples recorded (input, hidden state) pairs, non-empty
-/// @param previous õ per sample (same count and size as the inputs; see masked_input)
+/// @param previous õ per sample (same count and size as the inputs; `record_inputs` gives them as `masked`)
 /// @param p replacement probability in [0, 1]
-/// @param group coordinate -> group id (empty: every coordinate alone; see channel_groups)
+/// @param group coordinate -> group id (empty: every coordinate alone; see `input_encoding::groups()`)
 /// @param g generator for the draws
 /// @param opt draws, Jacobian step, chunk size and the differentiated output
 template <RecurrentActor Actor>
@@ -444,9 +444,9 @@ template <RecurrentActor Actor>
 /// c_b ~ U[c, 1], and each group of samples[k].input falls back to previous[k] with probability 1 − c_b.
 /// @param pi the actor
 /// @param samples recorded (input, hidden state) pairs, non-empty
-/// @param previous õ per sample (same count and size as the inputs; see masked_input)
+/// @param previous õ per sample (same count and size as the inputs; `record_inputs` gives them as `masked`)
 /// @param c minimum noise factor in (0, 1] (paper: 0.5)
-/// @param group coordinate -> group id (empty: every coordinate alone; see channel_groups)
+/// @param group coordinate -> group id (empty: every coordinate alone; see `input_encoding::groups()`)
 /// @param g generator for the draws
 /// @param opt draws, Jacobian step, chunk size and the differentiated output
 template <RecurrentActor Actor>

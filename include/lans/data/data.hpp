@@ -5,6 +5,7 @@
 
 #include "lans/data/imputation.hpp"
 #include "lans/data/input_encoding.hpp"
+#include "lans/data/input_layout.hpp"
 #include "lans/data/observation.hpp"
 #include "lans/data/rollout.hpp"
 #include "lans/data/sequence_batch.hpp"

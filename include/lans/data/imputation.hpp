@@ -3,11 +3,10 @@
 /// δ.
 #pragma once
 
-#include <stdexcept>
-#include <string>
-
+#include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/data/sequence_batch.hpp"
+#include "lans/data/window_history.hpp"
 
 namespace lans {
 
@@ -44,39 +43,27 @@ void recompute_imputation(sequence_batch<Scalar, Space>& batch) {
 
 /// @brief True when step t of window b is the first step of an episode whose channels are all read at
 /// reset: that reading belongs to every A[ω] (at_omega keeps the start option), so masking keeps it.
-/// False without a `history`.
-template <class Scalar, class Space>
-[[nodiscard]] bool is_reset_reading(const sequence_batch<Scalar, Space>& batch, int b, int t) {
-  return batch.history != nullptr && batch.window_start[static_cast<std::size_t>(b)] + t == 0 &&
-         batch.history->start(b) == episode_start::all_read;
+template <class H>
+[[nodiscard]] bool is_reset_reading(const H& history, int b, int t) {
+  return history.window_start(b) + t == 0 && history.start(b) == episode_start::all_read;
 }
 
 /// @brief Thins the readings before window b with keep probability `keep` and sets its prefix to the
 /// last kept one: per channel, walk back from the window's first step reading by reading, keeping each
 /// with probability `keep`, until one is kept (Eq. 6 applied to the whole history).
 ///
-/// Requires `batch.history`. An all-read episode start keeps its reset reading, as A[ω] does. Past a
-/// stationary start the earlier readings are drawn from the channel's renewal law
-/// (`batch.pre_episode_interval`; their values are ⊥ = 0, as before any reading in the episode). With
-/// the window's own readings thinned by the same `keep` (see `lans_masking`), recomputing the
-/// imputation gives an exact sample of A[keep·ω̃] at every step of the window.
-template <class Scalar, class Space>
-void thin_prefix(sequence_batch<Scalar, Space>& batch, int b, double keep, rng& g) {
-  if (batch.history == nullptr)
-    throw std::invalid_argument(
-        "lans::thin_prefix: the batch has no history of the readings before its windows");
-  const auto& h = *batch.history;
-  const int w = batch.window_start[static_cast<std::size_t>(b)];
+/// `h` holds the recordings behind the windows (`WindowHistory`). An all-read episode start keeps its
+/// reset reading, as A[ω] does. Past a stationary start the earlier readings are drawn from the
+/// channel's renewal law (`h.pre_episode_interval`; their values are ⊥ = 0, as before any reading in the
+/// episode). With the window's own readings thinned by the same `keep` (see `lans_masking`), recomputing
+/// the imputation gives an exact sample of A[keep·ω̃] at every step of the window.
+template <class Scalar, class Space, WindowHistory<Scalar> H>
+void thin_prefix(sequence_batch<Scalar, Space>& batch, const H& h, int b, double keep, rng& g) {
+  const int w = h.window_start(b);
+  if (w < 0) throw_invalid("lans::thin_prefix", "window_start", w, "must not be negative");
   const bool stationary = h.start(b) == episode_start::stationary;
   for (int i = 0; i < Space::n_channels; ++i) {
-    auto interval = [&] {
-      if (!batch.pre_episode_interval) {
-        throw std::invalid_argument(
-            "lans::thin_prefix: window " + std::to_string(b) +
-            " reaches before a stationary episode start; set the batch's pre_episode_interval");
-      }
-      return batch.pre_episode_interval(i, g);
-    };
+    auto interval = [&] { return h.pre_episode_interval(i, g); };
     const int off = Space::offset(i), dim = Space::channel_dim(i);
     if (w == 0 && !stationary) {
       // The reset reading is never masked, so nothing before it can show.

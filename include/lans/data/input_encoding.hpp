@@ -3,12 +3,15 @@
 /// last k actions] for a step, for a batch of recorded windows and for a one-step masked step.
 #pragma once
 
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "lans/core/error.hpp"
+#include "lans/data/input_layout.hpp"
 #include "lans/data/observation.hpp"
 #include "lans/data/sequence_batch.hpp"
 #include "lans/space/space_concepts.hpp"
@@ -20,7 +23,10 @@ namespace lans {
 /// oldest first.
 ///
 /// Every producer of network inputs (acting, the replayed batch, the diagnostics' masked step) calls
-/// this type, so the layout and the δ scale cannot drift apart. Each `encode` computes δ·scale in the
+/// this type, so the layout and the δ scale cannot drift apart. The encoding is the policy's, not the
+/// AMDP's: the trainer makes it from the AMDP's space and its `delta_scale` option, the agent keeps its
+/// `layout()` and saves it, and `from_layout` rebuilds it for a loaded policy after checking that the
+/// policy reads what the AMDP gives. Each `encode` computes δ·scale in the
 /// scalar of its source and converts once, so a step encoded into float equals the same step taken
 /// from a float batch.
 template <SignaledSpace Space, int ActionDim, int HistoryK>
@@ -50,6 +56,29 @@ class input_encoding {
 
   /// @brief The factor applied to δ.
   [[nodiscard]] double delta_scale() const noexcept { return scale_; }
+
+  /// @brief The run-time description of this input (what a policy trained on it saves).
+  [[nodiscard]] input_layout layout() const {
+    input_layout l;
+    l.channel_dims.resize(static_cast<std::size_t>(n_channels));
+    for (int i = 0; i < n_channels; ++i) l.channel_dims[static_cast<std::size_t>(i)] = Space::channel_dim(i);
+    l.action_dim = action_dim;
+    l.history = history;
+    l.delta_scale = scale_;
+    return l;
+  }
+
+  /// @brief The encoding of a policy whose input is `policy` (e.g. one loaded from a checkpoint), with its
+  /// δ scale; throws `std::invalid_argument` naming the first difference when the policy reads another
+  /// shape of input than this space, action size and k give. `who` prefixes the message.
+  [[nodiscard]] static input_encoding from_layout(
+      const input_layout& policy, std::string_view who = "lans::input_encoding::from_layout") {
+    const std::string diff = policy.mismatch(input_encoding(0.25).layout());
+    if (!diff.empty()) {
+      throw std::invalid_argument(std::string(who) + ": the policy's input does not fit this AMDP: " + diff);
+    }
+    return input_encoding(policy.delta_scale);
+  }
 
   /// @brief Writes the input of observation `o` into `out` (dim × 1, any scalar; a column block works).
   template <class S, class Derived>

@@ -33,6 +33,7 @@ struct backbone_spec {
 /// @brief x -> ReLU(Linear(x)) -> GRU -> g;  x -> ReLU(Linear'(x)) -> e;  [g; e] -> MLP -> y (Sec. 3.2, App.
 /// B).
 ///
+/// The networks of docs/paper-readings.md §10 (actor and each critic, no weights shared).
 /// Flat parameter layout: [embedding 1 | GRU | embedding 2 | MLP layers]. Inputs are sequence
 /// batches in the time-major layout of types.hpp. forward() records a tape inside the object, so
 /// backward() must follow the forward() whose gradient it computes; acting uses a separate
@@ -206,9 +207,10 @@ class backbone {
   /// branches.
   ///
   /// The paper's critic is phi(o_t, a_t, h_t) = (Q(o_t, a_t, h_t), h_{t+1}) (Sec. 3.2): the state summarises
-  /// the replayed history. This pass builds those states (no embedding 2, no MLP) and keeps W_hh h_{t-1} +
-  /// b_hh of every step, so that forward_branch() can evaluate other inputs at each step from them.
-  /// Independent of the tape of forward(); the same batch halves and shapes checks as forward().
+  /// the replayed history (docs/paper-readings.md §17). This pass builds those states (no embedding 2, no
+  /// MLP) and keeps W_hh h_{t-1} + b_hh of every step, so that forward_branch() can evaluate other inputs at
+  /// each step from them. Independent of the tape of forward(); the same batch halves and shapes checks as
+  /// forward().
   /// @param x replayed inputs, in x L*B, time-major
   /// @param batch B
   /// @param mask null (all steps valid) or 1 x L*B mask; padded steps carry the GRU state

@@ -86,8 +86,9 @@ class critic {
 
   /// @brief Q_t(o_t, a'_t, h_{t-1}) at every column, h_{t-1} from the last forward_memory(); 1 x L*B.
   ///
-  /// The evaluated action a'_t enters only its own step's Q: one GRU cell step from the replayed state
-  /// plus the head, batched over all columns. With a' the replayed actions this is forward()'s Q.
+  /// The evaluated action a'_t enters only its own step's Q (docs/paper-readings.md §17): one GRU cell
+  /// step from the replayed state plus the head, batched over all columns. With a' the replayed actions this
+  /// is forward()'s Q.
   /// @param obs the observations of the memory pass, obs_dim x L*B
   /// @param act evaluated actions, act_dim x L*B
   const row_vector<T>& forward_branch(const Eigen::Ref<const matrix<T>>& obs,

@@ -31,10 +31,10 @@ class any_noise {
   requires std::is_constructible_v<variant_type, P> any_noise(P p)
       : v_(std::move(p)) {}  // NOLINT: implicit by design
 
-  /// @brief Applies the chosen policy.
-  template <class Scalar, class Space>
-  void apply(sequence_batch<Scalar, Space>& batch, rng& g) const {
-    std::visit([&](const auto& p) { p.apply(batch, g); }, v_);
+  /// @brief Applies the chosen policy (with the recordings behind the windows, if given).
+  template <class Scalar, class Space, class H = no_window_history>
+  void apply(sequence_batch<Scalar, Space>& batch, rng& g, const H& history = {}) const {
+    std::visit([&](const auto& p) { p.apply(batch, g, history); }, v_);
   }
   /// @brief Name of the chosen method (`lans`, `gru_sac`, `dae`, `gauss`).
   [[nodiscard]] std::string_view method() const {

@@ -12,6 +12,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/data/sequence_batch.hpp"
+#include "lans/data/window_history.hpp"
 
 namespace lans {
 
@@ -53,9 +54,9 @@ class dae_masking {
     require_in_closed("lans::dae_masking", "nu", nu, 0.0, 1.0);
   }
 
-  /// @brief Masks `batch.imputed` in place.
-  template <class Scalar, class Space>
-  void apply(sequence_batch<Scalar, Space>& batch, rng& g) const {
+  /// @brief Masks `batch.imputed` in place (what lies before the windows is not read).
+  template <class Scalar, class Space, class H = no_window_history>
+  void apply(sequence_batch<Scalar, Space>& batch, rng& g, const H& /*history*/ = {}) const {
     if (nu_ == 0.0) return;
     constexpr int d = Space::dim;
     if (mode_ == dae_mode::independent) {

@@ -7,6 +7,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/data/sequence_batch.hpp"
+#include "lans/data/window_history.hpp"
 
 namespace lans {
 
@@ -23,9 +24,9 @@ class gaussian_noise {
     if (sigma < 0.0) throw_invalid("lans::gaussian_noise", "sigma", sigma, "must be non-negative");
   }
 
-  /// @brief Perturbs `batch.imputed` in place.
-  template <class Scalar, class Space>
-  void apply(sequence_batch<Scalar, Space>& batch, rng& g) const {
+  /// @brief Perturbs `batch.imputed` in place (what lies before the windows is not read).
+  template <class Scalar, class Space, class H = no_window_history>
+  void apply(sequence_batch<Scalar, Space>& batch, rng& g, const H& /*history*/ = {}) const {
     if (sigma_ == 0.0) return;
     for (Eigen::Index c = 0; c < batch.imputed.cols(); ++c)
       for (Eigen::Index r = 0; r < batch.imputed.rows(); ++r)

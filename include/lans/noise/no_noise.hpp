@@ -6,6 +6,7 @@
 
 #include "lans/core/random.hpp"
 #include "lans/data/sequence_batch.hpp"
+#include "lans/data/window_history.hpp"
 
 namespace lans {
 
@@ -13,8 +14,9 @@ namespace lans {
 struct no_noise {
   static constexpr std::string_view name = "gru_sac";  ///< method name
   /// @brief Leaves `batch` unchanged.
-  template <class Scalar, class Space>
-  void apply(sequence_batch<Scalar, Space>& /*batch*/, rng& /*g*/) const noexcept {}
+  template <class Scalar, class Space, class H = no_window_history>
+  void apply(sequence_batch<Scalar, Space>& /*batch*/, rng& /*g*/, const H& /*history*/ = {}) const noexcept {
+  }
 };
 
 }  // namespace lans

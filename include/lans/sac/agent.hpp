@@ -4,16 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <istream>
 #include <ostream>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
+#include "lans/data/input_layout.hpp"
 #include "lans/nn/nn.hpp"
 #include "lans/sac/critic_memory.hpp"
 #include "lans/sac/sac_spec.hpp"
@@ -33,20 +36,27 @@ struct update_stats {
 /// Inputs are network-input sequences (in_dim × L_w·B, time-major) whose column t+B·… holds o_{t}; the
 /// loss covers the columns whose `mask` is 1, each a transition t → t+1 to the next column of the same
 /// window. Actions live in [−1, 1] (tanh space). Twin critics and their Polyak targets, automatic
-/// entropy tuning towards −|A|, Adam everywhere; bootstrapping through truncation but not termination
+/// entropy tuning towards −|A| from α = 1 (docs/paper-readings.md §11, §18), Adam everywhere; bootstrapping
+/// through truncation but not termination
 /// (`terminated` = 1 stops it).
+///
+/// The agent owns the description of its input (`layout()`: channels, their sizes, k, the δ scale),
+/// made from the AMDP's space when training starts and saved with the networks, so that a loaded policy
+/// says what it reads and is refused for an AMDP of another shape (`encoding_for<A>::from_layout`).
 template <class Spec = default_spec>
 class agent {
  public:
   using actor_type = nn::actor<float, typename Spec::actor_spec>;     ///< π_θ
   using critic_type = nn::critic<float, typename Spec::critic_spec>;  ///< Q_φ
 
-  /// @brief Networks for in_dim inputs and act_dim actions, initialised from `seed`.
-  agent(int in_dim, int act_dim, std::uint64_t seed, const train_config& cfg)
+  /// @brief Networks reading inputs laid out as `layout` (`layout.dim()` features, `layout.action_dim`
+  /// actions), initialised from `seed`.
+  agent(input_layout layout, std::uint64_t seed, const train_config& cfg)
       : cfg_(cfg),
-        actor_(in_dim, act_dim, seed),
-        q1_(in_dim, act_dim, seed + 1),
-        q2_(in_dim, act_dim, seed + 2),
+        layout_(std::move(layout)),
+        actor_(layout_.dim(), layout_.action_dim, seed),
+        q1_(layout_.dim(), layout_.action_dim, seed + 1),
+        q2_(layout_.dim(), layout_.action_dim, seed + 2),
         q1_target_(q1_),
         q2_target_(q2_),
         actor_opt_(actor_, adam_cfg(cfg)),
@@ -55,7 +65,7 @@ class agent {
         alpha_opt_(1, nn::adam_config{cfg.lr, 0.9, 0.999, 1e-8, 0.0}),
         log_alpha_(nn::vector<float>::Constant(1, static_cast<float>(std::log(cfg.initial_alpha)))),
         d_log_alpha_(nn::vector<float>::Zero(1)),
-        target_entropy_(-static_cast<double>(act_dim)) {}
+        target_entropy_(-static_cast<double>(layout_.action_dim)) {}
 
   /// @brief One SAC gradient step (critics, then actor through the updated critics, then α, then targets).
   update_stats update(const nn::matrix<float>& obs, const nn::matrix<float>& actions,
@@ -74,7 +84,8 @@ class agent {
     const nn::row_vector<float>& logp = actor_.log_prob();
 
     // 2. Targets y_t = rs r_t + γ (1 − d_t)(min Q'(o_{t+1}, ã_{t+1}, h_{t+1}) − α log π(ã_{t+1})), next =
-    // column + B. `replayed`: h_{t+1} from the replayed a_0 … a_t (Sec. 3.2), ã_{t+1} only in its own step.
+    // column + B. `replayed`: h_{t+1} from the replayed a_0 … a_t (Sec. 3.2, docs/paper-readings.md §17),
+    // ã_{t+1} only in its own step.
     nn::row_vector<float> qt1, qt2;
     const bool replayed = cfg_.critic_memory == critic_memory_mode::replayed;
     auto q_sampled = [&](critic_type& q, nn::row_vector<float>& out) {
@@ -135,7 +146,8 @@ class agent {
     actor_.backward(d_action, d_logp);
     actor_opt_.step(actor_);
 
-    // 5. Temperature: L(log α) = −log α · mean(log π + target entropy).
+    // 5. Temperature: L(log α) = −log α · mean(log π + target entropy), target entropy −|A|
+    // (docs/paper-readings.md §18).
     d_log_alpha_[0] = static_cast<float>(-(logp_sum / valid + target_entropy_));
     alpha_opt_.step(log_alpha_, d_log_alpha_);
 
@@ -148,6 +160,8 @@ class agent {
 
   /// @brief The actor.
   [[nodiscard]] const actor_type& actor() const noexcept { return actor_; }
+  /// @brief What the networks read: the input layout the agent was trained with (or loaded).
+  [[nodiscard]] const input_layout& layout() const noexcept { return layout_; }
   /// @brief The first critic.
   [[nodiscard]] const critic_type& critic1() const noexcept { return q1_; }
   /// @brief Current α.
@@ -166,12 +180,19 @@ class agent {
     return {};
   }
 
-  /// @brief Version of the AGNT record.
-  static constexpr std::uint32_t record_version = 2;
+  /// @brief Version of the AGNT record (3: the input layout first).
+  static constexpr std::uint32_t record_version = 3;
 
-  /// @brief Writes every network, optimiser and α as one AGNT record (for checkpoints).
+  /// @brief Writes the input layout, every network, optimiser and α as one AGNT record (for checkpoints).
   void save(std::ostream& os) const {
     std::ostringstream p;
+    const auto n = static_cast<std::uint32_t>(layout_.channel_dims.size());
+    p.write(reinterpret_cast<const char*>(&n), sizeof n);
+    p.write(reinterpret_cast<const char*>(layout_.channel_dims.data()),
+            static_cast<std::streamsize>(n * sizeof(int)));
+    const std::int32_t dims[] = {layout_.action_dim, layout_.history};
+    p.write(reinterpret_cast<const char*>(dims), sizeof dims);
+    p.write(reinterpret_cast<const char*>(&layout_.delta_scale), sizeof layout_.delta_scale);
     nn::save(p, actor_, actor_opt_);
     nn::save(p, q1_, q1_opt_);
     nn::save(p, q2_, q2_opt_);
@@ -185,11 +206,32 @@ class agent {
     write_record(os, make_tag("AGNT"), record_version, p.str());
   }
   /// @brief Restores what save() wrote; throws `record_error` or `nn::serialize_error` on a mismatch,
-  /// a corrupt or a short record, and then leaves the agent unchanged.
+  /// a corrupt or a short record, and then leaves the agent unchanged. A record whose input layout
+  /// differs from this agent's in its shape (channels, their sizes, |A|, k) is refused naming the
+  /// difference; its δ scale, the policy's own, is taken from the record.
   void load(std::istream& is) {
     constexpr const char* where = "lans::sac::agent::load";
     std::istringstream p(read_record(is, make_tag("AGNT"), record_version, where));
     agent next = *this;
+    std::uint32_t n = 0;
+    p.read(reinterpret_cast<char*>(&n), sizeof n);
+    if (!p || n > 4096)
+      throw record_error(std::string(where) + ": record AGNT has a truncated or corrupt input layout");
+    input_layout saved;
+    saved.channel_dims.resize(n);
+    p.read(reinterpret_cast<char*>(saved.channel_dims.data()), static_cast<std::streamsize>(n * sizeof(int)));
+    std::int32_t dims[2] = {0, 0};
+    p.read(reinterpret_cast<char*>(dims), sizeof dims);
+    p.read(reinterpret_cast<char*>(&saved.delta_scale), sizeof saved.delta_scale);
+    if (!p) throw record_error(std::string(where) + ": record AGNT has a truncated input layout");
+    saved.action_dim = dims[0];
+    saved.history = dims[1];
+    if (const std::string diff = saved.mismatch(layout_); !diff.empty())
+      throw record_error(std::string(where) + ": the saved policy does not fit this agent's input: " + diff);
+    if (!(saved.delta_scale > 0.0) || !std::isfinite(saved.delta_scale))
+      throw record_error(std::string(where) + ": record AGNT holds delta_scale = " +
+                         std::to_string(saved.delta_scale) + " (corrupt)");
+    next.layout_ = saved;
     nn::load(p, next.actor_, next.actor_opt_);
     nn::load(p, next.q1_, next.q1_opt_);
     nn::load(p, next.q2_, next.q2_opt_);
@@ -214,6 +256,7 @@ class agent {
   static nn::adam_config adam_cfg(const train_config& c) { return {c.lr, 0.9, 0.999, 1e-8, c.max_grad_norm}; }
 
   train_config cfg_;
+  input_layout layout_;
   actor_type actor_;
   critic_type q1_, q2_, q1_target_, q2_target_;
   nn::adam<float> actor_opt_, q1_opt_, q2_opt_, alpha_opt_;

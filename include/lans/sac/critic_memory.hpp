@@ -12,8 +12,8 @@ namespace lans::sac {
 /// @brief The history summarised by the critics' GRU state h_t in the target and actor-loss terms.
 ///
 /// The paper defines phi_i(o_t, a_t, h_t) = (Q_i(o_t, a_t, h_t), h_{t+1}) (Sec. 3.2), h_t summarising
-/// the history actually lived; `replayed` follows it. `sampled` is what a framework that simply reruns
-/// a recurrent critic on the sampled action sequence does.
+/// the history actually lived; `replayed` follows it (docs/paper-readings.md §17). `sampled` is what a
+/// framework that simply reruns a recurrent critic on the sampled action sequence does.
 enum class critic_memory_mode {
   /// @brief States from the replayed actions; a sampled action enters only Q at its own step.
   replayed,

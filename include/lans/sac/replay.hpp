@@ -7,7 +7,6 @@
 #include <cstring>
 #include <deque>
 #include <istream>
-#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -23,24 +22,6 @@
 
 namespace lans::sac {
 
-namespace detail {
-// The rollouts a batch's windows come from, as the noise policies read them (lans::window_history).
-template <class Rollout>
-class rollout_history final : public window_history<float> {
- public:
-  std::vector<const Rollout*> sources;  // one per window; valid until those rollouts are evicted
-  [[nodiscard]] int delta(int b, int channel, int frame) const override {
-    return sources[static_cast<std::size_t>(b)]->delta(channel, frame);
-  }
-  [[nodiscard]] float value(int b, int coordinate, int frame) const override {
-    return sources[static_cast<std::size_t>(b)]->imputed(coordinate, frame);
-  }
-  [[nodiscard]] episode_start start(int b) const override {
-    return sources[static_cast<std::size_t>(b)]->start;
-  }
-};
-}  // namespace detail
-
 /// @brief A sampled training batch: L_w = burn_in + L + 1 observation steps per window, time-major.
 template <class Space, int ActionDim, int HistoryK>
 struct replay_batch {
@@ -50,16 +31,46 @@ struct replay_batch {
   Eigen::Array<float, 1, Eigen::Dynamic> rewards;     ///< r_t per column
   Eigen::Array<float, 1, Eigen::Dynamic> terminated;  ///< 1 where the transition at t is absorbing
   Eigen::Array<float, 1, Eigen::Dynamic> mask;        ///< 1 where a transition t → t+1 is in the loss
-  /// The rollouts the windows were cut from (`obs.history` points here).
-  std::shared_ptr<detail::rollout_history<rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>>>
-      sources;
+  /// The rollout each window was cut from: pointers into the replay, valid until it next changes.
+  std::vector<const rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>*> sources;
+  std::vector<int> window_start;  ///< the frame of each window's first step in its rollout
+};
+
+/// @brief The recordings behind a sampled batch's windows as a noise policy reads them (a
+/// `WindowHistory`): the replay's rollouts, and `Law`'s renewal processes (anything with
+/// `sample_interval(i, g)`, e.g. the target AMDP) for what lies before a stationary episode start.
+///
+/// A view: it holds references to the batch and the law, and the batch's rollout pointers, valid until
+/// the replay next changes.
+template <class Batch, class Law>
+class replay_window_history {
+ public:
+  static constexpr bool available = true;  ///< recordings behind the windows
+  /// @brief The view of `batch`'s windows, with `law` for intervals before an episode.
+  replay_window_history(const Batch& batch, const Law& law) : batch_(&batch), law_(&law) {}
+  /// @brief δ of channel i at frame f of window b's rollout.
+  [[nodiscard]] int delta(int b, int i, int f) const { return source(b).delta(i, f); }
+  /// @brief Hold-last value of flat coordinate j at frame f of window b's rollout.
+  [[nodiscard]] float value(int b, int j, int f) const { return source(b).imputed(j, f); }
+  /// @brief What window b's rollout showed at its first frame.
+  [[nodiscard]] episode_start start(int b) const { return source(b).start; }
+  /// @brief The frame of window b's first step.
+  [[nodiscard]] int window_start(int b) const { return batch_->window_start[static_cast<std::size_t>(b)]; }
+  /// @brief An interval of channel i's renewal process.
+  [[nodiscard]] int pre_episode_interval(int i, rng& g) const { return law_->sample_interval(i, g); }
+
+ private:
+  [[nodiscard]] const auto& source(int b) const { return *batch_->sources[static_cast<std::size_t>(b)]; }
+  const Batch* batch_;
+  const Law* law_;
 };
 
 /// @brief Whole rollouts in arrival order, bounded by a capacity in frames (oldest leave first), and
 /// sampling of B sub-trajectories of length L with validity masks for padding.
 ///
 /// A window starts at a transition drawn uniformly over all stored transitions; the hidden state starts
-/// at zero at the window's first step, after an optional burn-in prefix that is not in the loss.
+/// at zero at the window's first step, after an optional burn-in prefix that is not in the loss
+/// (docs/paper-readings.md §14).
 template <class Space, int ActionDim, int HistoryK>
 class sequence_replay {
  public:
@@ -122,12 +133,8 @@ class sequence_replay {
     out.obs.imputed.setZero();
     out.obs.received.setConstant(false);
     out.obs.delta.setZero();
-    // A fresh view when someone else still holds the previous batch's.
-    if (!out.sources || out.sources.use_count() > 2)
-      out.sources = std::make_shared<detail::rollout_history<rollout_type>>();
-    out.sources->sources.resize(static_cast<std::size_t>(B));
-    out.obs.history = out.sources;
-    out.obs.window_start.resize(static_cast<std::size_t>(B));
+    out.sources.resize(static_cast<std::size_t>(B));
+    out.window_start.resize(static_cast<std::size_t>(B));
     for (int b = 0; b < B; ++b) {
       const auto pick = static_cast<std::int64_t>(
           lans::random::uniform_index(g, static_cast<std::uint64_t>(transitions())));
@@ -137,10 +144,11 @@ class sequence_replay {
       const int s = static_cast<int>(pick - (ri == 0 ? 0 : cumulative_[ri - 1]));
       const int w = std::max(0, s - burn_in);  // window start; steps before s only warm the hidden state
       const int T = r.transitions();
-      out.sources->sources[static_cast<std::size_t>(b)] = &r;
-      out.obs.window_start[static_cast<std::size_t>(b)] = w;
+      out.sources[static_cast<std::size_t>(b)] = &r;
+      out.window_start[static_cast<std::size_t>(b)] = w;
       if (w == 0) {
-        // Before the episode: ⊥ = 0, and δ_0 − 1 where a stationary start found the channel unread.
+        // Before the episode: ⊥ = 0, and δ_0 − 1 where a stationary start found the channel unread
+        // (docs/paper-readings.md §3, §4).
         out.obs.prefix_imputed.col(b).setZero();
         out.obs.prefix_delta.col(b) = (r.delta.col(0).template cast<int>() - 1).max(0);
       } else {

@@ -23,7 +23,7 @@ template <class S>
 inline constexpr char spec_tag = 0;
 }  // namespace detail
 
-/// @brief The paper's values (App. B, docs/paper-readings.md §10–14) as compile-time defaults; override
+/// @brief The paper's values (App. B, docs/paper-readings.md §10–14, §18) as compile-time defaults; override
 /// by inheritance.
 ///
 ///     struct small : lans::sac::default_spec {
@@ -34,13 +34,13 @@ inline constexpr char spec_tag = 0;
 /// The network sizes (`actor_spec`, `critic_spec`) are compile-time only; every other constant is the
 /// default of the `train_config` field of the same name.
 struct default_spec {
-  using actor_spec = nn::actor_spec;                  ///< actor backbone sizes (App. B)
-  using critic_spec = nn::critic_spec;                ///< critic backbone sizes (App. B)
-  static constexpr double gamma = 0.99;               ///< discount
-  static constexpr double tau = 5e-3;                 ///< Polyak factor of the target critics
-  static constexpr double reward_scale = 5.0;         ///< training only, never in evaluation
-  static constexpr double lr = 3e-4;                  ///< Adam, every network and α
-  static constexpr double initial_alpha = 1.0;        ///< entropy temperature at start
+  using actor_spec = nn::actor_spec;            ///< actor backbone sizes (App. B)
+  using critic_spec = nn::critic_spec;          ///< critic backbone sizes (App. B)
+  static constexpr double gamma = 0.99;         ///< discount
+  static constexpr double tau = 5e-3;           ///< Polyak factor of the target critics
+  static constexpr double reward_scale = 5.0;   ///< training only, never in evaluation
+  static constexpr double lr = 3e-4;            ///< Adam, every network and α
+  static constexpr double initial_alpha = 1.0;  ///< entropy temperature at start (docs/paper-readings.md §18)
   static constexpr double max_grad_norm = 0.0;        ///< gradient clipping, 0 = off
   static constexpr int batch = 32;                    ///< B sub-trajectories
   static constexpr int seq_len = 64;                  ///< L steps each (2,048 frames per batch)
@@ -52,6 +52,11 @@ struct default_spec {
   static constexpr int eval_every = 1024;             ///< gradient steps between evaluations
   static constexpr int eval_episodes = 16;            ///< episodes per evaluation
   static constexpr std::int64_t replay_capacity = std::int64_t{1} << 21;  ///< frames kept
+  /// The critics' hidden states follow the replayed actions (the paper's φ_i(o_t, a_t, h_t),
+  /// docs/paper-readings.md §17); see critic_memory.hpp.
+  static constexpr critic_memory_mode critic_memory = critic_memory_mode::replayed;
+  /// δ factor of the policy's input (docs/paper-readings.md §14): 0.25 maps the paper's δ ≤ 4 to [0, 1].
+  static constexpr double delta_scale = 0.25;
 };
 
 /// @brief Run-time hyperparameters: a spec's values, overridable by name (command line, config file).
@@ -75,7 +80,8 @@ struct train_config {
   int eval_every = default_spec::eval_every;                          ///< see default_spec
   int eval_episodes = default_spec::eval_episodes;                    ///< see default_spec
   std::int64_t replay_capacity = default_spec::replay_capacity;       ///< see default_spec
-  critic_memory_mode critic_memory = critic_memory_mode::replayed;    ///< see critic_memory.hpp
+  critic_memory_mode critic_memory = default_spec::critic_memory;     ///< see default_spec
+  double delta_scale = default_spec::delta_scale;                     ///< see default_spec
 
   /// @brief True when this configuration was made by `from_spec<S>()` (default-constructed: S =
   /// default_spec); the trainer checks it, so that a spec and a configuration cannot disagree.
@@ -110,8 +116,9 @@ struct train_config {
       field("grad_steps_per_rollout", &c::grad_steps_per_rollout, [](auto s) { return decltype(s)::type::grad_steps_per_rollout; }, "K, gradient steps after each rollout", 0, b::closed),
       field("eval_every", &c::eval_every, [](auto s) { return decltype(s)::type::eval_every; }, "gradient steps between evaluations", 1, b::closed),
       field("eval_episodes", &c::eval_episodes, [](auto s) { return decltype(s)::type::eval_episodes; }, "deterministic episodes per evaluation", 1, b::closed),
-      field("critic_memory", &c::critic_memory, [](auto) { return critic_memory_mode::replayed; }, "replayed (the paper: the critics' memory follows the replayed actions) or sampled (the critics' memory rolls through sampled actions)"),
+      field("critic_memory", &c::critic_memory, [](auto s) { return decltype(s)::type::critic_memory; }, "replayed (the paper: the critics' memory follows the replayed actions) or sampled (the critics' memory rolls through sampled actions)"),
       field("replay_capacity", &c::replay_capacity, [](auto s) { return decltype(s)::type::replay_capacity; }, "frames the replay keeps (at least one rollout)", 1, b::closed),
+      field("delta_scale", &c::delta_scale, [](auto s) { return decltype(s)::type::delta_scale; }, "factor on delta in the policy's input (0.25 maps the paper's delta <= 4 to [0, 1])", 0, b::open),
     };
     // clang-format on
   }

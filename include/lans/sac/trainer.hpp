@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "lans/acting/collect.hpp"
+#include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/evaluate.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
 #include "lans/core/random.hpp"
@@ -78,11 +79,14 @@ class trainer {
   using amdp_type = A;                                                   ///< the target A[ω̃]
   using space_type = typename A::space_type;                             ///< its channels
   using agent_type = agent<Spec>;                                        ///< networks and optimisers
+  using encoding_type = encoding_for<A>;                                 ///< the policy's input
   static constexpr int action_dim = A::action_dim;                       ///< |A|
   static constexpr int history = A::history;                             ///< k
-  static constexpr int input_dim = A::input_dim;                         ///< network input size
+  static constexpr int input_dim = encoding_type::dim;                   ///< network input size
   using replay_type = sequence_replay<space_type, action_dim, history>;  ///< replay
-  static constexpr std::uint32_t state_version = 2;                      ///< version of the TRNR record
+  /// @brief The trained policy: the actor with its encoding.
+  using policy_type = encoded_policy<typename agent_type::actor_type, encoding_type>;
+  static constexpr std::uint32_t state_version = 2;  ///< version of the TRNR record
 
   /// @brief A trainer with spec Spec's hyperparameters, collecting on `train_env` and evaluating on
   /// `eval_env` (two copies of the target).
@@ -97,7 +101,8 @@ class trainer {
         env_(std::move(train_env)),
         eval_env_(std::move(eval_env)),
         noise_(std::move(noise)),
-        agent_(input_dim, action_dim, seed, cfg_),
+        encoding_(cfg_.delta_scale),
+        agent_(encoding_.layout(), seed, cfg_),
         replay_(cfg_.replay_capacity),
         collect_rng_(seed, 1),
         train_rng_(seed, 2),
@@ -108,7 +113,7 @@ class trainer {
 
   /// @brief Collects one rollout, runs K gradient steps (evaluating every eval_every), returns the
   /// evaluations it produced. The first call also evaluates the untrained policy, the last one the
-  /// final policy.
+  /// final policy (docs/paper-readings.md §18).
   ///
   /// `stop()` is asked before every gradient step; when it returns true the call returns at once with
   /// the rest of the rollout's steps pending (`pending_steps()`): the state can then be saved, and the
@@ -122,7 +127,7 @@ class trainer {
     if (pending_steps_ == 0) {
       if (rollouts_ == 0 && evals_done_ == 0) out.push_back(evaluate_record());
       const auto mode = rollouts_ < cfg_.random_rollouts ? collect_mode::random : collect_mode::policy;
-      auto r = collect_rollout(env_, agent_.actor(), collect_rng_, cfg_.max_rollout_frames, mode);
+      auto r = collect_rollout(env_, policy(), collect_rng_, cfg_.max_rollout_frames, mode);
       env_frames_ += r.transitions();
       replay_.add(std::move(r));
       ++rollouts_;
@@ -146,11 +151,12 @@ class trainer {
   /// throws `divergence_error` naming the step and the first non-finite loss or parameter.
   void train_step() {
     replay_.sample(cfg_.batch, cfg_.seq_len, cfg_.burn_in, train_rng_, batch_);
-    // What preceded a stationary episode start follows the target's renewal laws.
-    batch_.obs.pre_episode_interval = [this](int i, rng& g) { return env_.sample_interval(i, g); };
-    noise_.apply(batch_.obs, train_rng_);  // NOISESIMULATION, then imputation (Algorithm 1)
+    // NOISESIMULATION, then imputation (Algorithm 1, docs/paper-readings.md §5); one SAC update at each
+    // of the K steps (§18). The noise may read the rollouts behind the windows;
+    // what preceded a stationary episode start follows the target's renewal laws.
+    noise_.apply(batch_.obs, train_rng_, replay_window_history(batch_, env_));
     input_.resize(input_dim, batch_.obs.imputed.cols());
-    env_.encoding().encode(batch_.obs, batch_.history, input_);
+    encoding_.encode(batch_.obs, batch_.history, input_);
     const auto s = agent_.update(input_, batch_.actions, batch_.rewards, batch_.terminated, batch_.mask,
                                  cfg_.batch, train_rng_);
     const std::int64_t step = grad_steps_ + 1;
@@ -170,8 +176,11 @@ class trainer {
 
   /// @brief `episodes` deterministic episodes on the evaluation copy, from the evaluation stream.
   eval_result evaluate(int episodes) {
-    return lans::evaluate(agent_.actor(), eval_env_, episodes, cfg_.max_rollout_frames, eval_rng_);
+    return lans::evaluate(policy(), eval_env_, episodes, cfg_.max_rollout_frames, eval_rng_);
   }
+
+  /// @brief The policy being trained: the actor with its encoding (valid while the trainer lives).
+  [[nodiscard]] policy_type policy() const { return {agent_.actor(), encoding_}; }
 
   /// @brief Rollouts collected.
   [[nodiscard]] std::int64_t rollouts() const noexcept { return rollouts_; }
@@ -240,8 +249,10 @@ class trainer {
                          std::to_string(counters[0]) + " were collected");
     agent_type a = agent_;
     a.load(is);
+    encoding_type enc = encoding_type::from_layout(a.layout(), where);
     // Everything read cleanly: commit.
     agent_ = std::move(a);
+    encoding_ = enc;
     replay_ = std::move(replay);
     rollouts_ = counters[0];
     grad_steps_ = counters[1];
@@ -317,6 +328,7 @@ class trainer {
   train_config cfg_;
   A env_, eval_env_;
   Noise noise_;
+  encoding_type encoding_;
   agent_type agent_;
   replay_type replay_;
   rng collect_rng_, train_rng_, eval_rng_;

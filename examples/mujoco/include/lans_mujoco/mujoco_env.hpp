@@ -39,7 +39,8 @@ struct step_outcome {
 ///  - `step_outcome after_step(const action_type&)`: reward and termination from the post-step state;
 ///  - `void observe(state_type&) const`: the flat state, channels contiguous in `Space` order;
 /// and the static members `name`, `channel_names` and `gymnasium_index` (flat coordinate k holds
-/// Gymnasium's observation entry `gymnasium_index[k]`).
+/// Gymnasium's observation entry `gymnasium_index[k]`). The shipped tasks follow Gymnasium v5, one channel
+/// per joint (docs/paper-readings.md §15).
 template <class Task, class Space, int ActionDim>
 class mujoco_env {
  public:

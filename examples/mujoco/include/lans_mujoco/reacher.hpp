@@ -36,7 +36,8 @@ using reacher_space = lans::signaled_space<3, 3, 2, 2>;
 /// Gymnasium's observation [cos q0, cos q1, sin q0, sin q1, target x, y, q̇0, q̇1, dx, dy] is
 /// regrouped per joint; the target position and the fingertip-to-target vector (a relative,
 /// camera-like measurement) are channels of their own. Reward after the step:
-/// −‖fingertip − target‖ − ‖a‖², positions from xpos as MuJoCo leaves it. Never terminates.
+/// −‖fingertip − target‖ − ‖a‖², positions from xpos as MuJoCo leaves it, so a return is never positive
+/// (docs/paper-readings.md §16). Never terminates.
 template <class Spec = reacher_spec>
 class basic_reacher : public mujoco_env<basic_reacher<Spec>, reacher_space, 2> {
   using base = mujoco_env<basic_reacher<Spec>, reacher_space, 2>;

@@ -51,6 +51,8 @@ decltype(auto) with_task(std::string_view name, F&& f) {
 }
 
 /// @brief The paper's default channel process (Sec. 5.1): capped discretised Gamma(1,1), cap 4, λ = 0.39170.
+///
+/// Capped, not conditioned, is the one reading that gives the paper's ω ≈ 0.39 (docs/paper-readings.md §2).
 [[nodiscard]] inline lans::renewal::discrete_gamma default_renewal() {
   return lans::renewal::discrete_gamma::paper();
 }

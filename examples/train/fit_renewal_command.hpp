@@ -1,0 +1,285 @@
+// `lans-train fit-renewal`: measures each sensor channel's renewal law from a log of timestamped
+// readings (lans/renewal/sensor_log.hpp, lans/renewal/fit.hpp) and writes the `--renewal` string that
+// trains on it, so that "measure my sensors, then train on them" is two commands:
+//
+//   lans-train fit-renewal --log sensors.csv --period 0.01 --env async-halfcheetah --out renewal.txt
+//   lans-train --env async-halfcheetah --renewal "$(cat renewal.txt)" --out runs/hc
+//
+// Bags are converted to the CSV first (scripts/lans-log2csv). Included by lans_train.cpp only.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <lans/renewal/fit.hpp>
+#include <lans/renewal/from_string.hpp>
+#include <lans/renewal/sensor_log.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#ifdef LANS_TRAIN_WITH_MUJOCO
+#include <lans_mujoco/tasks.hpp>
+#endif
+
+namespace lans_train {
+
+/// @brief The options of `lans-train fit-renewal`.
+struct fit_renewal_options {
+  std::string log;                 ///< the CSV log
+  std::string period;              ///< control period Δ in decimal seconds (read exactly)
+  std::string start;               ///< t₀ in decimal seconds; empty: the grid of multiples of Δ
+  std::string channels;            ///< mapping pattern=channel,…; empty: every log channel as itself
+  std::string time_unit = "auto";  ///< auto (from the header) | s | ns
+  std::string law = "best";        ///< best | empirical | gamma
+  std::string env;                 ///< task whose channel names and `--renewal` parser to check against
+  std::string out;                 ///< file for the `--renewal` string; empty: stdout only
+};
+
+/// @brief Registers the `fit-renewal` subcommand on `app`, filling `o`; returns it (test `parsed()`).
+inline CLI::App* add_fit_renewal_command(CLI::App& app, fit_renewal_options& o) {
+  auto* c = app.add_subcommand(
+      "fit-renewal", "fit each sensor channel's renewal law from a log and write the --renewal string");
+  c->add_option("--log", o.log, "CSV log: header channel,timestamp[,values...] (timestamp_ns: integer ns)")
+      ->required();
+  c->add_option("--period", o.period, "control period in seconds, e.g. 0.01")->required();
+  c->add_option("--start", o.start,
+                "start t0 in seconds (default: the multiple of the period before the first reading)");
+  c->add_option("--channels", o.channels,
+                "map log channels to AMDP channels, pattern=channel,... (glob * ?), e.g. imu=0,joint_*=1; "
+                "a log channel no pattern matches is an error");
+  c->add_option("--time-unit", o.time_unit, "timestamp unit: auto (from the header), s or ns");
+  c->add_option("--law", o.law, "law written: best (lowest AIC), empirical or gamma");
+  c->add_option(
+      "--env", o.env,
+      "check the string with this task's --renewal parser and name channel indices after its channels");
+  c->add_option("--out", o.out, "write the --renewal string to this file (only when everything succeeded)");
+  return c;
+}
+
+namespace detail {
+
+inline bool is_index(std::string_view s) {
+  return !s.empty() && s.size() < 6 &&
+         std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
+inline std::string p_text(const lans::renewal::goodness_of_fit& g) {
+  if (!g.available) return "n/a";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g (df %d)", g.p_value, g.df);
+  return b;
+}
+
+// The task's channel names (empty for point-mass, which takes one process for every channel), or
+// nullopt when no task was named. Throws std::invalid_argument for an unknown task.
+inline std::optional<std::vector<std::string>> task_channels(const std::string& env) {
+  if (env.empty()) return std::nullopt;
+  if (env == "point-mass") return std::vector<std::string>{};
+#ifdef LANS_TRAIN_WITH_MUJOCO
+  return lans_mujoco::with_task(env, [](auto t) {
+    using task = typename decltype(t)::type;
+    return std::vector<std::string>(task::channel_names.begin(), task::channel_names.end());
+  });
+#else
+  throw std::invalid_argument("--env = \"" + env + "\" is unknown to this build (point-mass only)");
+#endif
+}
+
+// Parses `spec` exactly as `lans-train --env env --renewal spec` does and returns the rate of each of
+// `names` (the channels the log fitted) under it.
+inline std::vector<double> parsed_rates(const std::string& env, const std::string& spec,
+                                        const std::vector<std::string>& names) {
+#ifdef LANS_TRAIN_WITH_MUJOCO
+  if (!env.empty() && env != "point-mass") {
+    return lans_mujoco::with_task(env, [&](auto t) {
+      using task = typename decltype(t)::type;
+      const auto processes = lans_mujoco::channel_renewals<task>(spec);
+      std::vector<double> r;
+      for (const auto& n : names)
+        r.push_back(processes[static_cast<std::size_t>(lans_mujoco::channel_index<task>(n))].rate());
+      return r;
+    });
+  }
+#endif
+  if (!env.empty() || names.size() == 1) return {lans::renewal::from_string(spec).rate()};
+  // No task: each `name=process` entry through from_string, the parser every task's entries use.
+  std::vector<double> r;
+  std::string_view rest = spec;
+  while (!rest.empty()) {
+    const std::size_t semi = rest.find(';');
+    const std::string_view entry = rest.substr(0, semi);
+    rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
+    r.push_back(lans::renewal::from_string(entry.substr(entry.find('=') + 1)).rate());
+  }
+  return r;
+}
+
+}  // namespace detail
+
+/// @brief Runs `fit-renewal`: prints the per-channel table and ω, writes the `--renewal` string. Returns
+/// 0, or 2 for a bad log or option (the error names the file and line; nothing is written).
+inline int run_fit_renewal(const fit_renewal_options& o) {
+  namespace r = lans::renewal;
+  try {
+    const std::string ext = std::filesystem::path(o.log).extension().string();
+    if (ext == ".db3" || ext == ".bag" || ext == ".mcap")
+      throw std::invalid_argument(
+          "--log " + o.log + ": a bag; convert it to CSV first: scripts/lans-log2csv " + o.log + " log.csv");
+    const std::int64_t period = r::seconds_to_ns(o.period, "--period");
+    if (period <= 0) throw std::invalid_argument("--period = " + o.period + " must be positive");
+    r::csv_options copt;
+    if (o.time_unit == "s") {
+      copt.unit = r::time_unit::seconds;
+    } else if (o.time_unit == "ns") {
+      copt.unit = r::time_unit::nanoseconds;
+    } else if (o.time_unit != "auto") {
+      throw std::invalid_argument("--time-unit = " + o.time_unit + " must be auto, s or ns");
+    }
+    r::law_choice choice = r::law_choice::best;
+    if (o.law == "empirical") {
+      choice = r::law_choice::empirical;
+    } else if (o.law == "gamma") {
+      choice = r::law_choice::gamma;
+    } else if (o.law != "best") {
+      throw std::invalid_argument("--law = " + o.law + " must be best, empirical or gamma");
+    }
+    const auto task_names = detail::task_channels(o.env);
+
+    r::sensor_log log = r::read_csv(o.log, copt);
+    if (!o.channels.empty()) log = r::map_channels(log, r::parse_channel_map(o.channels));
+    const std::int64_t start =
+        o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
+    const auto steps = r::to_steps(log, {period, start});
+
+    // Channel names of the string: the log's (or the mapping's), indices resolved through the task.
+    std::vector<std::string> names = log.channel_names();
+    for (auto& n : names) {
+      if (!detail::is_index(n)) continue;
+      if (!task_names || task_names->empty()) {
+        if (task_names && log.channel_count() == 1) continue;  // point-mass: one process for all
+        throw std::invalid_argument("channel " + n +
+                                    " is an index: pass --env TASK to name it after the task's channels, or "
+                                    "map to names (e.g. imu=rootz)");
+      }
+      const std::size_t i = std::stoul(n);
+      if (i >= task_names->size())
+        throw std::invalid_argument("channel index " + n + " is out of range: " + o.env + " has " +
+                                    std::to_string(task_names->size()) + " channels");
+      n = (*task_names)[i];
+    }
+    if (task_names && task_names->empty() && log.channel_count() > 1)
+      throw std::invalid_argument("--env point-mass takes one process for every channel, the log has " +
+                                  std::to_string(log.channel_count()) +
+                                  " channels: map them to one (e.g. --channels '*=0')");
+
+    std::vector<r::fit_report> fits;
+    std::vector<r::rate_estimate> rates;
+    for (int c = 0; c < log.channel_count(); ++c) {
+      const auto& s = steps[static_cast<std::size_t>(c)];
+      if (s.intervals.size() < 2)
+        throw std::invalid_argument(log.source() + ": channel \"" +
+                                    log.channel_names()[static_cast<std::size_t>(c)] + "\" is read at " +
+                                    std::to_string(s.read_steps.size()) +
+                                    " step(s); the fit needs at least 3 (2 intervals)");
+      fits.push_back(r::fit(s.intervals));
+      rates.push_back(fits.back().rate);
+    }
+    const r::rate_estimate omega = r::omega_of(rates);
+
+    std::string spec;
+    std::vector<double> expected;
+    for (std::size_t c = 0; c < fits.size(); ++c) {
+      const std::string p = r::to_spec(fits[c], choice);
+      if (fits.size() == 1) {
+        spec = p;
+      } else {
+        spec += (c > 0 ? ";" : "");
+        spec += names[c] + "=" + p;
+      }
+      expected.push_back(r::from_string(p).rate());
+    }
+    // The string read back the way lans-train reads it must give the fitted rates.
+    const std::vector<double> got = detail::parsed_rates(o.env, spec, names);
+    for (std::size_t c = 0; c < got.size(); ++c) {
+      if (std::abs(got[c] - expected[c]) > 1e-12 * expected[c])
+        throw std::runtime_error("the --renewal string does not read back to the fitted rate of " + names[c]);
+    }
+
+    std::printf("fit-renewal: %s, period %s s, start %s s, %d channel(s), %zu readings\n", o.log.c_str(),
+                r::format_seconds(period).c_str(), r::format_seconds(start).c_str(), log.channel_count(),
+                log.size());
+    std::printf("%-16s %9s %9s %7s %9s %8s %-19s %8s %6s %s\n", "channel", "readings", "collapsed", "before",
+                "intervals", "lambda", "95% CI", "lag-1 r", "SE", "renewal");
+    for (std::size_t c = 0; c < fits.size(); ++c) {
+      const auto& f = fits[c];
+      const auto& s = steps[c];
+      char ci[40];
+      std::snprintf(ci, sizeof ci, "[%.5f, %.5f]", f.rate.low, f.rate.high);
+      std::printf("%-16s %9zu %9zu %7zu %9zu %8.5f %-19s %+8.4f %6.4f %s\n", names[c].c_str(), s.readings,
+                  s.collapsed, s.before_start, f.n, f.rate.value, ci, f.renewal.lag1, f.renewal.se,
+                  !f.renewal.available ? "n/a"
+                  : f.renewal.flagged  ? "NOT independent (|r| > 3 SE)"
+                                       : "ok");
+    }
+    std::printf("\n%-16s %-22s %12s %12s %-16s %s\n", "channel", "law", "log-lik", "AIC", "GoF p",
+                "parameters");
+    for (std::size_t c = 0; c < fits.size(); ++c) {
+      const auto& f = fits[c];
+      std::printf("%-16s %-22s %12.2f %12.2f %-16s support 1..%d (GoF: first half vs second)\n",
+                  names[c].c_str(), "empirical", f.empirical.log_likelihood, f.empirical.aic,
+                  detail::p_text(f.empirical.gof).c_str(), f.max_interval);
+      for (const auto* g : {&f.gamma_capped, &f.gamma_conditioned}) {
+        const char* label = g->mode == r::truncation::cap ? "gamma (capped)" : "gamma (conditioned)";
+        if (!g->applicable) {
+          std::printf("%-16s %-22s not applicable: %s\n", names[c].c_str(), label, g->reason.c_str());
+          continue;
+        }
+        std::printf(
+            "%-16s %-22s %12.2f %12.2f %-16s shape %.4g (SE %.2g), scale %.4g (SE %.2g), cap %d%s%s\n",
+            names[c].c_str(), label, g->log_likelihood, g->aic, detail::p_text(g->gof).c_str(), g->shape,
+            g->shape_se, g->scale, g->scale_se, g->cap, g->note.empty() ? "" : "; ", g->note.c_str());
+      }
+    }
+    std::printf("\nomega = %.5f [%.5f, %.5f] (mean of %zu channels' lambda; 95%%, channels independent)\n",
+                omega.value, omega.low, omega.high, fits.size());
+    if (task_names && !task_names->empty() && fits.size() > 1) {
+      std::string missing;
+      for (const auto& n : *task_names)
+        if (std::find(names.begin(), names.end(), n) == names.end())
+          missing += (missing.empty() ? "" : ", ") + n;
+      if (!missing.empty())
+        std::printf("channels of %s not in the log keep the paper's gamma(1,1,4): %s\n", o.env.c_str(),
+                    missing.c_str());
+    }
+    std::printf("checked: %s\n",
+                o.env.empty() ? "each process parses back to its fitted rate (no --env)"
+                              : ("lans-train --env " + o.env + " reads it back to the fitted rates").c_str());
+    std::printf("--renewal '%s'\n", spec.c_str());
+    if (!o.out.empty()) {
+      // Written whole then renamed, so that a failure leaves no partial file.
+      const std::filesystem::path out(o.out), tmp(o.out + ".tmp");
+      {
+        std::ofstream f(tmp);
+        f << spec << "\n";
+        if (!f) throw std::runtime_error("cannot write " + tmp.string());
+      }
+      std::filesystem::rename(tmp, out);
+      std::printf("wrote %s\n", o.out.c_str());
+    }
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "lans-train fit-renewal: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace lans_train
