@@ -15,6 +15,7 @@
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
 #include "lans/data/data.hpp"
+#include "lans/deploy/deploy.hpp"
 #include "lans/env/environment_concepts.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/env/step_result.hpp"

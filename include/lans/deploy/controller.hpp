@@ -1,0 +1,105 @@
+/// @file controller.hpp
+/// @brief A trained policy acting on live observations: the actor, its input encoding, the GRU state
+/// and the action bounds, loaded from a run directory or given in memory (docs/deploy.md).
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "lans/acting/encoded_policy.hpp"
+#include "lans/acting/policy_concepts.hpp"
+#include "lans/amdp/amdp_concepts.hpp"
+#include "lans/sac/agent.hpp"
+#include "lans/sac/checkpoint.hpp"
+#include "lans/sac/sac_spec.hpp"
+
+namespace lans::deploy {
+
+/// @brief Acts deterministically (tanh μ, docs/paper-readings.md §18) on the observations of AMDP `A`
+/// with a recurrent `Actor`, and maps the action to `A`'s box (`to_env_action`), exactly as
+/// `lans::evaluate` does; the same observations give the same actions.
+///
+/// Owns a copy of the actor, the policy's `encoding_for<A>`, the carried GRU state, the input column
+/// and the action bounds. The action history is the observation's (the observer's `record_action`),
+/// so `act` reads it from its argument. Every buffer is allocated by the constructor: `reset` and
+/// `act` do not allocate.
+template <AsyncMdp A, DeterministicPolicy Actor = typename sac::agent<sac::default_spec>::actor_type>
+class controller {
+ public:
+  using amdp_type = A;                                    ///< the AMDP the policy was trained for
+  using actor_type = Actor;                               ///< the networks
+  using encoding_type = encoding_for<A>;                  ///< observation → network input
+  using observation_type = typename A::observation_type;  ///< what `act` reads
+  using action_type = typename A::action_type;            ///< what `act` returns (in A's bounds)
+
+  /// @brief `actor` reading inputs laid out by `encoding`, acting in the box [low, high].
+  controller(Actor actor, encoding_type encoding, const action_type& low, const action_type& high)
+      : actor_(std::move(actor)),
+        encoding_(std::move(encoding)),
+        state_(actor_.make_step_state()),
+        x_(encoding_type::dim, 1),
+        low_(low),
+        high_(high) {
+    x_.setZero();
+  }
+
+  /// @brief The policy `p` (its actor copied, its encoding) acting in `amdp`'s action box.
+  controller(const encoded_policy<Actor, encoding_type>& p, const A& amdp)
+      : controller(p.actor(), p.encoding(), amdp.action_low(), amdp.action_high()) {}
+
+  /// @brief The actor of the checkpoint in run directory (or state file) `run`, loaded with
+  /// `sac::load_agent` (the replay is not read), for `amdp`; its encoding is rebuilt from the saved
+  /// layout. Throws `lans::record_error` naming the difference when the policy was trained for an AMDP
+  /// of another shape (and on a missing or corrupt file).
+  template <class Spec = sac::default_spec>
+  requires std::same_as<Actor, typename sac::agent<Spec>::actor_type>
+  [[nodiscard]] static controller from_run(const std::filesystem::path& run, const A& amdp) {
+    sac::agent<Spec> ag(encoding_type().layout(), 0, sac::train_config::template from_spec<Spec>());
+    sac::load_agent(run, ag);
+    return controller(ag.actor(),
+                      encoding_type::from_layout(ag.layout(), "lans::deploy::controller::from_run"),
+                      amdp.action_low(), amdp.action_high());
+  }
+
+  /// @brief Zeroes the GRU state (start of an episode).
+  void reset() { state_.reset(); }
+
+  /// @brief The action for observation `o` (the policy's deterministic action in A's bounds); carries
+  /// the GRU state to the next call. No allocation.
+  action_type act(const observation_type& o) {
+    encoding_.encode(o, x_.col(0));
+    const auto& a = actor_.act_deterministic(x_, state_);
+    // to_env_action's affine map, written here because the bounds are the controller's, not an AMDP's.
+    using S = typename A::scalar_type;
+    action_type u;
+    for (int j = 0; j < A::action_dim; ++j)
+      u[j] = low_[j] + (S(a(j, 0)) + S(1)) * S(0.5) * (high_[j] - low_[j]);
+    return u;
+  }
+
+  /// @brief The actor.
+  [[nodiscard]] const Actor& actor() const noexcept { return actor_; }
+  /// @brief The encoding.
+  [[nodiscard]] const encoding_type& encoding() const noexcept { return encoding_; }
+  /// @brief The carried GRU state.
+  [[nodiscard]] const typename Actor::step_state& state() const noexcept { return state_; }
+  /// @brief The network input of the last `act`.
+  [[nodiscard]] const Eigen::Matrix<typename Actor::scalar, Eigen::Dynamic, Eigen::Dynamic>& input()
+      const noexcept {
+    return x_;
+  }
+
+ private:
+  Actor actor_;
+  encoding_type encoding_;
+  typename Actor::step_state state_;
+  Eigen::Matrix<typename Actor::scalar, Eigen::Dynamic, Eigen::Dynamic> x_;
+  action_type low_, high_;
+};
+
+}  // namespace lans::deploy

@@ -1,0 +1,255 @@
+// Eigen reports its own heap allocations through eigen_assert when EIGEN_RUNTIME_NO_MALLOC is set; both
+// must be defined before Eigen is included, so that the allocation test sees Eigen's malloc too
+// (operator new alone does not: Eigen allocates with std::malloc).
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <string_view>
+namespace {
+std::atomic<long> eigen_malloc_violations{0};
+}  // namespace
+#define EIGEN_RUNTIME_NO_MALLOC
+// Only Eigen's malloc check counts; every other assertion stays off as in a release build (evaluating
+// them would also hand GCC out-of-range paths to warn about).
+#define eigen_assert(x)                                                                   \
+  do {                                                                                    \
+    if constexpr (std::string_view(#x).find("heap allocation") != std::string_view::npos) \
+      if (!(x)) eigen_malloc_violations += 1;                                             \
+  } while (false)
+
+#include "lans/deploy/controller.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <type_traits>
+#include <vector>
+
+#include "../acting/small_actor.hpp"
+#include "lans/acting/evaluate.hpp"
+#include "lans/amdp/async_env.hpp"
+#include "lans/amdp/per_channel.hpp"
+#include "lans/deploy/stream_observer.hpp"
+#include "lans/env/point_mass.hpp"
+#include "lans/noise/noise.hpp"
+#include "lans/renewal/bernoulli.hpp"
+#include "lans/renewal/discrete_gamma.hpp"
+#include "lans/sac/presets.hpp"
+#include "lans/sac/trainer.hpp"
+
+// Counting global operator new / delete (this test executable only): every form, so that no allocation
+// of the acting path escapes the count. GCC pairs the inlined std::free with the std::allocator's
+// operator new it sees and warns of a mismatch that is none: both sides are replaced here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+namespace {
+std::atomic<long> news{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  news.fetch_add(1, std::memory_order_relaxed);
+  const auto al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace {
+using env_t = lans::point_mass<double>;
+using amdp_t =
+    lans::async_env<env_t, lans::per_channel<lans::renewal::discrete_gamma, lans::renewal::bernoulli>, 2>;
+using enc_t = lans::encoding_for<amdp_t>;
+using ctrl_t = lans::deploy::controller<amdp_t, lans_test::small_actor>;
+using observer_t = lans::deploy::stream_observer<env_t::space_type, 1, 2, double>;
+constexpr std::int64_t period = 20'000'000;
+
+// Positive and negative checks of the template's constraints.
+static_assert(std::is_same_v<ctrl_t::action_type, amdp_t::action_type>);
+static_assert(std::is_same_v<ctrl_t::encoding_type, enc_t>);
+static_assert(std::is_same_v<lans::deploy::controller<amdp_t>::actor_type, lans::sac::agent<>::actor_type>);
+template <class A, class P>
+concept controllable = requires {
+  typename lans::deploy::controller<A, P>;
+};
+static_assert(controllable<amdp_t, lans_test::small_actor>);
+static_assert(!controllable<int, lans_test::small_actor>);  // not an AsyncMdp
+static_assert(!controllable<amdp_t, int>);                  // not a DeterministicPolicy
+
+amdp_t target() {
+  return amdp_t(env_t(50),
+                lans::per_channel(lans::renewal::discrete_gamma::paper(), lans::renewal::bernoulli(0.5)));
+}
+
+// Pushes o's readings for the step ending at `end`, stamped on the boundary or inside, channels in
+// either order; returns the number refused (no assertion here: the allocation test calls it).
+int push_readings(observer_t& obs, const amdp_t::observation_type& o, std::int64_t end, lans::rng& jit) {
+  int refused = 0;
+  const int first = lans::random::uniform01(jit) < 0.5 ? 0 : 1;
+  for (int c : {first, 1 - first}) {
+    if (!o.received[c]) continue;
+    const double u = lans::random::uniform01(jit);
+    const std::int64_t ts = u < 0.3 ? end : end - period + 1 + static_cast<std::int64_t>(u * (period - 2));
+    const int off = env_t::space_type::offset(c), dim = env_t::space_type::channel_dim(c);
+    if (obs.push(c, ts, o.values.segment(off, dim)) != lans::deploy::push_status::accepted) ++refused;
+  }
+  return refused;
+}
+}  // namespace
+
+TEST_CASE("controller: on the observer's observations it takes exactly the actions evaluate takes") {
+  const lans_test::small_actor actor(enc_t::dim, 1, 17);
+  const lans::encoded_policy pi(actor, enc_t(0.5));
+  auto amdp = target();
+  // What evaluate saw: every observation and network input, per episode.
+  std::vector<std::vector<amdp_t::observation_type>> seen(3);
+  std::vector<std::vector<Eigen::MatrixXf>> inputs(3);
+  lans::rng g(5);
+  const auto res =
+      lans::evaluate(pi, amdp, 3, 45, g, [&](const lans::eval_step<amdp_t, lans_test::small_actor>& s) {
+        seen[static_cast<std::size_t>(s.episode)].push_back(s.observation);
+        inputs[static_cast<std::size_t>(s.episode)].push_back(s.input);
+        return true;
+      });
+  REQUIRE(res.episodes == 3);
+  ctrl_t ctrl(pi, amdp);
+  observer_t obs;
+  lans::rng jit(9);
+  std::int64_t t = 1'000'000'000;
+  int compared = 0;
+  for (std::size_t e = 0; e < 3; ++e) {
+    CAPTURE(e);
+    obs.reset();
+    ctrl.reset();
+    const auto& os = seen[e];
+    for (std::size_t k = 0; k < os.size(); ++k) {
+      CAPTURE(k);
+      REQUIRE(push_readings(obs, os[k], t, jit) == 0);
+      const auto& o = obs.tick(t);
+      t += period;
+      CHECK((o.received == os[k].received).all());
+      CHECK(o.values == os[k].values);
+      CHECK(o.imputed == os[k].imputed);
+      CHECK((o.delta == os[k].delta).all());
+      CHECK(o.actions == os[k].actions);
+      if (k + 1 == os.size()) break;  // evaluate does not act on the last observation
+      const auto u = ctrl.act(o);
+      CHECK(ctrl.input() == inputs[e][k]);
+      // async_env keeps the action it was stepped with: the next observation's newest history column.
+      CHECK(u == os[k + 1].actions.col(1));
+      obs.record_action(u);
+      ++compared;
+    }
+    t += 5 * period;
+  }
+  CHECK(compared > 60);
+}
+
+TEST_CASE("controller: loaded from a run directory it acts as the trained policy; another AMDP is refused") {
+  using quick = lans::sac::small_spec;
+  using pm_amdp = lans::async_env<env_t>;
+  using tr_t = lans::sac::trainer<pm_amdp, lans::no_noise, quick>;
+  auto pm = [] { return pm_amdp(env_t(30), lans::renewal::discrete_gamma::paper()); };
+  auto cfg = lans::sac::train_config::from_spec<quick>();
+  cfg.rollouts = 2;
+  cfg.random_rollouts = 1;
+  cfg.grad_steps_per_rollout = 2;
+  cfg.batch = 4;
+  cfg.seq_len = 8;
+  cfg.eval_every = 2;
+  cfg.eval_episodes = 1;
+  cfg.delta_scale = 0.5;
+  tr_t tr(pm(), pm(), lans::no_noise{}, cfg, 3);
+  tr.run_rollout();
+  tr.run_rollout();
+  const auto dir = std::filesystem::temp_directory_path() / "lans_test_deploy_controller" / "run";
+  std::filesystem::remove_all(dir);
+  lans::sac::save_checkpoint(dir, tr);
+  using pm_ctrl = lans::deploy::controller<pm_amdp, lans::sac::agent<quick>::actor_type>;
+  auto amdp = pm();
+  auto ctrl = pm_ctrl::from_run<quick>(dir, amdp);
+  CHECK(ctrl.actor().params() == tr.learner().actor().params());
+  CHECK(ctrl.encoding().delta_scale() == 0.5);
+  // Same actions as the trainer's policy through evaluate's per-step definition.
+  const auto policy = tr.policy();
+  auto st = policy.actor().make_step_state();
+  Eigen::MatrixXf x(lans::encoding_for<pm_amdp>::dim, 1);
+  lans::rng g(4);
+  amdp.reset(g);
+  for (int k = 0; k < 25; ++k) {
+    policy.encoding().encode(amdp.observation(), x.col(0));
+    const auto want = lans::to_env_action(policy.actor().act_deterministic(x, st).col(0), amdp);
+    const auto got = ctrl.act(amdp.observation());
+    CHECK(got == want);
+    if (amdp.step(got).truncated) break;
+  }
+  using k2_amdp = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
+  const k2_amdp k2(env_t(30), lans::renewal::discrete_gamma::paper());
+  CHECK_THROWS_WITH_AS(
+      (lans::deploy::controller<k2_amdp, lans::sac::agent<quick>::actor_type>::from_run<quick>(dir, k2)),
+      doctest::Contains("the policy reads the last 1 actions (k), the AMDP's observation 2"),
+      lans::record_error);
+  CHECK_THROWS_AS((pm_ctrl::from_run<quick>(dir / "missing", amdp)), lans::record_error);
+}
+
+TEST_CASE("controller: tick and act allocate nothing after construction") {
+  const lans_test::small_actor actor(enc_t::dim, 1, 23);
+  auto amdp = target();
+  ctrl_t ctrl(lans::encoded_policy(actor, enc_t{}), amdp);
+  observer_t obs(8);
+  lans::rng g(1), jit(2);
+  amdp.reset(g);
+  std::int64_t t = 0;
+  // Warm-up outside the counted loop (nothing should be lazily allocated, but the count is for steady state).
+  REQUIRE(push_readings(obs, amdp.observation(), t, jit) == 0);
+  (void)ctrl.act(obs.tick(t));
+  std::vector<amdp_t::observation_type> feed;
+  for (int k = 0; k < 200; ++k) {
+    const auto r = amdp.step(amdp_t::action_type::Constant(0.3 * std::sin(k)));
+    feed.push_back(r.observation);
+    if (r.truncated || r.terminated) amdp.reset(g);
+  }
+  const long before = news.load(), eigen_before = eigen_malloc_violations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  double sum = 0;
+  int refused = 0;
+  for (const auto& o : feed) {
+    t += period;
+    refused += push_readings(obs, o, t, jit);
+    const auto u = ctrl.act(obs.tick(t));
+    obs.record_action(u);
+    sum += u[0];
+  }
+  ctrl.reset();
+  obs.reset();
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long allocated = news.load() - before,
+             eigen_allocated = eigen_malloc_violations.load() - eigen_before;
+  CHECK(std::isfinite(sum));
+  CHECK(refused == 0);
+  CHECK(allocated == 0);
+  CHECK(eigen_allocated == 0);
+  // The hooks do count: a dynamic Eigen matrix and a std::vector are seen.
+  Eigen::internal::set_is_malloc_allowed(false);
+  Eigen::MatrixXd m(3, 3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  std::vector<int> v(10);
+  CHECK(eigen_malloc_violations.load() - eigen_before >= 1);
+  CHECK(news.load() - before >= 1);
+  CHECK(m.size() + static_cast<Eigen::Index>(v.size()) == 19);
+}
