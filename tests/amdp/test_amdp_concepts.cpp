@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include "delegating_amdp.hpp"
 #include "lans/amdp/async_env.hpp"
 #include "lans/amdp/at_omega.hpp"
 #include "lans/env/point_mass.hpp"
@@ -14,23 +15,9 @@ using thinned_t = decltype(lans::at_omega(std::declval<const amdp_t&>(), 0.2));
 using mixed_t = lans::async_env<pm, lans::per_channel<lans::renewal::bernoulli, lans::renewal::periodic>, 3>;
 
 // An AMDP written by hand on top of async_env: everything the concept asks, nothing more.
-struct minimal {
-  using inner = lans::async_env<lans::point_mass<float>, lans::renewal::bernoulli, 0>;
-  using scalar_type = inner::scalar_type;
-  using space_type = inner::space_type;
-  using action_type = inner::action_type;
-  using observation_type = inner::observation_type;
-  using step_type = inner::step_type;
-  static constexpr int action_dim = inner::action_dim, history = 0;
-  inner a{lans::point_mass<float>(10), lans::renewal::bernoulli(0.5)};
-  const observation_type& reset(lans::rng& g) { return a.reset(g); }
-  step_type step(const action_type& u) { return a.step(u); }
-  [[nodiscard]] const observation_type& observation() const { return a.observation(); }
-  [[nodiscard]] double omega() const { return a.omega(); }
-  [[nodiscard]] lans::episode_start start_mode() const { return a.start_mode(); }
-  [[nodiscard]] int sample_interval(int i, lans::rng& g) const { return a.sample_interval(i, g); }
-  [[nodiscard]] action_type action_low() const { return a.action_low(); }
-  [[nodiscard]] action_type action_high() const { return a.action_high(); }
+using minimal_inner = lans::async_env<lans::point_mass<float>, lans::renewal::bernoulli, 0>;
+struct minimal : lans_test::delegating_amdp<minimal_inner> {
+  minimal() : delegating_amdp{minimal_inner(lans::point_mass<float>(10), lans::renewal::bernoulli(0.5))} {}
 };
 struct no_start_mode : minimal {
   void start_mode() const {}

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "../renewal/renewal_checks.hpp"
+#include "delegating_amdp.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/renewal.hpp"
 
@@ -94,24 +95,11 @@ TEST_CASE("Prop. 4: W1(O_{ω+h}(·|s), O_ω(·|s)) = |h|·d(s, ⊥)") {
 namespace {
 // A user's AMDP that is not an async_env: it delegates to one and thins through its own member, so that
 // at_omega works on it as the concept promises.
-struct wrapped_amdp {
-  using inner = lans::async_env<lans::point_mass<double>, lans::renewal::bernoulli>;
-  using scalar_type = inner::scalar_type;
-  using space_type = inner::space_type;
-  using action_type = inner::action_type;
-  using observation_type = inner::observation_type;
-  using step_type = inner::step_type;
-  static constexpr int action_dim = inner::action_dim, history = inner::history;
-  inner a{lans::point_mass<double>(100), lans::renewal::bernoulli(0.6)};
+using wrapped_inner = lans::async_env<lans::point_mass<double>, lans::renewal::bernoulli>;
+struct wrapped_amdp : lans_test::delegating_amdp<wrapped_inner> {
+  wrapped_amdp()
+      : delegating_amdp{wrapped_inner(lans::point_mass<double>(100), lans::renewal::bernoulli(0.6))} {}
   int* thinned_calls = nullptr;
-  const observation_type& reset(lans::rng& g) { return a.reset(g); }
-  step_type step(const action_type& u) { return a.step(u); }
-  [[nodiscard]] const observation_type& observation() const { return a.observation(); }
-  [[nodiscard]] double omega() const { return a.omega(); }
-  [[nodiscard]] lans::episode_start start_mode() const { return a.start_mode(); }
-  [[nodiscard]] int sample_interval(int i, lans::rng& g) const { return a.sample_interval(i, g); }
-  [[nodiscard]] action_type action_low() const { return a.action_low(); }
-  [[nodiscard]] action_type action_high() const { return a.action_high(); }
   [[nodiscard]] auto thinned(double c) const {
     if (thinned_calls != nullptr) ++*thinned_calls;
     return a.thinned(c);
