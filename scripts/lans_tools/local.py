@@ -68,7 +68,8 @@ def write_status(sweep: Sweep, running: dict[str, str] | None = None) -> None:
             state = "done"
         elif r["state"] == rundir.DONE and not r["steps"]:
             state = "done (not yet copied)"
-        counts[state.split(" ")[0]] = counts.get(state.split(" ")[0], 0) + 1
+        kind = state.split(" (")[0]  # "running (train)" counts as running, "not started" stays whole
+        counts[kind] = counts.get(kind, 0) + 1
         last = r["run"].last if r["run"] is not None else None
         target = r["run"].config["rollouts"] if r["run"] is not None and r["run"].config else "?"
         reached = f"{int(last['rollouts'])}/{target}" if last else "–"
