@@ -7,7 +7,7 @@ function(lans_add_benchmark name)
   target_link_libraries(${name} PRIVATE lans::lans lans_dev_flags benchmark::benchmark ${ARG_LIBS})
 endfunction()
 
-foreach(dir amdp noise nn sac mujoco renewal)
+foreach(dir amdp noise nn sac mujoco renewal deploy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,4 +1,4 @@
-foreach(dir custom_amdp async_rollout mujoco train)
+foreach(dir custom_amdp async_rollout mujoco train deploy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -22,6 +22,15 @@ if(LANS_BUILD_TESTS)
   add_test(NAME program_fit_renewal COMMAND bash ${_program_tests}/program_fit_renewal.sh $<TARGET_FILE:lans-train>
                                             ${CMAKE_CURRENT_BINARY_DIR}/test_fit_renewal)
   set_tests_properties(program_fit_renewal PROPERTIES LABELS "program" TIMEOUT 300)
+  # A full disk (issue 20): status 74 naming the operation, file and reason; resumes once freed.
+  add_test(NAME program_storage COMMAND bash ${_program_tests}/program_storage.sh $<TARGET_FILE:lans-train>
+                                        ${CMAKE_CURRENT_BINARY_DIR}/test_storage)
+  set_tests_properties(program_storage PROPERTIES LABELS "program" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # replay-log (issue 18): a simulated episode's log replayed through the deploy path gives evaluate's
+  # actions exactly; bad logs and options exit 2 with nothing written.
+  add_test(NAME program_replay_log COMMAND bash ${_program_tests}/program_replay_log.sh $<TARGET_FILE:lans-train>
+                                           ${CMAKE_CURRENT_BINARY_DIR}/test_replay_log)
+  set_tests_properties(program_replay_log PROPERTIES LABELS "program" TIMEOUT 300)
   set_tests_properties(program_resume PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_stop PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_bad_input PROPERTIES LABELS "program" TIMEOUT 300)

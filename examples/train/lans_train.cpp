@@ -28,7 +28,9 @@
 #include <vector>
 
 #include "fit_renewal_command.hpp"
+#include "replay_log_command.hpp"
 #include "run_dir.hpp"
+#include "run_settings.hpp"
 
 #ifdef LANS_TRAIN_WITH_MUJOCO
 #include <lans_mujoco/tasks.hpp>
@@ -56,7 +58,8 @@ struct options {
 };
 
 // Exit statuses (README "The training program"; --help).
-constexpr int exit_ok = 0, exit_usage = 2, exit_bad_checkpoint = 3, exit_diverged = 4, exit_stopped = 75;
+constexpr int exit_ok = 0, exit_usage = 2, exit_bad_checkpoint = 3, exit_diverged = 4, exit_storage = 74,
+              exit_stopped = 75;
 
 // `lans-train diagnose`: the paper's diagnostics of a saved policy.
 struct diagnose_options {
@@ -87,10 +90,8 @@ struct run_config {
   lans::sac::train_config train;
 
   [[nodiscard]] std::string text() const {
-    std::ostringstream os;
-    os << "env = " << o.env << "\nseed = " << o.seed << "\nrenewal = " << o.renewal << "\n"
-       << noise.to_string() << train.to_string();
-    return os.str();
+    return lans::config_table<lans_train::run_settings>::to_string({o.env, o.seed, o.renewal}) +
+           noise.to_string() + train.to_string();
   }
 };
 
@@ -100,20 +101,19 @@ run_config resolve_config(const options& opts) {
   run_config rc{opts, {}, lans::sac::train_config::from_spec<Spec>()};
   auto apply = [&](const std::string& key, const std::string& value, const std::string& where) {
     try {
-      if (key == "env") {
-        rc.o.env = value;
-      } else if (key == "renewal") {
-        rc.o.renewal = value;
-      } else if (key == "seed") {
-        std::uint64_t s = 0;
-        lans::detail::parse_config_value("lans-train", "seed", value, s);
-        rc.o.seed = s;
+      if (lans::config_table<lans_train::run_settings>::has(key)) {
+        lans_train::run_settings r{rc.o.env, rc.o.seed, rc.o.renewal};
+        lans::config_table<lans_train::run_settings>::set(r, key, value);
+        rc.o.env = r.env;
+        rc.o.seed = r.seed;
+        rc.o.renewal = r.renewal;
       } else if (lans::config_table<lans::noise_config>::has(key)) {
         rc.noise.set(key, value);
       } else if (lans::config_table<lans::sac::train_config>::has(key)) {
         rc.train.set(key, value);
       } else {
-        throw usage_error("unknown hyperparameter \"" + key + "\"; known: env, seed, renewal, " +
+        throw usage_error("unknown hyperparameter \"" + key +
+                          "\"; known: " + lans::config_table<lans_train::run_settings>::names() + ", " +
                           lans::config_table<lans::noise_config>::names() + ", " +
                           lans::config_table<lans::sac::train_config>::names());
       }
@@ -125,8 +125,8 @@ run_config resolve_config(const options& opts) {
     std::string text;
     try {
       text = lans::read_file(opts.config_file);
-    } catch (const std::exception&) {
-      throw usage_error("config file \"" + opts.config_file + "\" cannot be read");
+    } catch (const lans::storage_error& e) {
+      throw usage_error("config file \"" + opts.config_file + "\" cannot be read: " + e.code().message());
     }
     std::vector<lans::config_entry> entries;
     try {
@@ -365,9 +365,22 @@ int train(const options& opts, Task task) {
   install_stop_handlers();
   stop_rule stop(time_limit);
   std::int64_t saved_at = resume ? tr.rollouts() : -1;
+  bool warned_space = false;
   auto checkpoint = [&] {
     const auto t0 = std::chrono::steady_clock::now();
-    lans::sac::save_checkpoint(ckpt, tr);
+    if (!warned_space) {
+      // Once per run, before the save that may not fit: a full disk then stops the run with status 74.
+      const auto space = lans::check_space(dir, lans::sac::checkpoint_bytes_needed(ckpt, tr));
+      if (!space.enough()) {
+        warned_space = true;
+        std::fprintf(stderr,
+                     "lans-train: warning: %s; if it does not fit, the run stops with status 74 and its last "
+                     "checkpoint stays intact\n",
+                     space.warning("the next checkpoint").c_str());
+      }
+    }
+    for (const auto& left : lans::sac::save_checkpoint(ckpt, tr).leftovers)
+      std::fprintf(stderr, "lans-train: warning: %s\n", left.what());
     saved_at = tr.rollouts();
     stop.checkpoint_took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   };
@@ -383,12 +396,14 @@ int train(const options& opts, Task task) {
       }
       const auto evals = tr.run_rollout(stop);
       if (!evals.empty()) {
-        std::ofstream os(csv, std::ios::app);
+        std::string rows;
         for (const auto& e : evals) {
-          os << lans_train::csv_row(e);
+          rows += lans_train::csv_row(e);
           bar.log(e);
           last = e.return_mean;
         }
+        // Durable before the checkpoint that counts these rows (a resume keeps that many).
+        lans::append_file(csv, rows, true);
       }
       if (tr.pending_steps() > 0) {
         stopped = true;
@@ -673,14 +688,19 @@ int main(int argc, char** argv) {
   app.add_option(
       "--time-limit", o.time_limit,
       "stop cleanly (checkpoint, exit 75) before this much wall time has passed, e.g. 3600, 90m, 2h30m");
-  bool estimate_only = false;
+  bool estimate_only = false, config_schema = false;
+  app.add_flag("--config-schema", config_schema,
+               "print every key of a run (run settings, noise_config, train_config) as JSON: key, type, "
+               "default (of --env's spec), range, choices, help; and exit");
   app.add_flag("--estimate", estimate_only,
                "print each task's projected wall time of the paper's full budget on this machine, and exit");
   app.footer(
       "Exit status: 0 done; 2 bad input (a usage error, named); 3 a checkpoint that cannot be read (corrupt, "
       "missing, extra or old files, named) or another error; 4 training diverged (non-finite loss or "
       "parameter; the "
-      "last finite checkpoint is kept); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing "
+      "last finite checkpoint is kept); 74 a storage failure (a full disk, an I/O error, a read-only file "
+      "system or quota: the operation, file and reason are named; the last checkpoint is intact, rerun the "
+      "same command once it is fixed); 75 stopped cleanly on SIGTERM, SIGINT or --time-limit after writing "
       "a "
       "checkpoint: rerun the same command to resume. Threads: 2, or OMP_NUM_THREADS when it is set (same "
       "results).");
@@ -706,6 +726,8 @@ int main(int argc, char** argv) {
   eval->add_option("--seed", eopt.seed, "seed of the evaluation episodes (the same for every omega)");
   lans_train::fit_renewal_options fopt;
   auto* fit_renewal = lans_train::add_fit_renewal_command(app, fopt);
+  lans_train::replay_log_options ropt;
+  auto* replay_log = lans_train::add_replay_log_command(app, ropt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -713,6 +735,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (fit_renewal->parsed()) return lans_train::run_fit_renewal(fopt);
+    if (replay_log->parsed()) return lans_train::run_replay_log(ropt);
     if (diag->parsed()) {
       const options so = saved_run(run);
       return with_env(so, [&](auto spec, auto task) {
@@ -726,12 +749,32 @@ int main(int argc, char** argv) {
       });
     }
     if (estimate_only) return estimate(o, app.count("--env") > 0);
+    if (config_schema) {
+      return with_env(o, [&](auto spec, auto) {
+        using S = typename decltype(spec)::type;
+        std::printf(
+            "{\"run\": %s,\n\"noise\": %s,\n\"train\": %s}\n",
+            lans::config_table<lans_train::run_settings>::schema().c_str(),
+            lans::config_table<lans::noise_config>::schema().c_str(),
+            lans::config_table<lans::sac::train_config>::schema(lans::sac::train_config::from_spec<S>())
+                .c_str());
+        return exit_ok;
+      });
+    }
     if (o.out.empty()) throw usage_error("--out is required (the run directory)");
     return with_env(
         o, [&](auto spec, auto task) { return train<typename decltype(spec)::type>(o, std::move(task)); });
   } catch (const usage_error& e) {
     std::fprintf(stderr, "lans-train: %s\n", e.what());
     return exit_usage;
+  } catch (const lans::storage_error& e) {
+    std::fprintf(
+        stderr,
+        "lans-train: storage error: %s\nlans-train: fix the storage (free space, remount it writable, "
+        "raise the quota) and rerun the same command; a training run resumes from its last "
+        "checkpoint\n",
+        e.what());
+    return exit_storage;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "lans-train: %s\n", e.what());
     return exit_usage;

@@ -40,6 +40,7 @@ from . import rundir
 from .sweepfile import Cell, Sweep
 
 STOPPED = 75  # lans-train's exit status after SIGTERM/SIGINT: checkpointed, resume later
+STORAGE = 74  # lans-train's exit status for a storage failure (full disk, I/O error): fix it, then rerun
 LOG_NAMES = ("lans-train.stdout.log", "lans-train.stderr.log")
 DISPOSABLE = {"config.txt", "metrics.csv", "checkpoint", *LOG_NAMES}
 RESULT_FILES = ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")
@@ -240,11 +241,37 @@ def clear_unresumable(sweep: Sweep, cell: Cell) -> None:
             (cell.dir / name).unlink()
 
 
+def failure_message(log: pathlib.Path) -> str:
+    """The last error lans-train printed to `log` ("lans-train: storage error: write of ... failed: ..."),
+    or "" if there is none."""
+    try:
+        lines = log.read_text(errors="replace").splitlines()
+    except OSError:
+        return ""
+    errors = [l for l in lines if l.startswith("lans-train: ") and "error" in l]
+    return errors[-1][len("lans-train: "):] if errors else ""
+
+
+def describe_failure(status: int, log: pathlib.Path) -> str:
+    """"failed with exit status N[ (a storage failure: ...)]": what a failed step's report says."""
+    text = f"failed with exit status {status}"
+    msg = failure_message(log)
+    if status == STORAGE:
+        text += " (a storage failure, not retried: fix the storage and rerun the sweep to resume"
+        text += f"; {msg})" if msg else ")"
+    return text
+
+
 def record_failure(sweep: Sweep, cell: Cell, step: str, status: int, log: pathlib.Path) -> pathlib.Path:
-    """Writes the failure record of `cell` and returns its path."""
+    """Writes the failure record of `cell` (step, exit status, log and lans-train's message) and returns
+    its path."""
     path = failure_file(sweep, cell, step)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(f"step {step}\nexit {status}\nlog {log}\n")
+    text = f"step {step}\nexit {status}\nlog {log}\n"
+    msg = failure_message(log)
+    if msg:
+        text += f"message {msg}\n"
+    path.write_text(text)
     return path
 
 

@@ -200,7 +200,7 @@ def run(sweep: Sweep, lans_train: str, parallel: int = 1, stream=sys.stderr) -> 
                           file=stream)
                     continue
                 if result.status != 0:
-                    msg = f"{cell.name} {step.step} failed with exit status {result.status}; log {result.log}"
+                    msg = f"{cell.name} {step.step} {cellrun.describe_failure(result.status, result.log)}; log {result.log}"
                     failures.append(msg)
                     print(f"\nlans-sweep: {msg}", file=stream)
                     if step.step == "train":

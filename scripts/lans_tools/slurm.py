@@ -68,8 +68,14 @@ clear_unresumable() {  # a run that died before its first checkpoint: start it a
 }
 fail() {  # step status log
   mkdir -p "$(dirname "$STATE/failed/$name")"
+  local msg
+  msg=$(grep '^lans-train: .*error' "$3" 2>/dev/null | tail -n 1 | sed 's/^lans-train: //')
   printf 'step %s\nexit %s\nlog %s\n' "$1" "$2" "$3" >"$STATE/failed/$name.$1.txt"
-  echo "lans-sweep: $name $1 failed with exit status $2; log $3" >&2
+  [ -z "$msg" ] || printf 'message %s\n' "$msg" >>"$STATE/failed/$name.$1.txt"
+  # 74: a storage failure (full disk, I/O error). Not requeued: it would fail again until the storage is
+  # fixed; the checkpoint is intact and a resubmission resumes it.
+  if [ "$2" = 74 ]; then msg="a storage failure, not requeued: fix the storage and resubmit to resume; $msg"; fi
+  echo "lans-sweep: $name $1 failed with exit status $2${msg:+ ($msg)}; log $3" >&2
   failed=1
   [ "$1" != train ] || exit 1
 }

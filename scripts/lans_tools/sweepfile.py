@@ -54,9 +54,11 @@ import pathlib
 import re
 import tomllib
 
-KNOWN_TASKS = ("point-mass", "async-halfcheetah", "async-hopper", "async-walker2d", "async-ant",
-               "async-ant-nocontact", "async-reacher")
-KNOWN_METHODS = ("lans", "gru_sac", "dae", "gauss")
+from . import schema
+
+# The program's own lists (lans-train --config-schema): the choices of its `env` and `method` keys.
+KNOWN_TASKS = schema.choices("env")
+KNOWN_METHODS = schema.choices("method")
 # Keys lans-train treats as flags of their own; a sweep names them elsewhere.
 RESERVED_SET_KEYS = {"env": "the [tasks] table", "method": "methods", "seed": "seeds",
                      "renewal": "renewal", "rollouts": "[budget] rollouts",
@@ -190,6 +192,10 @@ def _set_args(reader: _Reader | None) -> list[str]:
         if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", key):
             reader.fail(key, "is not a lans-train hyperparameter name")
         reader.get(key, (int, float, str))
+        # Refused here, before any cell runs, as lans-train would refuse it in every cell.
+        why = schema.problem(key, value)
+        if why:
+            reader.fail(key, why)
         out += ["--set", f"{key}={_num(value)}"]
     return out
 

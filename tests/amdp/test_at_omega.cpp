@@ -50,7 +50,8 @@ TEST_CASE("at_omega: ω outside (0, ω̃] is an error naming ω") {
   using env_t = lans::point_mass<double>;
   lans::async_env<env_t> target(env_t(), discrete_gamma::paper());
   CHECK_THROWS_WITH_AS(lans::at_omega(target, 0.5),
-                       doctest::Contains("omega = 0.5 exceeds the target's omega"), std::invalid_argument);
+                       doctest::Contains("omega = 0.5 exceeds the target's omega = 0.3917:"),
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(lans::at_omega(target, 1.5), "lans::at_omega: omega = 1.5 must lie in [0, 1]",
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(lans::at_omega(target, -0.1), doctest::Contains("omega = -0.1"),

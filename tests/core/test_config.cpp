@@ -19,6 +19,7 @@ enum class shade { light, dark };
   }
 }
 [[maybe_unused]] std::string_view to_string(shade s) { return s == shade::light ? "light" : "dark"; }
+[[maybe_unused]] constexpr std::string_view config_choices(shade) { return "light, dark"; }
 
 struct spec {
   static constexpr double rate = 0.5;
@@ -54,6 +55,9 @@ struct demo {
         lans::field(
             "tone", &demo::tone, [](auto) { return shade::light; }, "an enumeration"),
     };
+  }
+  static constexpr std::string_view choices(std::string_view key) {
+    return key == "label" ? "x, \"quoted\"" : std::string_view{};
   }
   void validate_relations() const {
     if (big < count) throw std::invalid_argument("demo: big must be at least count");
@@ -125,4 +129,31 @@ TEST_CASE("parse_key_values: comments, blanks and line numbers") {
                        "f.cfg:2: expected key = value, got \"nonsense\"", std::invalid_argument);
   CHECK_THROWS_WITH_AS(lans::parse_key_values(" = 3", "f.cfg"), "f.cfg:1: the key before '=' is empty",
                        std::invalid_argument);
+}
+
+TEST_CASE("config_table: the schema lists every field with its type, default, range, choices and help") {
+  demo d;
+  d.rate = 0.25;
+  const std::string json = lans::config_table<demo>::schema(d);
+  CHECK(json ==
+        "[\n"
+        " {\"key\": \"rate\", \"type\": \"number\", \"default\": 0.25, \"min\": 0, \"min_inclusive\": false, "
+        "\"max\": 1, \"max_inclusive\": true, \"choices\": null, \"help\": \"a rate\"},\n"
+        " {\"key\": \"count\", \"type\": \"integer\", \"default\": 1, \"min\": 1, \"min_inclusive\": true, "
+        "\"max\": null, \"max_inclusive\": false, \"choices\": null, \"help\": \"a count\"},\n"
+        " {\"key\": \"big\", \"type\": \"integer\", \"default\": 7, \"min\": 0, \"min_inclusive\": true, "
+        "\"max\": null, \"max_inclusive\": false, \"choices\": null, \"help\": \"a large count\"},\n"
+        " {\"key\": \"label\", \"type\": \"string\", \"default\": \"x\", \"min\": null, \"min_inclusive\": "
+        "false, "
+        "\"max\": null, \"max_inclusive\": false, \"choices\": [\"x\", \"\\\"quoted\\\"\"], \"help\": \"a "
+        "name\"},\n"
+        " {\"key\": \"flag\", \"type\": \"boolean\", \"default\": false, \"min\": null, \"min_inclusive\": "
+        "false, "
+        "\"max\": null, \"max_inclusive\": false, \"choices\": null, \"help\": \"a switch\"},\n"
+        " {\"key\": \"tone\", \"type\": \"choice\", \"default\": \"light\", \"min\": null, "
+        "\"min_inclusive\": false, "
+        "\"max\": null, \"max_inclusive\": false, \"choices\": [\"light\", \"dark\"], \"help\": \"an "
+        "enumeration\"}\n"
+        "]");
+  CHECK(lans::detail::json_string("a\tb\\c") == "\"a\\u0009b\\\\c\"");
 }

@@ -71,10 +71,13 @@ TEST_CASE("write_file_atomically: replaces the file whole and leaves no temporar
   lans::write_file_atomically(f, [](std::ostream& os) { os << "second, longer"; });
   CHECK(lans::read_file(f) == "second, longer");
   CHECK_FALSE(fs::exists(dir / "state.bin.tmp"));
-  CHECK_THROWS_WITH_AS(lans::read_file(dir / "missing"), doctest::Contains("cannot read"),
-                       lans::record_error);
-  CHECK_THROWS_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")),
-                  lans::record_error);
+  // A missing file or directory is the system refusing an operation: storage_error, naming both.
+  const std::string missing = "open of " + (dir / "missing").string() + " failed: No such file or directory";
+  CHECK_THROWS_WITH_AS(lans::read_file(dir / "missing"), doctest::Contains(missing.c_str()),
+                       lans::storage_error);
+  const std::string no_dir = "open of " + (dir / "no_such_dir" / "x.tmp").string() + " failed";
+  CHECK_THROWS_WITH_AS(lans::write_file_atomically(dir / "no_such_dir" / "x", std::string("y")),
+                       doctest::Contains(no_dir.c_str()), lans::storage_error);
   fs::remove_all(dir);
 }
 

@@ -137,7 +137,7 @@ TEST_CASE("law: sampling draws one uniform, through any_process as well") {
 
 TEST_CASE("law: invalid descriptions and options are rejected naming the member and value") {
   CHECK_THROWS_WITH_AS(from_pmf([](int k) { return k == 2 ? -0.1 : 0.5; }, {.support = 3}),
-                       "lans::renewal::law: pmf(2) = -0.10000000000000001 must be finite and non-negative",
+                       "lans::renewal::law: pmf(2) = -0.1 must be finite and non-negative",
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(from_pmf([](int) { return std::numeric_limits<double>::quiet_NaN(); }),
                        doctest::Contains("pmf(1) = nan must be finite"), std::invalid_argument);

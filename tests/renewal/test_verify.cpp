@@ -75,7 +75,7 @@ TEST_CASE("verify_law: a rate() 1% off is caught, naming the member and both val
                        std::invalid_argument);
   // The same slip in an unbounded hand-written law.
   CHECK_THROWS_WITH_AS(verify_law(lans_test::hand_geometric{.q = 0.3, .rate_factor = 0.99}),
-                       doctest::Contains("rate() = 0.29699"), std::invalid_argument);
+                       doctest::Contains("rate() = 0.297 disagrees"), std::invalid_argument);
   // 1e-6 is still caught at the default tolerance.
   CHECK_FALSE(check_law(hand_gamma{.rate_factor = 1.0 + 1e-6}).ok());
 }

@@ -26,6 +26,11 @@ function(lans_tools_add_program_tests python tools_dir source_dir)
            WORKING_DIRECTORY ${tools_dir})
   set_tests_properties(tools_real_runs PROPERTIES LABELS "tools" TIMEOUT 420
                        ENVIRONMENT "LANS_TRAIN=$<TARGET_FILE:lans-train>")
+  # The committed schema equals the program's (with MuJoCo: the paper's spec gives the defaults).
+  add_test(NAME tools_config_schema COMMAND ${python} -B -m unittest -v test_config_schema
+           WORKING_DIRECTORY ${tools_dir})
+  set_tests_properties(tools_config_schema PROPERTIES LABELS "tools" TIMEOUT 60
+                       ENVIRONMENT "LANS_TRAIN=$<TARGET_FILE:lans-train>")
   # A real one-node Slurm cluster on localhost (munged, slurmctld, slurmd); needs root.
   add_test(NAME tools_slurm COMMAND bash ${tools_dir}/test_slurm.sh $<TARGET_FILE:lans-train> ${source_dir})
   set_tests_properties(tools_slurm PROPERTIES LABELS "tools;slurm" TIMEOUT 240)

@@ -257,10 +257,36 @@ class RealRuns(unittest.TestCase):
         self.assertTrue(all(l.startswith("done") for l in self.status(path).values()))
         self.assertTrue((cell / "lans-train.stdout.log").read_text().startswith("old attempt\n"))
 
+    def test_storage_failure_is_reported_with_its_message_and_not_retried(self):
+        # lans-train's status 74 (a full disk): the cell fails once with lans-train's message; the sweep
+        # neither retries it nor counts it as interrupted.
+        path = self.sweep("storage", seeds="1")
+        calls = self.dir / "storage-calls"
+        stub = self.dir / "lans-train-full-disk"
+        stub.write_text(f'#!/bin/sh\necho x >> {calls}\n'
+                        'echo "lans-train: storage error: write of /runs/x/checkpoint/state.bin.tmp failed: '
+                        'No space left on device; nothing of this save took effect" >&2\nexit 74\n')
+        stub.chmod(0o755)
+        r = self.run_sweep(path, stub)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        for cell in ("point-mass/lans/seed-1", "point-mass/gru_sac/seed-1"):
+            self.assertRegex(r.stderr, rf"{cell} train failed with exit status 74 \(a storage failure, not "
+                                       r"retried: .*; storage error: write of /runs/x/checkpoint/state.bin.tmp "
+                                       r"failed: No space left on device; nothing of this save took effect\)")
+            self.assertTrue(self.status(path)[cell].startswith("failed"))
+        self.assertEqual(len(calls.read_text().splitlines()), 2, "each cell's train ran exactly once")
+        records = list((self.dir / "storage" / ".lans-sweep" / "failed").rglob("*.train.txt"))
+        self.assertEqual(len(records), 2)
+        for rec in records:
+            self.assertIn("exit 74\n", rec.read_text())
+            self.assertIn("message storage error: write of /runs/x/checkpoint/state.bin.tmp failed", rec.read_text())
+
     def test_failed_training_is_reported_and_the_sweep_goes_on(self):
         path = self.sweep("bad", seeds="1", extra="")
+        # A value the schema accepts (replay_capacity >= 1) that lans-train refuses in relation to another
+        # (it must hold a whole rollout of max_rollout_frames): every cell's train fails with status 2.
         text = path.read_text().replace('[tasks."point-mass"]', '[tasks."point-mass"]\n[tasks."point-mass".set]\n'
-                                        'no_such_key = 1')
+                                        'replay_capacity = 10')
         path.write_text(text)
         r = self.run_sweep(path)
         self.assertEqual(r.returncode, 1)
@@ -268,7 +294,7 @@ class RealRuns(unittest.TestCase):
             self.assertRegex(r.stderr, rf"{cell} train failed with exit status 2; log \S+")
             self.assertTrue(self.status(path)[cell].startswith("failed"))
         log = re.search(r"lans/seed-1 train failed with exit status 2; log (\S+)", r.stderr).group(1)
-        self.assertIn("no_such_key", pathlib.Path(log).read_text())
+        self.assertIn("replay_capacity = 10 must be at least max_rollout_frames", pathlib.Path(log).read_text())
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """lans-sweep without lans-train: sweep-file validation, status of synthetic cells, the Slurm script."""
 
 import pathlib
+import os
 import subprocess
 import tempfile
 import textwrap
@@ -148,6 +149,35 @@ class SweepFiles(unittest.TestCase):
         r = synth.run([synth.SWEEP, "run", str(path), "--backend", "slurm", "--dry-run", "--max-parallel", "1",
                        "--lans-train", str(stub)])
         self.assertIn("#SBATCH --array=0-6%1", r.stdout)
+
+    def test_slurm_task_reports_a_storage_failure_and_does_not_requeue(self):
+        # An array task whose lans-train exits 74 (a full disk): the failure record and the task's stderr
+        # carry lans-train's message; scontrol is never asked to requeue; the task exits 1.
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", ""))
+        stub = self.dir / "lans-train-full"
+        stub.write_text('#!/bin/sh\necho "lans-train: storage error: write of /x/checkpoint/state.bin.tmp failed: '
+                        'No space left on device" >&2\nexit 74\n')
+        stub.chmod(0o755)
+        r = synth.run([synth.SWEEP, "run", str(path), "--backend", "slurm", "--dry-run", "--lans-train", str(stub)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        script = self.dir / "array.sh"
+        script.write_text(r.stdout)
+        bin_dir = self.dir / "fake-bin"
+        bin_dir.mkdir(exist_ok=True)
+        calls = self.dir / "scontrol-calls"
+        (bin_dir / "scontrol").write_text(f"#!/bin/sh\necho \"$@\" >> {calls}\n")
+        (bin_dir / "scontrol").chmod(0o755)
+        env = dict(os.environ, SLURM_ARRAY_TASK_ID="0", SLURM_ARRAY_JOB_ID="7", SLURM_JOB_ID="8",
+                   PATH=f"{bin_dir}:{os.environ['PATH']}")
+        task = subprocess.run(["bash", str(script)], env=env, capture_output=True, text=True, timeout=60)
+        self.assertEqual(task.returncode, 1, task.stderr)
+        self.assertRegex(task.stderr, r"train failed with exit status 74 \(a storage failure, not requeued: .*; "
+                                      r"storage error: write of /x/checkpoint/state.bin.tmp failed: No space left")
+        self.assertFalse(calls.exists(), "a storage failure was requeued")
+        records = list((self.root / ".lans-sweep" / "failed").rglob("*.train.txt"))
+        self.assertEqual(len(records), 1)
+        self.assertIn("exit 74\n", records[0].read_text())
+        self.assertIn("message storage error: write of /x/checkpoint/state.bin.tmp", records[0].read_text())
 
     def test_phases_order_the_cells(self):
         import sys

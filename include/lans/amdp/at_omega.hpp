@@ -24,7 +24,7 @@ template <AsyncMdp A>
   require_in_closed(where, "omega", omega, 0.0, 1.0);
   if (omega > omega_target * (1.0 + 1e-12)) {
     throw_invalid(where, "omega", omega,
-                  "exceeds the target's omega = " + detail::format_value(omega_target) +
+                  "exceeds the target's omega = " + detail::format_significant(omega_target, 4) +
                       ": noisier-than-target only (docs/paper-readings.md §6)");
   }
   if (!(omega > 0.0)) throw_invalid(where, "omega", omega, "must be positive (omega = 0 is never observed)");

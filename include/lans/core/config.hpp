@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -140,6 +141,62 @@ template <class V>
   }
 }
 
+// A JSON string literal of `s`.
+[[nodiscard]] inline std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += ch;  // UTF-8 passes through
+    }
+  }
+  return out + "\"";
+}
+
+// The schema's name for a field type.
+template <class V>
+[[nodiscard]] constexpr std::string_view config_type_name() {
+  if constexpr (std::is_same_v<V, bool>)
+    return "boolean";
+  else if constexpr (std::is_integral_v<V>)
+    return "integer";
+  else if constexpr (std::is_floating_point_v<V>)
+    return "number";
+  else if constexpr (std::is_same_v<V, std::string>)
+    return "string";
+  else
+    return "choice";
+}
+
+// A value as a JSON value: numbers and booleans bare, the rest as strings of their config spelling.
+template <class V>
+[[nodiscard]] std::string json_value(const V& v) {
+  if constexpr (std::is_arithmetic_v<V>)
+    return print_config_value(v);
+  else
+    return json_string(print_config_value(v));
+}
+
+// "a, b, c" as a JSON array of strings.
+[[nodiscard]] inline std::string json_list(std::string_view comma_separated) {
+  std::string out = "[";
+  while (!comma_separated.empty()) {
+    const auto comma = comma_separated.find(',');
+    if (out.size() > 1) out += ", ";
+    out += json_string(trim(comma_separated.substr(0, comma)));
+    comma_separated =
+        comma == std::string_view::npos ? std::string_view{} : comma_separated.substr(comma + 1);
+  }
+  return out + "]";
+}
+
 }  // namespace detail
 
 /// @brief Operations on a configuration type `Config` whose `Config::fields()` returns its table (a
@@ -231,6 +288,40 @@ struct config_table {
       s.append(fd.name).append(" = ").append(detail::print_config_value(c.*fd.member)).append("\n");
     });
     return s;
+  }
+
+  /// @brief The table as a JSON array, one object per field in table order: `key`, `type` (boolean,
+  /// integer, number, string or choice), `default` (the value in `defaults`), `min`/`max` with
+  /// `min_inclusive`/`max_inclusive` (null when unbounded), `choices` (the values a choice or a
+  /// restricted string accepts, else null) and `help`: what tools read instead of listing keys.
+  ///
+  /// A field's choices come from `config_choices(V{})` (found beside an enumeration by
+  /// argument-dependent lookup) or, for other types, `Config::choices(key)`; both return
+  /// "a, b, c" (empty: unrestricted).
+  [[nodiscard]] static std::string schema(const Config& defaults = Config{}) {
+    std::string s = "[";
+    for_each([&](const auto& fd) {
+      using V = typename std::remove_cvref_t<decltype(fd)>::value_type;
+      std::string_view choices;
+      if constexpr (requires { config_choices(V{}); })
+        choices = config_choices(V{});
+      else if constexpr (requires { Config::choices(fd.name); })
+        choices = Config::choices(fd.name);
+      const auto bound = [](double x, bound_kind k) {
+        return k == bound_kind::none ? std::string("null") : detail::print_config_value(x);
+      };
+      s += s.size() > 1 ? ",\n " : "\n ";
+      s += "{\"key\": " + detail::json_string(fd.name);
+      s += ", \"type\": " + detail::json_string(detail::config_type_name<V>());
+      s += ", \"default\": " + detail::json_value(defaults.*fd.member);
+      s += ", \"min\": " + bound(fd.lo, fd.lo_kind);
+      s += ", \"min_inclusive\": " + std::string(fd.lo_kind == bound_kind::closed ? "true" : "false");
+      s += ", \"max\": " + bound(fd.hi, fd.hi_kind);
+      s += ", \"max_inclusive\": " + std::string(fd.hi_kind == bound_kind::closed ? "true" : "false");
+      s += ", \"choices\": " + (choices.empty() ? std::string("null") : detail::json_list(choices));
+      s += ", \"help\": " + detail::json_string(fd.doc) + "}";
+    });
+    return s + "\n]";
   }
 
   /// @brief `name — description [requirement]` lines, for `--help` texts and documentation.

@@ -2,21 +2,37 @@
 /// @brief Argument checks that throw `std::invalid_argument` naming the parameter and its value.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace lans {
 
 namespace detail {
+/// @brief A value as the user would have written it: numbers in the shortest form that reads back to
+/// the same value (`std::to_chars`), so 0.9 prints as "0.9", never "0.90000000000000002".
 template <class V>
 [[nodiscard]] std::string format_value(const V& v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+  if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+  } else {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+}
+
+/// @brief A computed value (not one the user wrote) to `digits` significant digits, e.g. ω̃ = 0.3917.
+[[nodiscard]] inline std::string format_significant(double v, int digits) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  return std::string(buf, r.ptr);
 }
 }  // namespace detail
 

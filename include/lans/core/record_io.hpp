@@ -1,6 +1,6 @@
 /// @file record_io.hpp
-/// @brief Framed, versioned, checksummed records in a binary stream, and durable atomic file writes:
-/// the one framing of every lans checkpoint.
+/// @brief Framed, versioned, checksummed records in a binary stream: the one framing of every lans
+/// checkpoint (durable atomic file writes: core/file_system.hpp).
 ///
 /// A record is
 ///
@@ -31,13 +31,8 @@
 #include <type_traits>
 #include <vector>
 
-#if __has_include(<fcntl.h>) && __has_include(<unistd.h>)
-#include <fcntl.h>
-#include <unistd.h>
-#define LANS_HAVE_POSIX_FSYNC 1
-#endif
-
 #include "lans/core/checksum.hpp"
+#include "lans/core/file_system.hpp"
 
 namespace lans {
 
@@ -189,60 +184,6 @@ inline std::uint64_t skip_record(std::istream& is, const record_header& h, std::
   is.read(reinterpret_cast<char*>(&stored), sizeof stored);
   if (!is) throw record_error(std::string(where) + ": truncated inside record " + tag_string(h.tag));
   return stored;
-}
-
-/// @brief Reads a whole file; throws `record_error` naming it if it cannot be opened.
-[[nodiscard]] inline std::string read_file(const std::filesystem::path& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw record_error("cannot read " + path.string());
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-namespace detail {
-inline void fsync_path(const std::filesystem::path& p, bool directory) {
-#ifdef LANS_HAVE_POSIX_FSYNC
-  const int fd = ::open(p.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) throw record_error("cannot open " + p.string() + " to flush it to disk");
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) throw record_error("fsync of " + p.string() + " failed");
-#else
-  (void)p;
-  (void)directory;
-#endif
-}
-}  // namespace detail
-
-/// @brief Replaces `path` durably and atomically by what `write(std::ostream&)` writes: into a temporary
-/// sibling, flushed and fsynced, renamed over `path`, then the directory fsynced. A reader, or a run
-/// resumed after a crash at any moment, sees the old file or the new one, never a mixture.
-template <class Writer>
-requires std::invocable<Writer&, std::ostream&>
-void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    // A 1 MiB buffer: a replay segment goes out in large writes rather than the default 8 KiB ones.
-    std::vector<char> buffer(std::size_t{1} << 20);
-    std::ofstream os;
-    os.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    os.open(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw record_error("cannot write " + tmp.string());
-    write(os);
-    os.flush();
-    if (!os) throw record_error("short write to " + tmp.string());
-  }
-  detail::fsync_path(tmp, false);
-  std::filesystem::rename(tmp, path);
-  const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  detail::fsync_path(dir, true);
-}
-
-/// @brief `write_file_atomically` of a string.
-inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  write_file_atomically(
-      path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 }  // namespace lans

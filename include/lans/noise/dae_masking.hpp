@@ -27,6 +27,9 @@ enum class dae_mode {
   return m == dae_mode::fixed ? "fixed" : "independent";
 }
 
+/// @brief The DAE modes as config files spell them, for `config_table::schema`.
+[[nodiscard]] constexpr std::string_view config_choices(dae_mode) noexcept { return "fixed, independent"; }
+
 /// @brief Parses a DAE mode; throws `std::invalid_argument` naming an unknown one.
 inline void parse_config_value(std::string_view text, dae_mode& out) {
   if (text == "fixed") {

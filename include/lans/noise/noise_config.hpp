@@ -36,6 +36,11 @@ struct noise_config {
   /// @brief The known methods, in the order `make_noise` documents them.
   static constexpr std::string_view methods = "lans, gru_sac, dae, gauss";
 
+  /// @brief The values a string field accepts, for `config_table::schema` (`method`: the methods).
+  [[nodiscard]] static constexpr std::string_view choices(std::string_view key) noexcept {
+    return key == "method" ? methods : std::string_view{};
+  }
+
   /// @brief The table: name, member, spec constant, description, range.
   static constexpr auto fields() {
     using c = noise_config;

@@ -18,6 +18,11 @@
 /// numbers are consecutive; files the state does not list are expected only below the first live one
 /// (deletion interrupted) or as the next number (save interrupted before its state was durable): both
 /// are ignored on load and removed by the next save. Any other file is refused as extra.
+///
+/// Every file call goes through the `FileSystem` given as the first template parameter
+/// (core/file_system.hpp; `posix_file_system` by default). A damaged or foreign checkpoint is a
+/// `record_error`; a device that refuses an operation (full, failing, read-only, over quota) is a
+/// `storage_error` naming the operation, the file, the reason and what became of the checkpoint.
 #pragma once
 
 #include <algorithm>
@@ -27,7 +32,6 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +39,7 @@
 #include <vector>
 
 #include "lans/core/checksum.hpp"
+#include "lans/core/file_system.hpp"
 #include "lans/core/record_io.hpp"
 #include "lans/sac/agent.hpp"
 
@@ -86,11 +91,20 @@ inline constexpr std::array<char, 8> segment_magic = {'L', 'A', 'N', 'S', 'S', '
 // Bytes of one SEGS entry and of the SEGS header.
 inline constexpr std::uint64_t segs_head = 32, segs_entry = 40;
 
-inline std::ifstream open_lans_file(const std::filesystem::path& path, const std::array<char, 8>& magic,
-                                    std::uint32_t version, const char* kind) {
-  const std::string where = path.string();
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw record_error(where + ": cannot be opened");
+// A file of the checkpoint that is not there is damage to the checkpoint (record_error), not a failure
+// of the device: refused before any open that would report it as one.
+inline void require_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path))
+    throw record_error(path.string() +
+                       ": missing: the checkpoint's state file cannot be opened (no such file)");
+}
+
+// Checks the magic and version at the start of `f`, leaving its stream just past them.
+template <FileSystem FS>
+void check_lans_file(input_file<FS>& f, const std::array<char, 8>& magic, std::uint32_t version,
+                     const char* kind) {
+  const std::string where = f.path().string();
+  std::istream& is = f.stream();
   std::array<char, 8> m{};
   std::uint32_t v = 0;
   is.read(m.data(), m.size());
@@ -109,7 +123,6 @@ inline std::ifstream open_lans_file(const std::filesystem::path& path, const std
     throw record_error(where + ": " + kind + " version " + std::to_string(v) + "; this build reads version " +
                        std::to_string(version));
   }
-  return is;
 }
 
 // Prefixes an error with the file it came from; keeps record_error for the caller's exit status.
@@ -117,6 +130,8 @@ template <class F>
 void naming_file(const std::filesystem::path& path, F&& f) {
   try {
     f();
+  } catch (const storage_error&) {
+    throw;  // names its file and operation already, and must keep its type (a device, not the data, failed)
   } catch (const record_error& e) {
     const std::string msg = e.what();
     if (msg.find(path.string()) != std::string::npos) throw;
@@ -128,14 +143,16 @@ void naming_file(const std::filesystem::path& path, F&& f) {
   }
 }
 
-// Verifies the record layout of state.bin (TRNR, AGNT, SEGS, END, nothing after) and returns the
-// stream positioned at TRNR and the SEGS payload; checksums of TRNR and AGNT are verified as the
-// trainer reads them.
-inline std::ifstream open_state(const std::filesystem::path& path, std::string* segs) {
-  std::ifstream is = open_lans_file(path, checkpoint_magic, checkpoint_version, "checkpoint state");
-  const std::string where = path.string();
+// Verifies the record layout of state.bin (TRNR, AGNT, SEGS, END, nothing after), leaves the stream
+// positioned at TRNR and returns the SEGS payload in `segs`; checksums of TRNR and AGNT are verified as
+// the trainer reads them.
+template <FileSystem FS>
+void check_state(input_file<FS>& f, std::string* segs) {
+  check_lans_file(f, checkpoint_magic, checkpoint_version, "checkpoint state");
+  std::istream& is = f.stream();
+  const std::string where = f.path().string();
   const auto start = is.tellg();
-  const std::uint64_t file_size = std::filesystem::file_size(path);
+  const std::uint64_t file_size = f.size();
   std::uint64_t offset = static_cast<std::uint64_t>(start);
   for (const char* tag : {"TRNR", "AGNT", "SEGS", "END "}) {
     const record_header h = read_record_header(is, where);
@@ -161,7 +178,6 @@ inline std::ifstream open_state(const std::filesystem::path& path, std::string* 
     throw record_error(where + ": " + std::to_string(file_size - offset) +
                        " trailing bytes after the END record");
   is.seekg(start);
-  return is;
 }
 
 inline segment_list parse_segs(const std::string& p, const std::string& where) {
@@ -238,7 +254,7 @@ inline std::optional<std::uint64_t> segment_number(const std::string& name) {
 
 // Reads the live rollouts of segment `e` (those from `first_live` on) into `out`, verifying its header,
 // every record, its size and its digest.
-template <class Replay>
+template <class Replay, FileSystem FS>
 void read_segment(const std::filesystem::path& dir, const segment_info& e, std::int64_t first_live,
                   std::deque<typename Replay::rollout_type>& out) {
   const std::filesystem::path path = segment_path(dir, e.number);
@@ -247,12 +263,14 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
     throw record_error(
         where + ": missing: state.bin lists this segment (rollouts " + std::to_string(e.first) + "–" +
         std::to_string(e.first + static_cast<std::int64_t>(e.count) - 1) + ") but the file is gone");
-  const std::uint64_t size = std::filesystem::file_size(path);
+  input_file<FS> file(path);
+  const std::uint64_t size = file.size();
   if (size != e.bytes)
     throw record_error(where + ": " + std::to_string(size) + " bytes, state.bin lists " +
                        std::to_string(e.bytes) +
                        (size < e.bytes ? " (truncated)" : " (extended or replaced)"));
-  std::ifstream is = open_lans_file(path, segment_magic, segment_version, "replay segment");
+  check_lans_file(file, segment_magic, segment_version, "replay segment");
+  std::istream& is = file.stream();
   const std::string h = read_record(is, make_tag("SEGH"), 1, where);
   std::uint64_t number = 0, count = 0;
   std::int64_t first = 0;
@@ -290,12 +308,122 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
 
 }  // namespace detail
 
-/// @brief Reads the SEGS list of the checkpoint in `dir`; throws `record_error` naming state.bin.
-[[nodiscard]] inline segment_list read_segment_list(const std::filesystem::path& dir) {
+/// @brief Reads the SEGS list of the checkpoint in `dir`; throws `record_error` naming state.bin if it
+/// is not a valid one, `storage_error` if it cannot be read.
+template <FileSystem FS = posix_file_system>
+[[nodiscard]] segment_list read_segment_list(const std::filesystem::path& dir) {
   std::string p;
-  detail::naming_file(state_path(dir), [&] { (void)detail::open_state(state_path(dir), &p); });
+  detail::naming_file(state_path(dir), [&] {
+    detail::require_file(state_path(dir));
+    input_file<FS> f(state_path(dir));
+    detail::check_state(f, &p);
+  });
   return detail::parse_segs(p, state_path(dir).string());
 }
+
+namespace detail {
+
+// What a save of `rep` into `dir` keeps of the checkpoint there and what it adds: the new list and
+// the identity of the first rollout the new segment holds (next.next_id when there is none).
+struct save_plan {
+  segment_list next;
+  std::int64_t persisted = 0;
+};
+
+template <FileSystem FS, class Replay>
+save_plan plan_save(const std::filesystem::path& dir, const Replay& rep) {
+  std::optional<segment_list> prev;
+  if (checkpoint_exists(dir)) {
+    try {
+      prev = read_segment_list<FS>(dir);
+    } catch (const record_error&) {
+      prev.reset();  // unreadable: write a complete checkpoint (a storage_error, though, stops the save)
+    }
+  }
+  // Reuse the previous segments only if they continue into this replay: they must end at or before
+  // its next rollout, and the first one still needed must start at or before its oldest.
+  save_plan plan;
+  segment_list& next = plan.next;
+  next.capacity = rep.capacity();
+  next.first_live = rep.first_id();
+  next.next_id = rep.next_id();
+  plan.persisted = rep.first_id();
+  if (prev && prev->next_id <= rep.next_id() && prev->capacity == rep.capacity()) {
+    std::vector<segment_info> keep;
+    for (const auto& e : prev->live)
+      if (e.first + static_cast<std::int64_t>(e.count) > rep.first_id()) keep.push_back(e);
+    if ((keep.empty() && prev->next_id <= rep.first_id()) ||
+        (!keep.empty() && keep.front().first <= rep.first_id())) {
+      next.live = std::move(keep);
+      plan.persisted = std::max(prev->next_id, rep.first_id());
+    }
+  }
+  next.next_number = prev ? prev->next_number : 0;
+  if (!prev && std::filesystem::is_directory(dir)) {
+    // Number after every segment file present, so that no listed name is ever reused.
+    for (const auto& name : list_directory<FS>(dir))
+      if (const auto n = segment_number(name)) next.next_number = std::max(next.next_number, *n + 1);
+  }
+  return plan;
+}
+
+// A stream buffer that only counts what is written to it.
+class byte_counter : public std::streambuf {
+ public:
+  [[nodiscard]] std::uint64_t bytes() const noexcept { return n_; }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) ++n_;
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char*, std::streamsize n) override {
+    n_ += static_cast<std::uint64_t>(n);
+    return n;
+  }
+
+ private:
+  std::uint64_t n_ = 0;
+};
+
+// Bytes of a record of `payload` bytes, with its header and checksum (core/record_io.hpp).
+constexpr std::uint64_t record_bytes(std::uint64_t payload) { return 4 + 4 + 8 + payload + 8; }
+
+template <class Trainer>
+std::uint64_t state_bytes(const Trainer& tr, std::size_t live_segments) {
+  byte_counter counter;
+  std::ostream os(&counter);
+  tr.save_state(os);
+  return checkpoint_magic.size() + sizeof checkpoint_version + counter.bytes() +
+         record_bytes(segs_head + segs_entry * live_segments) + record_bytes(0);
+}
+
+}  // namespace detail
+
+/// @brief Bytes the next `save_checkpoint(dir, tr)` writes: the new segment and the new state file, each
+/// of which exists beside the file it replaces until its rename; the free space it needs.
+template <FileSystem FS = posix_file_system, class Trainer>
+[[nodiscard]] std::uint64_t checkpoint_bytes_needed(const std::filesystem::path& dir, const Trainer& tr) {
+  using replay_t = typename Trainer::replay_type;
+  const replay_t& rep = tr.replay();
+  const detail::save_plan plan = detail::plan_save<FS>(dir, rep);
+  std::uint64_t segment = 0;
+  if (plan.persisted < rep.next_id()) {
+    segment = detail::segment_magic.size() + sizeof segment_version + detail::record_bytes(24) +
+              detail::record_bytes(0);
+    for (std::int64_t id = plan.persisted; id < rep.next_id(); ++id)
+      segment += detail::record_bytes(
+          replay_t::rollout_record_size(rep.at(static_cast<std::size_t>(id - rep.first_id()))));
+  }
+  return segment + detail::state_bytes(tr, plan.next.live.size() + (segment > 0 ? 1 : 0));
+}
+
+/// @brief What a completed `save_checkpoint` reports: bytes written, and the files it could not remove.
+struct save_report {
+  std::uint64_t bytes_written = 0;       ///< the new segment's and state file's bytes
+  std::vector<storage_error> leftovers;  ///< failed removals of unlisted files (harmless: ignored on
+                                         ///< load, retried by the next save), for the caller to report
+};
 
 /// @brief Writes `tr`'s state to the checkpoint directory `dir` (created if needed), incrementally:
 /// only the rollouts added since the checkpoint already in `dir` go to disk, as one new segment.
@@ -304,108 +432,120 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
 /// `replay_type` (a `sequence_replay`). A crash at any moment leaves the previous checkpoint or this
 /// one. The checkpoint already in `dir` must be of the same run (as `lans-train` ensures); one that
 /// cannot be read, or whose rollouts do not precede `tr`'s, is replaced by a complete new one.
-template <class Trainer>
-void save_checkpoint(const std::filesystem::path& dir, const Trainer& tr) {
+///
+/// Every file operation goes through `FS`. A failure throws `storage_error` naming the operation, the
+/// file and the system's reason, with what it means for the checkpoint: before the new state file's
+/// rename, `dir` still holds the previous checkpoint, whole (a new segment it does not list is ignored
+/// by a load and replaced by the next save); a failure of the last directory fsync leaves the new one.
+template <FileSystem FS = posix_file_system, class Trainer>
+save_report save_checkpoint(const std::filesystem::path& dir, const Trainer& tr) {
   namespace fs = std::filesystem;
   using replay_t = typename Trainer::replay_type;
   const replay_t& rep = tr.replay();
-  fs::create_directories(dir);
-  std::optional<segment_list> prev;
-  if (checkpoint_exists(dir)) {
-    try {
-      prev = read_segment_list(dir);
-    } catch (const record_error&) {
-      prev.reset();  // unreadable: write a complete checkpoint
-    }
+  const std::string unchanged =
+      "nothing of this save took effect: " +
+      (checkpoint_exists(dir) ? dir.string() + " still holds the previous checkpoint, intact"
+                              : "no checkpoint was written to " + dir.string() + " (it held none)");
+  save_report report;
+  detail::save_plan plan;
+  try {
+    lans::create_directories<FS>(dir);
+    plan = detail::plan_save<FS>(dir, rep);
+  } catch (const storage_error& e) {
+    throw e.with_context(unchanged);
   }
-  // Reuse the previous segments only if they continue into this replay: they must end at or before
-  // its next rollout, and the first one still needed must start at or before its oldest.
-  segment_list next;
-  next.capacity = rep.capacity();
-  next.first_live = rep.first_id();
-  next.next_id = rep.next_id();
-  std::int64_t persisted = rep.first_id();
-  if (prev && prev->next_id <= rep.next_id() && prev->capacity == rep.capacity()) {
-    std::vector<segment_info> keep;
-    for (const auto& e : prev->live)
-      if (e.first + static_cast<std::int64_t>(e.count) > rep.first_id()) keep.push_back(e);
-    if ((keep.empty() && prev->next_id <= rep.first_id()) ||
-        (!keep.empty() && keep.front().first <= rep.first_id())) {
-      next.live = std::move(keep);
-      persisted = std::max(prev->next_id, rep.first_id());
-    }
-  }
-  next.next_number = prev ? prev->next_number : 0;
-  if (!prev) {
-    // Number after every segment file present, so that no listed name is ever reused.
-    for (const auto& f : fs::directory_iterator(dir))
-      if (const auto n = detail::segment_number(f.path().filename().string()))
-        next.next_number = std::max(next.next_number, *n + 1);
-  }
-  if (persisted < rep.next_id()) {
+  segment_list& next = plan.next;
+  if (plan.persisted < rep.next_id()) {
     segment_info e;
     e.number = next.next_number++;
-    e.first = persisted;
-    e.count = static_cast<std::uint64_t>(rep.next_id() - persisted);
-    const fs::path path = segment_path(dir, e.number);
+    e.first = plan.persisted;
+    e.count = static_cast<std::uint64_t>(rep.next_id() - plan.persisted);
     lans::detail::checksum64 digest;
-    write_file_atomically(path, [&](std::ostream& os) {
-      os.write(detail::segment_magic.data(), detail::segment_magic.size());
-      os.write(reinterpret_cast<const char*>(&segment_version), sizeof segment_version);
-      record_writer h(os, make_tag("SEGH"), 1, 24);
-      h.add_value(e.number);
-      h.add_value(e.first);
-      h.add_value(e.count);
-      h.finish();
-      for (std::int64_t id = e.first; id < rep.next_id(); ++id) {
-        const std::uint64_t sum =
-            replay_t::write_rollout(os, rep.at(static_cast<std::size_t>(id - rep.first_id())), id);
-        digest.add(&sum, sizeof sum);
-      }
-      write_record(os, make_tag("END "), 0, {});
-    });
-    e.bytes = fs::file_size(path);
+    try {
+      write_file_atomically<FS>(segment_path(dir, e.number), [&](std::ostream& os) {
+        os.write(detail::segment_magic.data(), detail::segment_magic.size());
+        os.write(reinterpret_cast<const char*>(&segment_version), sizeof segment_version);
+        std::uint64_t bytes = detail::segment_magic.size() + sizeof segment_version;
+        record_writer h(os, make_tag("SEGH"), 1, 24);
+        h.add_value(e.number);
+        h.add_value(e.first);
+        h.add_value(e.count);
+        h.finish();
+        bytes += detail::record_bytes(24);
+        for (std::int64_t id = e.first; id < rep.next_id(); ++id) {
+          const auto& r = rep.at(static_cast<std::size_t>(id - rep.first_id()));
+          const std::uint64_t sum = replay_t::write_rollout(os, r, id);
+          digest.add(&sum, sizeof sum);
+          bytes += detail::record_bytes(replay_t::rollout_record_size(r));
+        }
+        write_record(os, make_tag("END "), 0, {});
+        e.bytes = bytes + detail::record_bytes(0);
+      });
+    } catch (const storage_error& err) {
+      // Even a failed fsync of the directory leaves the previous state file, which does not list it.
+      throw err.with_context(unchanged);
+    }
     e.digest = digest.value();
+    report.bytes_written += e.bytes;
     next.live.push_back(e);
   }
-  write_file_atomically(state_path(dir), [&](std::ostream& os) {
-    os.write(detail::checkpoint_magic.data(), detail::checkpoint_magic.size());
-    os.write(reinterpret_cast<const char*>(&checkpoint_version), sizeof checkpoint_version);
-    tr.save_state(os);
-    write_record(os, make_tag("SEGS"), 1, detail::format_segs(next));
-    write_record(os, make_tag("END "), 0, {});
-  });
+  try {
+    write_file_atomically<FS>(state_path(dir), [&](std::ostream& os) {
+      os.write(detail::checkpoint_magic.data(), detail::checkpoint_magic.size());
+      os.write(reinterpret_cast<const char*>(&checkpoint_version), sizeof checkpoint_version);
+      tr.save_state(os);
+      write_record(os, make_tag("SEGS"), 1, detail::format_segs(next));
+      write_record(os, make_tag("END "), 0, {});
+    });
+  } catch (const storage_error& err) {
+    if (err.op() != storage_op::fsync_directory) throw err.with_context(unchanged);
+    throw err.with_context("the new checkpoint is in " + dir.string() +
+                           " unless the power fails before the device writes it");
+  }
+  report.bytes_written += detail::state_bytes(tr, next.live.size());
   // The new state is durable: segments it does not list (evicted, or left by an interrupted save)
-  // and temporaries can go.
-  std::vector<fs::path> garbage;
-  for (const auto& f : fs::directory_iterator(dir)) {
-    const std::string name = f.path().filename().string();
+  // and temporaries can go. A failure here loses nothing; it is reported, and the next save retries.
+  const std::string harmless =
+      "the checkpoint was saved; the file is ignored on load and the next save "
+      "removes it";
+  std::vector<std::string> names;
+  try {
+    names = list_directory<FS>(dir);
+  } catch (const storage_error& err) {
+    report.leftovers.push_back(err.with_context(harmless));
+  }
+  for (const auto& name : names) {
     const auto n = detail::segment_number(name);
     const bool listed =
         n && std::any_of(next.live.begin(), next.live.end(), [&](const auto& e) { return e.number == *n; });
     const bool temporary = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
-    if ((n && !listed) || temporary) garbage.push_back(f.path());
+    if ((n && !listed) || temporary) {
+      std::error_code ec;
+      FS::remove(dir / name, ec);
+      if (ec) report.leftovers.emplace_back(storage_op::remove, dir / name, ec, harmless);
+    }
   }
-  for (const auto& g : garbage) {
-    std::error_code ec;
-    fs::remove(g, ec);  // best effort: a leftover is removed by the next save
-  }
+  return report;
 }
 
 /// @brief Restores `tr` from the checkpoint directory `dir`; throws `record_error` naming the file and
 /// what is wrong (state or segment missing, truncated, corrupt, of another version or shape, an extra
-/// file), and then leaves `tr` and every file unchanged.
+/// file), or `storage_error` naming the operation, the file and the system's reason when the device
+/// fails, and then leaves `tr` and every file unchanged.
 ///
 /// `Trainer` provides `replay_type` and `load_state(std::istream&, replay_type&&)`, which reads TRNR
 /// and AGNT and commits them with the replay only if everything is valid.
-template <class Trainer>
+template <FileSystem FS = posix_file_system, class Trainer>
 void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
-  namespace fs = std::filesystem;
   using replay_t = typename Trainer::replay_type;
-  const fs::path sp = state_path(dir);
+  const std::filesystem::path sp = state_path(dir);
   std::string segs;
-  std::ifstream is;
-  detail::naming_file(sp, [&] { is = detail::open_state(sp, &segs); });
+  std::optional<input_file<FS>> state;
+  detail::naming_file(sp, [&] {
+    detail::require_file(sp);
+    state.emplace(sp);
+    detail::check_state(*state, &segs);
+  });
   const segment_list list = [&] {
     segment_list l;
     detail::naming_file(sp, [&] { l = detail::parse_segs(segs, sp.string()); });
@@ -413,26 +553,26 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
   }();
   // Files the state does not list: only the two kinds a crash leaves behind are tolerated.
   const std::uint64_t lo = list.live.empty() ? list.next_number : list.live.front().number;
-  for (const auto& f : fs::directory_iterator(dir)) {
-    const std::string name = f.path().filename().string();
+  for (const auto& name : list_directory<FS>(dir)) {
+    const std::filesystem::path f = dir / name;
     if (name == "state.bin") continue;
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) continue;  // an interrupted write
     const auto n = detail::segment_number(name);
     if (!n)
       throw record_error(
-          f.path().string() +
+          f.string() +
           ": extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
     const bool listed = *n >= lo && *n < list.next_number;
     if (!listed && *n > list.next_number)
-      throw record_error(f.path().string() + ": extra segment: state.bin lists segments " +
-                         std::to_string(lo) + " to " + std::to_string(list.next_number) +
+      throw record_error(f.string() + ": extra segment: state.bin lists segments " + std::to_string(lo) +
+                         " to " + std::to_string(list.next_number) +
                          " (exclusive) and a save writes only the next "
                          "one, so no save of this checkpoint wrote this file; move it elsewhere");
   }
   std::deque<typename replay_t::rollout_type> rollouts;
   for (const auto& e : list.live) {
-    const fs::path path = segment_path(dir, e.number);
-    detail::naming_file(path, [&] { detail::read_segment<replay_t>(dir, e, list.first_live, rollouts); });
+    const std::filesystem::path path = segment_path(dir, e.number);
+    detail::naming_file(path, [&] { detail::read_segment<replay_t, FS>(dir, e, list.first_live, rollouts); });
   }
   detail::naming_file(sp, [&] {
     if (static_cast<std::int64_t>(rollouts.size()) != list.next_id - list.first_live)
@@ -440,18 +580,21 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
                          " live rollouts, the list " + std::to_string(list.next_id - list.first_live));
     replay_t rep(list.capacity);
     rep.restore(list.first_live, std::move(rollouts));
-    tr.load_state(is, std::move(rep));
+    tr.load_state(state->stream(), std::move(rep));
   });
 }
 
 /// @brief Loads only the agent (networks, optimisers, α) from the checkpoint directory `path` (or its
 /// state file), never reading the replay: what evaluation and diagnostics of a trained policy need.
-template <class Spec>
+template <FileSystem FS = posix_file_system, class Spec>
 void load_agent(const std::filesystem::path& path, agent<Spec>& a) {
   const std::filesystem::path sp = std::filesystem::is_directory(path) ? state_path(path) : path;
   detail::naming_file(sp, [&] {
-    std::ifstream is = detail::open_state(sp, nullptr);
+    detail::require_file(sp);
+    input_file<FS> f(sp);
+    detail::check_state(f, nullptr);
     const std::string where = sp.string();
+    std::istream& is = f.stream();
     const record_header h = read_record_header(is, where);
     skip_record(is, h, where);  // TRNR
     a.load(is);

@@ -39,6 +39,11 @@ enum class critic_memory_mode {
                               "\" is unknown; known: replayed, sampled");
 }
 
+/// @brief The modes as config files spell them, for `config_table::schema`.
+[[nodiscard]] constexpr std::string_view config_choices(critic_memory_mode) noexcept {
+  return "replayed, sampled";
+}
+
 /// @brief Parses a mode for configuration tables (`lans::config_table`).
 inline void parse_config_value(std::string_view text, critic_memory_mode& out) {
   out = parse_critic_memory(text);

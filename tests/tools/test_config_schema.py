@@ -1,0 +1,83 @@
+"""Every setting named once: the committed schema (scripts/lans_tools/config_schema.json, what the
+tools read) is what `lans-train --config-schema` prints; the README's key list names exactly its keys;
+and a sweep file's [set] is checked against it before any cell runs."""
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import pathlib
+import unittest
+
+import synth
+
+sys.path.insert(0, str(synth.SOURCE / "scripts"))
+from lans_tools import schema, sweepfile  # noqa: E402
+
+README = synth.SOURCE / "README.md"
+
+
+class ConfigSchema(unittest.TestCase):
+    def test_committed_schema_is_the_programs(self):
+        program = os.environ.get("LANS_TRAIN")
+        if not program:
+            self.skipTest("LANS_TRAIN is not set (ctest sets it when lans-train is built with MuJoCo)")
+        run = subprocess.run([program, "--config-schema", "--env", "async-halfcheetah"], capture_output=True,
+                             text=True)
+        if run.returncode != 0 and "built without MuJoCo" in run.stderr:
+            self.skipTest("lans-train was built without MuJoCo: the committed schema has the paper's defaults")
+        self.assertEqual(run.returncode, 0, run.stderr)
+        out = run.stdout
+        self.assertEqual(json.loads(out), json.loads(schema.SCHEMA.read_text()),
+                         "regenerate: lans-train --config-schema --env async-halfcheetah > "
+                         "scripts/lans_tools/config_schema.json")
+        self.assertEqual(out, schema.SCHEMA.read_text())
+
+    def test_readme_key_list_names_every_key_and_nothing_else(self):
+        text = README.read_text()
+        start = text.index("The keys are")
+        paragraph = text[start:text.index("\n* ", start)]
+        named = set(re.findall(r"`([A-Za-z_][A-Za-z0-9_]*)`", paragraph))
+        keys = set(schema.keys())
+        self.assertEqual(sorted(keys - named), [], "keys the README does not list")
+        values = {c for f in schema.fields().values() for c in (f["choices"] or ())}
+        self.assertEqual(sorted(named - keys - values - {"config_table"}), [],
+                         "names in the README's key list that are neither keys nor their values")
+
+    def test_schema_has_types_ranges_and_choices(self):
+        f = schema.fields()
+        self.assertEqual(f["lans_c"]["type"], "number")
+        self.assertEqual((f["lans_c"]["min"], f["lans_c"]["min_inclusive"], f["lans_c"]["max"]), (0, False, 1))
+        self.assertEqual(f["critic_memory"]["choices"], ["replayed", "sampled"])
+        self.assertEqual(schema.choices("method"), ("lans", "gru_sac", "dae", "gauss"))
+        self.assertIn("async-hopper", schema.choices("env"))
+        self.assertEqual(f["batch"]["default"], 32)  # the paper's App. B (async-halfcheetah's spec)
+        self.assertIsNone(schema.problem("lans_c", 0.1))
+        self.assertIn("must lie in (0, 1]", schema.problem("lans_c", 0))
+        self.assertIn("must be an integer", schema.problem("batch", 2.5))
+        self.assertIn("not one of replayed, sampled", schema.problem("critic_memory", "both"))
+        self.assertIn("is not a lans-train key; known: env, seed, renewal", schema.problem("lans_k", 1))
+
+    def test_sweep_file_set_is_checked_before_any_cell_runs(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = pathlib.Path(tmp) / "s.toml"
+            base = ('root = "runs"\nmethods = ["lans"]\nseeds = [1]\n[budget]\nrollouts = 2\n'
+                    '[tasks."point-mass"]\n[tasks."point-mass".set]\n')
+            for line, message in [("lans_c = 1.5", "`tasks.point-mass.set.lans_c` = 1.5 must lie in (0, 1]"),
+                                  ("eval_evry = 3", "`tasks.point-mass.set.eval_evry` is not a lans-train key"),
+                                  ('critic_memory = "both"', "is not one of replayed, sampled")]:
+                path.write_text(base + line + "\n")
+                with self.assertRaises(sweepfile.SweepError) as e:
+                    sweepfile.load(path)
+                self.assertIn(message, str(e.exception))
+            path.write_text(base + "lans_c = 0.1\n")
+            self.assertEqual(len(sweepfile.load(path).cells), 1)
+        # The committed studies pass the check.
+        for study in (synth.SOURCE / "scripts" / "studies").glob("*.toml"):
+            sweepfile.load(study)
+
+
+if __name__ == "__main__":
+    unittest.main()
