@@ -3,8 +3,8 @@
 # AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
 # build's learning runs and are not memory-safety checks of other code; so are the Python tools'
 # tests, which run no C++ of their own, and the format check), then, on a CPU with
-# AVX-512, the neural-network and SAC tests once more in the build the benchmarks use
-# (-march=native register tiles, OpenMP halves), which the default x86-64 build does not take.
+# AVX-512, the neural-network and SAC unit tests (not the slow learning runs) once more in the build the
+# benchmarks use (-march=native register tiles, OpenMP halves), which the default x86-64 build does not take.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -24,7 +24,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 if grep -qw avx512f /proc/cpuinfo; then
   cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DLANS_NATIVE=ON -DLANS_OPENMP=ON \
     -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
-  mapfile -t native_tests < <(ctest --test-dir build-native -N -R '^test_(nn|sac)_' -LE compile | awk '/Test +#/ {print $3}')
+  # Not the slow learning runs (the optimised build above ran them): the unit tests of the native kernels.
+  mapfile -t native_tests < <(ctest --test-dir build-native -N -R '^test_(nn|sac)_' -LE 'compile|slow' | awk '/Test +#/ {print $3}')
   cmake --build build-native -j "$jobs" --target "${native_tests[@]}"
-  OMP_WAIT_POLICY=passive ctest --test-dir build-native --output-on-failure -j "$jobs" -R '^test_(nn|sac)_' -LE compile
+  OMP_WAIT_POLICY=passive ctest --test-dir build-native --output-on-failure -j "$jobs" -R '^test_(nn|sac)_' -LE 'compile|slow'
 fi

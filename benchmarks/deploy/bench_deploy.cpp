@@ -7,22 +7,9 @@
 // channel layout read by the paper's renewal law, pushed before each tick from the same thread (the
 // sensors' side, not timed).
 //
-// Eigen reports its heap allocations through eigen_assert when EIGEN_RUNTIME_NO_MALLOC is set; both
-// are defined before Eigen is included (tests/deploy/test_controller.cpp does the same).
-#include <atomic>
-#include <cstdlib>
-#include <new>
-#include <string_view>
-namespace {
-std::atomic<long> eigen_mallocs{0};
-}  // namespace
-#define EIGEN_RUNTIME_NO_MALLOC
-// Only Eigen's malloc check counts; every other assertion stays off, as in a release build.
-#define eigen_assert(x)                                                                   \
-  do {                                                                                    \
-    if constexpr (std::string_view(#x).find("heap allocation") != std::string_view::npos) \
-      if (!(x)) eigen_mallocs += 1;                                                       \
-  } while (false)
+// Allocations are counted by tests/support/allocation_counter.hpp (operator new and Eigen's malloc),
+// included first, before Eigen.
+#include "../../tests/support/allocation_counter.hpp"  // first: before Eigen
 
 #include <benchmark/benchmark.h>
 
@@ -39,36 +26,6 @@ std::atomic<long> eigen_mallocs{0};
 #include "lans/sac/agent.hpp"
 #include "lans/space/signaled_space.hpp"
 #include "ratio_main.hpp"
-
-// Counting global operator new (this benchmark only), every form. GCC pairs the inlined std::free with
-// the std::allocator's operator new it sees and warns of a mismatch that is none: both are replaced.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> news{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  news.fetch_add(1, std::memory_order_relaxed);
-  const auto al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -139,14 +96,14 @@ void deploy_step(benchmark::State& state) {
   observer_t obs;
   {
     // The hooks must see an allocation of each kind, or their count of 0 below would mean nothing.
-    const long n0 = news.load(), e0 = eigen_mallocs.load();
+    const long n0 = lans_test::news.load(), e0 = lans_test::eigen_mallocs.load();
     const std::vector<int> probe(8);
     Eigen::internal::set_is_malloc_allowed(false);
     const Eigen::MatrixXd m(3, 3);
     Eigen::internal::set_is_malloc_allowed(true);
     benchmark::DoNotOptimize(probe.data());
     benchmark::DoNotOptimize(m.data());
-    if (news.load() == n0 || eigen_mallocs.load() == e0) {
+    if (lans_test::news.load() == n0 || lans_test::eigen_mallocs.load() == e0) {
       state.SkipWithError("the allocation hooks count nothing");
       return;
     }
@@ -165,7 +122,8 @@ void deploy_step(benchmark::State& state) {
       const int off = amdp_t::space_type::offset(i), dim = amdp_t::space_type::channel_dim(i);
       benchmark::DoNotOptimize(obs.push(i, t - period_ns / 2 + 97 * i, o.values.segment(off, dim)));
     }
-    const long n0 = news.load(std::memory_order_relaxed), e0 = eigen_mallocs.load(std::memory_order_relaxed);
+    const long n0 = lans_test::news.load(std::memory_order_relaxed),
+               e0 = lans_test::eigen_mallocs.load(std::memory_order_relaxed);
     Eigen::internal::set_is_malloc_allowed(false);
     const auto t0 = clock::now();
     const auto& ob = obs.tick(t);
@@ -174,8 +132,8 @@ void deploy_step(benchmark::State& state) {
     obs.record_action(u);
     const auto t2 = clock::now();
     Eigen::internal::set_is_malloc_allowed(true);
-    allocations += news.load(std::memory_order_relaxed) - n0;
-    eigen_allocations += eigen_mallocs.load(std::memory_order_relaxed) - e0;
+    allocations += lans_test::news.load(std::memory_order_relaxed) - n0;
+    eigen_allocations += lans_test::eigen_mallocs.load(std::memory_order_relaxed) - e0;
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(What == timed::tick  ? t1 - t0
                                                                          : What == timed::act ? t2 - t1
                                                                                               : t2 - t0)

@@ -65,6 +65,19 @@ inline CLI::App* add_fit_renewal_command(CLI::App& app, fit_renewal_options& o) 
   return c;
 }
 
+// The CSV reader's options for --time-unit (auto: from the header, s or ns); throws naming a bad one.
+inline lans::renewal::csv_options csv_options_for(const std::string& time_unit) {
+  lans::renewal::csv_options copt;
+  if (time_unit == "s") {
+    copt.unit = lans::renewal::time_unit::seconds;
+  } else if (time_unit == "ns") {
+    copt.unit = lans::renewal::time_unit::nanoseconds;
+  } else if (time_unit != "auto") {
+    throw std::invalid_argument("--time-unit = " + time_unit + " must be auto, s or ns");
+  }
+  return copt;
+}
+
 namespace detail {
 
 inline bool is_index(std::string_view s) {
@@ -136,14 +149,7 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
           "--log " + o.log + ": a bag; convert it to CSV first: scripts/lans-log2csv " + o.log + " log.csv");
     const std::int64_t period = r::seconds_to_ns(o.period, "--period");
     if (period <= 0) throw std::invalid_argument("--period = " + o.period + " must be positive");
-    r::csv_options copt;
-    if (o.time_unit == "s") {
-      copt.unit = r::time_unit::seconds;
-    } else if (o.time_unit == "ns") {
-      copt.unit = r::time_unit::nanoseconds;
-    } else if (o.time_unit != "auto") {
-      throw std::invalid_argument("--time-unit = " + o.time_unit + " must be auto, s or ns");
-    }
+    r::csv_options copt = csv_options_for(o.time_unit);
     r::law_choice choice = r::law_choice::best;
     if (o.law == "empirical") {
       choice = r::law_choice::empirical;

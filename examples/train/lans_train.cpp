@@ -31,6 +31,7 @@
 #include "replay_log_command.hpp"
 #include "run_dir.hpp"
 #include "run_settings.hpp"
+#include "task_amdp.hpp"
 
 #ifdef LANS_TRAIN_WITH_MUJOCO
 #include <lans_mujoco/tasks.hpp>
@@ -150,19 +151,7 @@ run_config resolve_config(const options& opts) {
   return rc;
 }
 
-// Channel processes from --renewal: one spec for every channel, or (MuJoCo tasks) per-channel entries
-// such as "gamma; rootz=always".
-template <class Task>
-lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std::string& spec) {
-#ifdef LANS_TRAIN_WITH_MUJOCO
-  if constexpr (requires { Task::channel_names; }) {
-    return {std::move(task), lans_mujoco::channel_renewals<Task>(spec)};
-  } else
-#endif
-  {
-    return {std::move(task), lans::renewal::from_string(spec)};
-  }
-}
+using lans_train::make_amdp;  // the task read by --renewal's channel processes (task_amdp.hpp)
 
 // When the program started: --time-limit counts from here (loading a checkpoint is part of the slice).
 const std::chrono::steady_clock::time_point process_start = std::chrono::steady_clock::now();

@@ -44,6 +44,9 @@
 
 #include <Eigen/Core>
 
+#include "fit_renewal_command.hpp"
+#include "task_amdp.hpp"
+
 #ifdef LANS_TRAIN_WITH_MUJOCO
 #include <lans_mujoco/tasks.hpp>
 #endif
@@ -147,19 +150,6 @@ int with_run_task(const std::string& env, F&& f) {
   }
 #endif
   throw std::invalid_argument("env = \"" + env + "\" of the run's config.txt is unknown to this build");
-}
-
-// The run's AMDP: its task read by its --renewal processes (lans-train's `make_amdp`).
-template <class Task>
-lans::async_env<Task, lans::renewal::any_process> run_amdp(Task task, const std::string& spec) {
-#ifdef LANS_TRAIN_WITH_MUJOCO
-  if constexpr (requires { Task::channel_names; }) {
-    return {std::move(task), lans_mujoco::channel_renewals<Task>(spec)};
-  } else
-#endif
-  {
-    return {std::move(task), lans::renewal::from_string(spec)};
-  }
 }
 
 // Channel names: the task's, or the indices for a task without names (point-mass: "0", "1").
@@ -344,14 +334,7 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
                                                    typename amdp_t::scalar_type>;
   using controller_t = lans::deploy::controller<amdp_t, typename lans::sac::agent<Spec>::actor_type>;
   const std::int64_t period = parse_period(o.period);
-  r::csv_options copt;
-  if (o.time_unit == "s") {
-    copt.unit = r::time_unit::seconds;
-  } else if (o.time_unit == "ns") {
-    copt.unit = r::time_unit::nanoseconds;
-  } else if (o.time_unit != "auto") {
-    throw std::invalid_argument("--time-unit = " + o.time_unit + " must be auto, s or ns");
-  }
+  r::csv_options copt = csv_options_for(o.time_unit);
   const std::uint64_t steps_given = o.steps.empty() ? 0 : parse_whole("--steps", o.steps, 1);
   if (steps_given > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
     throw std::invalid_argument("--steps = " + o.steps + " overflows the clock");
@@ -395,7 +378,7 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
     }
   }
 
-  amdp_t amdp = run_amdp(std::move(task), run.renewal);
+  amdp_t amdp = make_amdp(std::move(task), run.renewal);
   auto ctrl = controller_t::template from_run<Spec>(run.dir / "checkpoint", amdp);
   observer_t obs(static_cast<int>(std::min<std::size_t>(capacity, std::numeric_limits<int>::max())));
   std::string actions = action_header(amdp_t::action_dim), reads = "step,t";
@@ -476,7 +459,7 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
   refuse_existing(out / "evaluate_actions.csv", o.force);
 
   const auto cfg = train_settings<Spec>(run);
-  amdp_t amdp = run_amdp(std::move(task), run.renewal);
+  amdp_t amdp = make_amdp(std::move(task), run.renewal);
   const auto ctrl = controller_t::template from_run<Spec>(run.dir / "checkpoint", amdp);
   const lans::encoded_policy policy(ctrl.actor(), ctrl.encoding());
   std::vector<typename amdp_t::observation_type> seen;

@@ -1,21 +1,6 @@
-// Eigen reports its own heap allocations through eigen_assert when EIGEN_RUNTIME_NO_MALLOC is set; both
-// must be defined before Eigen is included, so that the allocation test sees Eigen's malloc too
-// (operator new alone does not: Eigen allocates with std::malloc).
-#include <atomic>
-#include <cstdlib>
-#include <new>
-#include <string_view>
-namespace {
-std::atomic<long> eigen_malloc_violations{0};
-}  // namespace
-#define EIGEN_RUNTIME_NO_MALLOC
-// Only Eigen's malloc check counts; every other assertion stays off as in a release build (evaluating
-// them would also hand GCC out-of-range paths to warn about).
-#define eigen_assert(x)                                                                   \
-  do {                                                                                    \
-    if constexpr (std::string_view(#x).find("heap allocation") != std::string_view::npos) \
-      if (!(x)) eigen_malloc_violations += 1;                                             \
-  } while (false)
+// Every allocation is counted (operator new and Eigen's malloc), so that the acting path can be shown
+// to make none: the counter comes first, before Eigen is included.
+#include "../support/allocation_counter.hpp"
 
 #include "lans/deploy/controller.hpp"
 
@@ -38,37 +23,6 @@ std::atomic<long> eigen_malloc_violations{0};
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/sac/presets.hpp"
 #include "lans/sac/trainer.hpp"
-
-// Counting global operator new / delete (this test executable only): every form, so that no allocation
-// of the acting path escapes the count. GCC pairs the inlined std::free with the std::allocator's
-// operator new it sees and warns of a mismatch that is none: both sides are replaced here.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> news{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  news.fetch_add(1, std::memory_order_relaxed);
-  const auto al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace {
 using env_t = lans::point_mass<double>;
@@ -224,7 +178,7 @@ TEST_CASE("controller: tick and act allocate nothing after construction") {
     feed.push_back(r.observation);
     if (r.truncated || r.terminated) amdp.reset(g);
   }
-  const long before = news.load(), eigen_before = eigen_malloc_violations.load();
+  const long before = lans_test::news.load(), eigen_before = lans_test::eigen_mallocs.load();
   Eigen::internal::set_is_malloc_allowed(false);
   double sum = 0;
   int refused = 0;
@@ -238,8 +192,8 @@ TEST_CASE("controller: tick and act allocate nothing after construction") {
   ctrl.reset();
   obs.reset();
   Eigen::internal::set_is_malloc_allowed(true);
-  const long allocated = news.load() - before,
-             eigen_allocated = eigen_malloc_violations.load() - eigen_before;
+  const long allocated = lans_test::news.load() - before,
+             eigen_allocated = lans_test::eigen_mallocs.load() - eigen_before;
   CHECK(std::isfinite(sum));
   CHECK(refused == 0);
   CHECK(allocated == 0);
@@ -249,7 +203,7 @@ TEST_CASE("controller: tick and act allocate nothing after construction") {
   Eigen::MatrixXd m(3, 3);
   Eigen::internal::set_is_malloc_allowed(true);
   std::vector<int> v(10);
-  CHECK(eigen_malloc_violations.load() - eigen_before >= 1);
-  CHECK(news.load() - before >= 1);
+  CHECK(lans_test::eigen_mallocs.load() - eigen_before >= 1);
+  CHECK(lans_test::news.load() - before >= 1);
   CHECK(m.size() + static_cast<Eigen::Index>(v.size()) == 19);
 }
