@@ -270,8 +270,9 @@ class file_writer : public std::streambuf {
       FS::close(f_, ignored);
     }
   }
-  /// Writes out the buffer, fsyncs if asked, and closes; throws the first failure.
-  void finish(bool durable) {
+  /// Writes out the buffer, fsyncs if asked, and closes; throws the first failure. Returns the bytes
+  /// written.
+  std::uint64_t finish(bool durable) {
     if (failed_) throw *failed_;
     drain();
     std::error_code ec;
@@ -282,6 +283,7 @@ class file_writer : public std::streambuf {
     const auto f = std::exchange(f_, FS::invalid);
     FS::close(f, ec);
     check(ec, storage_op::close, path_);
+    return written_;
   }
 
  protected:
@@ -320,9 +322,11 @@ class file_writer : public std::streambuf {
       failed_ = std::make_unique<storage_error>(storage_op::write, path_, ec);
       throw *failed_;
     }
+    written_ += n;
   }
   std::filesystem::path path_;
   std::vector<char> buffer_;
+  std::uint64_t written_ = 0;
   typename FS::file f_ = FS::invalid;
   std::unique_ptr<storage_error> failed_;
 };
@@ -463,10 +467,12 @@ template <FileSystem FS = posix_file_system>
 /// untouched and the temporary is removed (if even that fails, it stays; checkpoints ignore temporaries
 /// and the next save removes them). If only the directory's fsync fails, `path` already holds the new
 /// contents, which a power cut may still undo: the error's op() is `storage_op::fsync_directory`.
+/// Returns the bytes written.
 template <FileSystem FS = posix_file_system, class Writer>
-requires std::invocable<Writer&, std::ostream&>
-void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
+requires std::invocable<Writer&, std::ostream&> std::uint64_t write_file_atomically(
+    const std::filesystem::path& path, Writer&& write) {
   const std::filesystem::path tmp = path.string() + ".tmp";
+  std::uint64_t bytes = 0;
   const auto discard = [&] {
     std::error_code ignored;
     FS::remove(tmp, ignored);
@@ -478,7 +484,7 @@ void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
       os.exceptions(std::ios::badbit);
       write(os);
       os.flush();
-      buf.finish(true);
+      bytes = buf.finish(true);
     } catch (...) {
       discard();
       throw;
@@ -495,12 +501,13 @@ void write_file_atomically(const std::filesystem::path& path, Writer&& write) {
   if (ec)
     throw storage_error(storage_op::fsync_directory, dir, ec,
                         path.string() + " was replaced, but a power cut may still undo that");
+  return bytes;
 }
 
 /// @brief `write_file_atomically` of a string.
 template <FileSystem FS = posix_file_system>
-void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  write_file_atomically<FS>(
+std::uint64_t write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  return write_file_atomically<FS>(
       path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 

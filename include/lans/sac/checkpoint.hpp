@@ -462,24 +462,20 @@ save_report save_checkpoint(const std::filesystem::path& dir, const Trainer& tr)
     e.count = static_cast<std::uint64_t>(rep.next_id() - plan.persisted);
     lans::detail::checksum64 digest;
     try {
-      write_file_atomically<FS>(segment_path(dir, e.number), [&](std::ostream& os) {
+      e.bytes = write_file_atomically<FS>(segment_path(dir, e.number), [&](std::ostream& os) {
         os.write(detail::segment_magic.data(), detail::segment_magic.size());
         os.write(reinterpret_cast<const char*>(&segment_version), sizeof segment_version);
-        std::uint64_t bytes = detail::segment_magic.size() + sizeof segment_version;
         record_writer h(os, make_tag("SEGH"), 1, 24);
         h.add_value(e.number);
         h.add_value(e.first);
         h.add_value(e.count);
         h.finish();
-        bytes += detail::record_bytes(24);
         for (std::int64_t id = e.first; id < rep.next_id(); ++id) {
           const auto& r = rep.at(static_cast<std::size_t>(id - rep.first_id()));
           const std::uint64_t sum = replay_t::write_rollout(os, r, id);
           digest.add(&sum, sizeof sum);
-          bytes += detail::record_bytes(replay_t::rollout_record_size(r));
         }
         write_record(os, make_tag("END "), 0, {});
-        e.bytes = bytes + detail::record_bytes(0);
       });
     } catch (const storage_error& err) {
       // Even a failed fsync of the directory leaves the previous state file, which does not list it.
@@ -490,7 +486,7 @@ save_report save_checkpoint(const std::filesystem::path& dir, const Trainer& tr)
     next.live.push_back(e);
   }
   try {
-    write_file_atomically<FS>(state_path(dir), [&](std::ostream& os) {
+    report.bytes_written += write_file_atomically<FS>(state_path(dir), [&](std::ostream& os) {
       os.write(detail::checkpoint_magic.data(), detail::checkpoint_magic.size());
       os.write(reinterpret_cast<const char*>(&checkpoint_version), sizeof checkpoint_version);
       tr.save_state(os);
@@ -502,7 +498,6 @@ save_report save_checkpoint(const std::filesystem::path& dir, const Trainer& tr)
     throw err.with_context("the new checkpoint is in " + dir.string() +
                            " unless the power fails before the device writes it");
   }
-  report.bytes_written += detail::state_bytes(tr, next.live.size());
   // The new state is durable: segments it does not list (evicted, or left by an interrupted save)
   // and temporaries can go. A failure here loses nothing; it is reported, and the next save retries.
   const std::string harmless =
