@@ -8,6 +8,7 @@
 // the numbers are those of that file system.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,9 +38,10 @@ struct bench_trainer {
                                lans::sac::train_config::from_spec<spec>()};
   replay_type rep;
   explicit bench_trainer(std::int64_t capacity) : rep(capacity) {}
-  void save_state(std::ostream& os) const {
-    lans::write_record(os, lans::make_tag("TRNR"), 2, std::string(176, '\0'));
-    agent.save(os);
+  template <lans::RecordSink Sink>
+  void save_state(Sink& out) const {
+    out(lans::make_tag("TRNR"), 3, std::array<std::uint64_t, 22>{});  // a TRNR-sized record
+    out(lans::make_tag("AGNT"), lans::sac::agent<spec>::record_version, agent);
   }
   [[nodiscard]] const replay_type& replay() const { return rep; }
 };

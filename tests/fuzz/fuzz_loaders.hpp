@@ -3,7 +3,7 @@
 //
 // The first input byte picks a loader; the rest is its input:
 //   0  a config text: parse_key_values, then train_config / noise_config set() per entry
-//   1  a trainer stream (TRNR, AGNT, RPLY, ROLL…) for trainer::load
+//   1  a ROLL record (one rollout) for sequence_replay::read_rollout
 //   2  a checkpoint's state.bin beside a valid segment, for load_checkpoint
 //   3  a checkpoint's replay-000000.seg beside a valid state.bin, for load_checkpoint
 //   4  a state.bin for load_agent
@@ -64,13 +64,13 @@ inline fs::path scratch() {
 
 // The valid checkpoint every file mode starts from: two rollouts, one gradient step each.
 struct reference {
-  std::string stream, state, segment;
+  std::string roll, state, segment;
   reference() {
     trainer_t tr = make_trainer(1);
     while (!tr.done()) tr.run_rollout();
     std::ostringstream os;
-    tr.save(os);
-    stream = os.str();
+    trainer_t::replay_type::write_rollout(os, tr.replay().at(0), 0);
+    roll = os.str();
     const fs::path d = scratch() / "reference";
     fs::remove_all(d);
     lans::sac::save_checkpoint(d, tr);
@@ -126,8 +126,7 @@ inline int run_one(const std::uint8_t* data, std::size_t size) {
       case 1: {
         fix_checksums(in, 0);
         std::istringstream is(in);
-        trainer_t tr = make_trainer(2);
-        tr.load(is);
+        (void)trainer_t::replay_type::read_rollout(is, 0, "fuzz");
         break;
       }
       case 2:
@@ -153,9 +152,8 @@ inline int run_one(const std::uint8_t* data, std::size_t size) {
         break;
       }
     }
-  } catch (const std::invalid_argument&) {      // config values, named
-  } catch (const lans::record_error&) {         // files and records, named
-  } catch (const lans::nn::serialize_error&) {  // network records
+  } catch (const std::invalid_argument&) {  // config values, named
+  } catch (const lans::record_error&) {     // files and records, named
   }
   return 0;
 }
@@ -166,7 +164,7 @@ inline std::vector<std::pair<std::string, std::string>> seeds() {
   auto with = [](char mode, const std::string& s) { return std::string(1, mode) + s; };
   return {
       {"config", with(0, "# a run\ngamma = 0.9\nlr = 0.001\nbatch = 8\nmethod = dae\ndae_nu = 0.25\n")},
-      {"stream", with(1, r.stream)},
+      {"roll", with(1, r.roll)},
       {"state", with(2, r.state)},
       {"segment", with(3, r.segment)},
       {"agent", with(4, r.state)},

@@ -13,15 +13,16 @@ using namespace lans::nn;
 using lans_test::tiny_spec;
 
 namespace {
+// The message of the record_error `f` throws.
 template <class F>
-serialize_errc code_of(F&& f) {
+std::string error_of(F&& f) {
   try {
     f();
-  } catch (const serialize_error& e) {
-    return e.code();
+  } catch (const lans::record_error& e) {
+    return e.what();
   }
-  FAIL("no serialize_error thrown");
-  return serialize_errc::io;
+  FAIL("no record_error thrown");
+  return {};
 }
 }  // namespace
 
@@ -58,15 +59,9 @@ TEST_CASE("several records share one stream") {
   load(ss, q2, qo2);
   CHECK(pi2.params() == pi.params());
   CHECK(q2.params() == q.params());
-  // A record with optimiser state also loads as parameters only.
-  std::stringstream s2;
-  save(s2, q, qo);
-  critic<float, tiny_spec> q3(3, 2, 3);
-  load(s2, q3);
-  CHECK(q3.params() == q.params());
 }
 
-TEST_CASE("each corrupt or mismatched record throws its own error and loads nothing") {
+TEST_CASE("each corrupt or mismatched record is refused naming the field, and loads nothing") {
   critic<float, tiny_spec> q(3, 2, 1);
   adam<float> qo(q);
   q.grads().setRandom();
@@ -83,50 +78,68 @@ TEST_CASE("each corrupt or mismatched record throws its own error and loads noth
   };
   auto unchanged = [&] { return dst.params() == p0 && dst_opt.steps() == 0 && dst_opt.m().isZero(); };
 
-  SUBCASE("bad magic") {
+  SUBCASE("not a network record") {
     std::string s = good;
     s[0] = 'X';
-    CHECK(code_of([&] { try_load(s); }) == serialize_errc::bad_magic);
-    CHECK_THROWS_WITH(try_load(s), doctest::Contains("bad magic"));
+    CHECK(error_of([&] { try_load(s); }).find("expected record NNAD, found XNAD") != std::string::npos);
   }
   SUBCASE("unsupported version") {
     std::string s = good;
-    s[8] = 7;
-    CHECK(code_of([&] { try_load(s); }) == serialize_errc::bad_version);
-    CHECK_THROWS_WITH(try_load(s), doctest::Contains("version 7"));
+    s[4] = 7;
+    CHECK(error_of([&] { try_load(s); }).find("record NNAD has version 7; this build reads version 3") !=
+          std::string::npos);
   }
   SUBCASE("other shapes") {
     critic<float, tiny_spec> other(3, 1, 1);
     adam<float> other_opt(other);
     std::istringstream is(good);
-    CHECK(code_of([&] { load(is, other, other_opt); }) == serialize_errc::shape_mismatch);
-    std::istringstream is2(good);
-    CHECK_THROWS_WITH(load(is2, other, other_opt), doctest::Contains("shape mismatch: file has {5, 1"));
+    CHECK(error_of([&] {
+            load(is, other, other_opt);
+          }).find("lans::nn::load: record NNAD: field network: shape mismatch: the record has {5, 1") == 0);
   }
   SUBCASE("other scalar type") {
     critic<double, tiny_spec> dq(3, 2, 1);
+    adam<double> dq_opt(dq);
     std::istringstream is(good);
-    CHECK_THROWS_WITH(load(is, dq), doctest::Contains("scalar size mismatch: file has 4-byte"));
+    CHECK(error_of([&] {
+            load(is, dq, dq_opt);
+          }).find("field network.parameters: holds 4-byte coefficients, this build reads 8-byte ones") !=
+          std::string::npos);
   }
   SUBCASE("bad checksum") {
     std::string s = good;
     s[s.size() / 2] ^= 0x10;
-    CHECK(code_of([&] { try_load(s); }) == serialize_errc::bad_checksum);
-    CHECK_THROWS_WITH(try_load(s), doctest::Contains("checksum mismatch"));
+    CHECK(error_of([&] { try_load(s); }).find("checksum mismatch") != std::string::npos);
   }
   SUBCASE("truncated anywhere") {
     for (std::size_t cut :
          {std::size_t{3}, std::size_t{10}, std::size_t{30}, good.size() / 3, good.size() - 1}) {
       CAPTURE(cut);
-      CHECK(code_of([&] { try_load(good.substr(0, cut)); }) == serialize_errc::truncated);
+      CHECK(error_of([&] { try_load(good.substr(0, cut)); }).find("truncated") != std::string::npos);
     }
-    CHECK_THROWS_WITH(try_load(good.substr(0, good.size() - 1)), doctest::Contains("truncated record"));
+  }
+  SUBCASE("a payload cut short inside the moments, with a valid checksum") {
+    std::istringstream is(good);
+    const auto h = lans::read_record_header(is, "t");
+    const std::string payload = lans::read_record_payload(is, h, "t");
+    std::stringstream cut;
+    lans::write_record(cut, h.tag, h.version, payload.substr(0, payload.size() - 4));
+    CHECK(error_of([&] { try_load(cut.str()); }).find("field adam.v: a ") != std::string::npos);
   }
   SUBCASE("optimiser state requested from a parameters-only record") {
     std::stringstream p_only;
     save(p_only, q);
-    std::istringstream is(p_only.str());
-    CHECK(code_of([&] { load(is, dst, dst_opt); }) == serialize_errc::shape_mismatch);
+    CHECK(error_of([&] { try_load(p_only.str()); }).find("expected record NNAD, found NNET") !=
+          std::string::npos);
   }
   CHECK(unchanged());
+}
+
+TEST_CASE("a network's archive is its shape and parameters, the same fields both ways") {
+  critic<float, tiny_spec> q(3, 2, 1), r(3, 2, 5);
+  const std::string bytes = lans::to_archive_bytes(q);
+  // u64 count + the shape, then the parameter vector's header (u32 + 2 u64) and its coefficients.
+  CHECK(bytes.size() == 8 + 8 * q.shape().size() + 4 + 16 + 4 * static_cast<std::size_t>(q.param_count()));
+  lans::from_archive_bytes(bytes, "t", r);
+  CHECK(r.params() == q.params());
 }

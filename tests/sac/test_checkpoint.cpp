@@ -212,6 +212,21 @@ TEST_CASE(
          s[8] = 2;
          put(lans::sac::state_path(d), s);
        }},
+      {"state_v3", "state.bin",
+       "a version-3 checkpoint state of an earlier lans; this build reads version 4: retrain, or resume it "
+       "with the lans version that wrote it",
+       [&](const fs::path& d) {
+         std::string s = state;
+         s[8] = 3;
+         put(lans::sac::state_path(d), s);
+       }},
+      {"seg_v1", "replay-000001.seg",
+       "a version-1 replay segment of an earlier lans; this build reads version 2",
+       [&](const fs::path& d) {
+         std::string s = seg1;
+         s[8] = 1;
+         put(lans::sac::segment_path(d, 1), s);
+       }},
       {"state_missing", "state.bin", "cannot be opened",
        [&](const fs::path& d) { fs::remove(lans::sac::state_path(d)); }},
   };

@@ -112,7 +112,8 @@ files loaded_files(const fs::path& dir) {
 // Everything a checkpoint restores of `tr`, as bytes: its state records and its live rollouts.
 std::string canonical(const tr_t& tr) {
   std::ostringstream os;
-  tr.save_state(os);
+  lans::record_stream out(os);
+  tr.save_state(out);
   for (std::size_t i = 0; i < tr.replay().size(); ++i)
     tr_t::replay_type::write_rollout(os, tr.replay().at(i),
                                      tr.replay().first_id() + static_cast<std::int64_t>(i));

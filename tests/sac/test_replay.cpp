@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <deque>
 #include <sstream>
 #include <vector>
@@ -15,6 +16,18 @@ namespace {
 using env_t = lans::point_mass<double>;
 using amdp_t = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
 using replay_t = lans::sac::sequence_replay<amdp_t::space_type, 1, 2>;
+
+// The replay through its ROLL records (as a checkpoint's segments hold it), restored into a new one.
+replay_t through_records(const replay_t& rep) {
+  std::stringstream ss;
+  const auto id = [&](std::size_t i) { return rep.first_id() + static_cast<std::int64_t>(i); };
+  for (std::size_t i = 0; i < rep.size(); ++i) replay_t::write_rollout(ss, rep.at(i), id(i));
+  std::deque<replay_t::rollout_type> back;
+  for (std::size_t i = 0; i < rep.size(); ++i) back.push_back(replay_t::read_rollout(ss, id(i), "test"));
+  replay_t out(rep.capacity());
+  out.restore(rep.first_id(), std::move(back));
+  return out;
+}
 
 replay_t::rollout_type record(amdp_t& a, lans::rng& g, int T) {
   replay_t::rollout_type r;
@@ -131,10 +144,7 @@ TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-t
     for (int t = 0; t < 16; ++t) in_loss += b.mask(b.obs.column(t, k));
     CHECK(in_loss <= 10.f);
   }
-  std::stringstream ss;
-  rep.save(ss);
-  replay_t back(1);
-  back.load(ss);
+  const replay_t back = through_records(rep);
   CHECK(back.frames() == rep.frames());
   CHECK(back.at(0).imputed == rep.at(0).imputed);
   CHECK((back.at(0).received == rep.at(0).received).all());
@@ -144,9 +154,10 @@ TEST_CASE("sequence_replay: burn-in steps are not in the loss; save/load round-t
   back.sample(4, 8, 0, g2, b2);
   CHECK(b1.obs.imputed == b2.obs.imputed);
   std::stringstream full;
-  rep.save(full);
+  replay_t::write_rollout(full, rep.at(0), 0);
   std::stringstream truncated(full.str().substr(0, full.str().size() / 2));
-  CHECK_THROWS_AS(back.load(truncated), std::runtime_error);
+  CHECK_THROWS_WITH_AS((void)replay_t::read_rollout(truncated, 0, "here"),
+                       doctest::Contains("here: rollout 0: record ROLL is truncated"), lans::record_error);
 }
 
 TEST_CASE(
@@ -197,11 +208,7 @@ TEST_CASE(
     }
   CHECK(mismatches == 0);
   // The episode start survives save/load.
-  std::stringstream ss;
-  rep.save(ss);
-  replay_t back(1);
-  back.load(ss);
-  CHECK(back.at(0).start == lans::episode_start::stationary);
+  CHECK(through_records(rep).at(0).start == lans::episode_start::stationary);
 }
 
 TEST_CASE("sequence_replay: rollouts keep their identities across evictions, save/load and restore") {
@@ -213,10 +220,7 @@ TEST_CASE("sequence_replay: rollouts keep their identities across evictions, sav
   rep.add(record(a, g, 49));  // evicts the first
   CHECK(rep.first_id() == 1);
   CHECK(rep.next_id() == 3);
-  std::stringstream ss;
-  rep.save(ss);
-  replay_t back(1);
-  back.load(ss);
+  const replay_t back = through_records(rep);
   CHECK(back.first_id() == 1);
   CHECK(back.capacity() == 100);
   CHECK(back.at(1).rewards == rep.at(1).rewards);
@@ -231,7 +235,31 @@ TEST_CASE("sequence_replay: rollouts keep their identities across evictions, sav
   CHECK(replay_t::read_rollout(copy, 5, "here", &read_sum).actions == rep.at(0).actions);
   CHECK(read_sum == sum);
   CHECK_THROWS_WITH_AS((void)replay_t::read_rollout(one, 6, "here"),
-                       doctest::Contains("rollout 6: the record is rollout 5"), lans::record_error);
+                       doctest::Contains("here: rollout 6: the record is rollout 5"), lans::record_error);
+  // A ROLL record whose fields do not agree with its T, or hold a value no rollout has, is refused
+  // naming the field (the payload rewritten with a valid checksum, as only a forger or a bug would).
+  const auto forged = [&](auto&& edit) {
+    std::istringstream is(one.str());
+    const auto h = lans::read_record_header(is, "t");
+    std::string p = lans::read_record_payload(is, h, "t");
+    edit(p);
+    std::stringstream out;
+    lans::write_record(out, h.tag, h.version, p);
+    try {
+      (void)replay_t::read_rollout(out, 5, "here");
+    } catch (const lans::record_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::int32_t longer = rep.at(0).transitions() + 1;
+  CHECK(forged([&](std::string& p) {
+          std::memcpy(p.data() + 8, &longer, 4);
+        }).find("here: rollout 5: record ROLL: field imputed: shape mismatch") == 0);
+  CHECK(forged([](std::string& p) { p[12] = 2; }).find("field terminated: holds 2, not a bool") !=
+        std::string::npos);
+  CHECK(forged([](std::string& p) { p[13] = 5; }).find("field start: holds 5, not a value of the enum") !=
+        std::string::npos);
   // More frames than the capacity, as add() never leaves them, are refused.
   std::deque<replay_t::rollout_type> many{rep.at(0), rep.at(1), rep.at(0)};  // 30 + 50 + 30 frames
   replay_t small(100);

@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <deque>
 #include <sstream>
 #include <stdexcept>
 
@@ -74,11 +75,29 @@ TEST_CASE("Algorithm 1: save at a rollout boundary, load, continue = the uninter
   tr_t first(target(), target(), lans::lans_masking(0.5), cfg, 5);
   for (int k = 0; k < 3; ++k)
     for (const auto& e : first.run_rollout()) b.push_back(e);
+  // The trainer's records and the replay's (what a checkpoint holds, sac/checkpoint.hpp).
   std::stringstream ss;
-  first.save(ss);
+  lans::record_stream out(ss);
+  first.save_state(out);
+  const auto& rep = first.replay();
+  for (std::size_t i = 0; i < rep.size(); ++i)
+    tr_t::replay_type::write_rollout(ss, rep.at(i), rep.first_id() + static_cast<std::int64_t>(i));
   tr_t second(target(), target(), lans::lans_masking(0.5), cfg,
-              123);  // other seed: all state comes from the file
-  second.load(ss);
+              123);  // other seed: all state comes from the records
+  std::deque<tr_t::replay_type::rollout_type> rollouts;
+  const std::string state = ss.str();
+  std::istringstream in(state);
+  {
+    // Past the state records to the rollouts, then back.
+    std::istringstream skip(state);
+    for (int k = 0; k < 2; ++k) (void)lans::skip_record(skip, lans::read_record_header(skip, "t"), "t");
+    for (std::size_t i = 0; i < rep.size(); ++i)
+      rollouts.push_back(
+          tr_t::replay_type::read_rollout(skip, rep.first_id() + static_cast<std::int64_t>(i), "t"));
+  }
+  tr_t::replay_type restored(cfg.replay_capacity);
+  restored.restore(rep.first_id(), std::move(rollouts));
+  second.load_state(in, std::move(restored));
   while (!second.done())
     for (const auto& e : second.run_rollout()) b.push_back(e);
   REQUIRE(a.size() == b.size());

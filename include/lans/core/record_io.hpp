@@ -11,7 +11,8 @@
 ///     u64      XXH64 of the payload (core/checksum.hpp)
 ///
 /// in x86-64 byte order. Readers verify the tag, version, size and checksum before they hand out a
-/// payload, and can skip a record without reading it.
+/// payload, and can skip a record without reading it. What a payload holds is written and read by the
+/// archives of core/archive.hpp, from one `serialize` per type.
 #pragma once
 
 #include <algorithm>
@@ -38,9 +39,21 @@ namespace lans {
 
 /// @brief A file or record that cannot be read as written: truncated, corrupt, of another version or
 /// of the wrong kind; what() names the file or record and what is wrong.
+///
+/// The file, when the thrower knows it, is a field (`file()`), so that code that adds the file to an
+/// error from below asks the error rather than searching its text.
 class record_error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// @brief An error of a record or stream whose file the thrower does not know.
+  explicit record_error(const std::string& what) : std::runtime_error(what) {}
+  /// @brief An error of `file`: what() is "<file>: <what>".
+  record_error(const std::filesystem::path& file, const std::string& what)
+      : std::runtime_error(file.string() + ": " + what), file_(file) {}
+  /// @brief The file the error names, or empty when it names none.
+  [[nodiscard]] const std::filesystem::path& file() const noexcept { return file_; }
+
+ private:
+  std::filesystem::path file_;
 };
 
 /// @brief A record's four-character tag.
@@ -51,6 +64,24 @@ using record_tag = std::array<char, 4>;
 
 /// @brief Printable form of a tag.
 [[nodiscard]] inline std::string tag_string(const record_tag& t) { return std::string(t.data(), t.size()); }
+
+/// @brief Bytes of a record's header (tag, version, payload size).
+inline constexpr std::uint64_t record_header_bytes =
+    sizeof(record_tag) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+/// @brief Bytes of a record's trailing checksum.
+inline constexpr std::uint64_t record_checksum_bytes = sizeof(std::uint64_t);
+/// @brief Bytes of a whole record of `payload` payload bytes, with its header and checksum.
+[[nodiscard]] constexpr std::uint64_t record_bytes(std::uint64_t payload) noexcept {
+  return record_header_bytes + payload + record_checksum_bytes;
+}
+
+namespace detail {
+// "<where>: " before a message, or nothing when the caller names the place itself (e.g. by the file,
+// added as record_error::file()).
+[[nodiscard]] inline std::string at_where(std::string_view where) {
+  return where.empty() ? std::string() : std::string(where) + ": ";
+}
+}  // namespace detail
 
 /// @brief Writes one record whose payload of exactly `size` bytes is streamed in pieces by `add`, so
 /// that a large payload (a replay segment) is never assembled in memory; `finish` checks the size and
@@ -117,7 +148,7 @@ inline record_header read_record_header(std::istream& is, std::string_view where
   is.read(h.tag.data(), 4);
   is.read(reinterpret_cast<char*>(&h.version), sizeof h.version);
   is.read(reinterpret_cast<char*>(&h.size), sizeof h.size);
-  if (!is) throw record_error(std::string(where) + ": truncated: the stream ends inside a record header");
+  if (!is) throw record_error(detail::at_where(where) + "truncated: the stream ends inside a record header");
   return h;
 }
 
@@ -127,7 +158,7 @@ inline record_header read_record_header(std::istream& is, std::string_view where
 inline std::string read_record_payload(std::istream& is, const record_header& h, std::string_view where,
                                        std::uint64_t max_size = std::uint64_t{1} << 40,
                                        std::uint64_t* sum_out = nullptr) {
-  const std::string what = std::string(where) + ": record " + tag_string(h.tag);
+  const std::string what = detail::at_where(where) + "record " + tag_string(h.tag);
   if (h.size > max_size) {
     throw record_error(what + " announces " + std::to_string(h.size) + " bytes, more than the " +
                        std::to_string(max_size) + " it may hold (corrupt header)");
@@ -162,11 +193,11 @@ inline std::string read_record(std::istream& is, const record_tag& tag, std::uin
                                std::string_view where, std::uint64_t* sum = nullptr) {
   const record_header h = read_record_header(is, where);
   if (h.tag != tag) {
-    throw record_error(std::string(where) + ": expected record " + tag_string(tag) + ", found " +
+    throw record_error(detail::at_where(where) + "expected record " + tag_string(tag) + ", found " +
                        tag_string(h.tag) + " (not a lans file of this kind, or corrupt)");
   }
   if (h.version != version) {
-    throw record_error(std::string(where) + ": record " + tag_string(tag) + " has version " +
+    throw record_error(detail::at_where(where) + "record " + tag_string(tag) + " has version " +
                        std::to_string(h.version) + "; this build reads version " + std::to_string(version));
   }
   return read_record_payload(is, h, where, std::uint64_t{1} << 40, sum);
@@ -177,12 +208,12 @@ inline std::string read_record(std::istream& is, const record_tag& tag, std::uin
 inline std::uint64_t skip_record(std::istream& is, const record_header& h, std::string_view where) {
   // A corrupt size beyond any real record would wrap the signed seek offset.
   if (h.size > (std::uint64_t{1} << 40))
-    throw record_error(std::string(where) + ": record " + tag_string(h.tag) + " announces " +
+    throw record_error(detail::at_where(where) + "record " + tag_string(h.tag) + " announces " +
                        std::to_string(h.size) + " bytes (corrupt header)");
   is.seekg(static_cast<std::streamoff>(h.size), std::ios::cur);
   std::uint64_t stored = 0;
   is.read(reinterpret_cast<char*>(&stored), sizeof stored);
-  if (!is) throw record_error(std::string(where) + ": truncated inside record " + tag_string(h.tag));
+  if (!is) throw record_error(detail::at_where(where) + "truncated inside record " + tag_string(h.tag));
   return stored;
 }
 

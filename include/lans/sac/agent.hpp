@@ -7,19 +7,30 @@
 #include <cstdint>
 #include <istream>
 #include <ostream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
 
 #include <Eigen/Core>
 
+#include "lans/core/archive.hpp"
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
 #include "lans/data/input_layout.hpp"
 #include "lans/nn/nn.hpp"
 #include "lans/sac/critic_memory.hpp"
 #include "lans/sac/sac_spec.hpp"
+
+namespace lans {
+
+/// @brief The fields of an input layout (the head of the AGNT record): channel sizes, |A|, k, δ scale.
+template <Archive Ar>
+void serialize(Ar& ar, input_layout& l) {
+  ar(field("channel_dims", l.channel_dims), field("action_dim", l.action_dim), field("history", l.history),
+     field("delta_scale", l.delta_scale));
+}
+
+}  // namespace lans
 
 namespace lans::sac {
 
@@ -180,75 +191,37 @@ class agent {
     return {};
   }
 
-  /// @brief Version of the AGNT record (3: the input layout first).
-  static constexpr std::uint32_t record_version = 3;
+  /// @brief Version of the AGNT record (4: the archive's fields, no inner framing; 3 had the input layout
+  /// first and a LANSNET record per network).
+  static constexpr std::uint32_t record_version = 4;
 
-  /// @brief Writes the input layout, every network, optimiser and α as one AGNT record (for checkpoints).
-  void save(std::ostream& os) const {
-    std::ostringstream p;
-    const auto n = static_cast<std::uint32_t>(layout_.channel_dims.size());
-    p.write(reinterpret_cast<const char*>(&n), sizeof n);
-    p.write(reinterpret_cast<const char*>(layout_.channel_dims.data()),
-            static_cast<std::streamsize>(n * sizeof(int)));
-    const std::int32_t dims[] = {layout_.action_dim, layout_.history};
-    p.write(reinterpret_cast<const char*>(dims), sizeof dims);
-    p.write(reinterpret_cast<const char*>(&layout_.delta_scale), sizeof layout_.delta_scale);
-    nn::save(p, actor_, actor_opt_);
-    nn::save(p, q1_, q1_opt_);
-    nn::save(p, q2_, q2_opt_);
-    nn::save(p, q1_target_);
-    nn::save(p, q2_target_);
-    p.write(reinterpret_cast<const char*>(log_alpha_.data()), sizeof(float));
-    const std::uint64_t t = alpha_opt_.steps();
-    p.write(reinterpret_cast<const char*>(&t), sizeof t);
-    p.write(reinterpret_cast<const char*>(alpha_opt_.m().data()), sizeof(float));
-    p.write(reinterpret_cast<const char*>(alpha_opt_.v().data()), sizeof(float));
-    write_record(os, make_tag("AGNT"), record_version, p.str());
+  /// @brief The fields of the AGNT record (core/archive.hpp): the input layout, every network with its
+  /// optimiser, the targets, log α and its optimiser. A read refuses a layout whose shape (channels, their
+  /// sizes, |A|, k) differs from this agent's, naming the difference; the δ scale, the policy's own, is
+  /// taken from the record. Reading fills this agent as far as it gets: load() reads into a copy.
+  template <lans::Archive Ar>
+  void serialize(Ar& ar) {
+    const input_layout expected = layout_;
+    ar(field("layout", layout_));
+    if constexpr (Ar::is_reading) {
+      if (const std::string diff = layout_.mismatch(expected); !diff.empty())
+        ar.fail("the saved policy does not fit this agent's input: " + diff);
+      if (!(layout_.delta_scale > 0.0) || !std::isfinite(layout_.delta_scale))
+        ar.fail("delta_scale = " + std::to_string(layout_.delta_scale) + " (corrupt)");
+    }
+    ar(field("actor", nn::with_adam(actor_, actor_opt_)), field("critic 1", nn::with_adam(q1_, q1_opt_)),
+       field("critic 2", nn::with_adam(q2_, q2_opt_)), field("target critic 1", q1_target_),
+       field("target critic 2", q2_target_), field("log alpha", same_shape(log_alpha_)),
+       field("alpha optimiser", alpha_opt_));
   }
-  /// @brief Restores what save() wrote; throws `record_error` or `nn::serialize_error` on a mismatch,
-  /// a corrupt or a short record, and then leaves the agent unchanged. A record whose input layout
-  /// differs from this agent's in its shape (channels, their sizes, |A|, k) is refused naming the
-  /// difference; its δ scale, the policy's own, is taken from the record.
+
+  /// @brief Writes the agent as one AGNT record (for checkpoints).
+  void save(std::ostream& os) const { write_archive_record(os, make_tag("AGNT"), record_version, *this); }
+  /// @brief Restores what save() wrote; throws `record_error` naming the field on a mismatch, a corrupt
+  /// or a short record, and then leaves the agent unchanged.
   void load(std::istream& is) {
-    constexpr const char* where = "lans::sac::agent::load";
-    std::istringstream p(read_record(is, make_tag("AGNT"), record_version, where));
     agent next = *this;
-    std::uint32_t n = 0;
-    p.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!p || n > 4096)
-      throw record_error(std::string(where) + ": record AGNT has a truncated or corrupt input layout");
-    input_layout saved;
-    saved.channel_dims.resize(n);
-    p.read(reinterpret_cast<char*>(saved.channel_dims.data()), static_cast<std::streamsize>(n * sizeof(int)));
-    std::int32_t dims[2] = {0, 0};
-    p.read(reinterpret_cast<char*>(dims), sizeof dims);
-    p.read(reinterpret_cast<char*>(&saved.delta_scale), sizeof saved.delta_scale);
-    if (!p) throw record_error(std::string(where) + ": record AGNT has a truncated input layout");
-    saved.action_dim = dims[0];
-    saved.history = dims[1];
-    if (const std::string diff = saved.mismatch(layout_); !diff.empty())
-      throw record_error(std::string(where) + ": the saved policy does not fit this agent's input: " + diff);
-    if (!(saved.delta_scale > 0.0) || !std::isfinite(saved.delta_scale))
-      throw record_error(std::string(where) + ": record AGNT holds delta_scale = " +
-                         std::to_string(saved.delta_scale) + " (corrupt)");
-    next.layout_ = saved;
-    nn::load(p, next.actor_, next.actor_opt_);
-    nn::load(p, next.q1_, next.q1_opt_);
-    nn::load(p, next.q2_, next.q2_opt_);
-    nn::load(p, next.q1_target_);
-    nn::load(p, next.q2_target_);
-    std::uint64_t t = 0;
-    float m = 0, v = 0, la = 0;
-    p.read(reinterpret_cast<char*>(&la), sizeof la);
-    p.read(reinterpret_cast<char*>(&t), sizeof t);
-    p.read(reinterpret_cast<char*>(&m), sizeof m);
-    p.read(reinterpret_cast<char*>(&v), sizeof v);
-    if (!p || p.peek() != std::char_traits<char>::eof())
-      throw record_error(std::string(where) + ": record AGNT has a truncated or overlong temperature state");
-    next.log_alpha_[0] = la;
-    next.alpha_opt_.set_steps(t);
-    next.alpha_opt_.m()[0] = m;
-    next.alpha_opt_.v()[0] = v;
+    read_archive_record(is, make_tag("AGNT"), record_version, "lans::sac::agent::load", next);
     *this = std::move(next);
   }
 

@@ -5,19 +5,21 @@
 ///
 /// A checkpoint directory holds
 ///
-///     state.bin          char[8] "LANSCKPT", u32 version (3), records TRNR (counters, loss sums, RNG
-///                        states), AGNT (networks, optimisers, α), SEGS (the live segments), END
-///     replay-<n>.seg     char[8] "LANSSEGM", u32 version (1), record SEGH (n, first rollout, count),
+///     state.bin          char[8] "LANSCKPT", u32 version (4), records TRNR (counters, loss sums, RNG
+///                        states), AGNT (input layout, networks, optimisers, α), SEGS (the live
+///                        segments), END
+///     replay-<n>.seg     char[8] "LANSSEGM", u32 version (2), record SEGH (n, first rollout, count),
 ///                        one ROLL record per rollout, END
 ///
-/// (records: core/record_io.hpp). A save writes the rollouts added since the previous save as one new
-/// segment (temporary, fsync, rename, directory fsync), then state.bin the same way, and only then
-/// deletes the segments it no longer lists (wholly evicted from the replay). SEGS lists, per live
-/// segment, its number, first rollout, count, size and a digest of its records' checksums, so a
-/// segment that is corrupt, missing, cut short or from elsewhere is refused naming the file. Segment
-/// numbers are consecutive; files the state does not list are expected only below the first live one
-/// (deletion interrupted) or as the next number (save interrupted before its state was durable): both
-/// are ignored on load and removed by the next save. Any other file is refused as extra.
+/// (records: core/record_io.hpp; every payload is the archive of one type's `serialize`,
+/// core/archive.hpp, so that writing, reading and sizing a record run the same code). A save writes the
+/// rollouts added since the previous save as one new segment (temporary, fsync, rename, directory fsync),
+/// then state.bin the same way, and only then deletes the segments it no longer lists (wholly evicted from
+/// the replay). SEGS lists, per live segment, its number, first rollout, count, size and a digest of its
+/// records' checksums, so a segment that is corrupt, missing, cut short or from elsewhere is refused naming
+/// the file. Segment numbers are consecutive; files the state does not list are expected only below the first
+/// live one (deletion interrupted) or as the next number (save interrupted before its state was durable):
+/// both are ignored on load and removed by the next save. Any other file is refused as extra.
 ///
 /// Every file call goes through the `FileSystem` given as the first template parameter
 /// (core/file_system.hpp; `posix_file_system` by default). A damaged or foreign checkpoint is a
@@ -29,7 +31,6 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -38,6 +39,7 @@
 #include <system_error>
 #include <vector>
 
+#include "lans/core/archive.hpp"
 #include "lans/core/checksum.hpp"
 #include "lans/core/file_system.hpp"
 #include "lans/core/record_io.hpp"
@@ -45,10 +47,11 @@
 
 namespace lans::sac {
 
-/// @brief Version of the state file (3: a directory with segments; 2 was one file holding everything).
-inline constexpr std::uint32_t checkpoint_version = 3;
-/// @brief Version of the segment files.
-inline constexpr std::uint32_t segment_version = 1;
+/// @brief Version of the state file (4: every record an archive of one serialize; 3 wrote them by hand,
+/// with a LANSNET record per network inside AGNT; 2 was one file holding everything).
+inline constexpr std::uint32_t checkpoint_version = 4;
+/// @brief Version of the segment files (2: archived ROLL records).
+inline constexpr std::uint32_t segment_version = 2;
 
 /// @brief One live segment of a checkpoint, as the SEGS record lists it.
 struct segment_info {
@@ -58,6 +61,12 @@ struct segment_info {
   std::uint64_t bytes = 0;   ///< file size
   std::uint64_t digest = 0;  ///< checksum64 of its records' checksums
   friend bool operator==(const segment_info&, const segment_info&) = default;  ///< field-wise
+  /// @brief Its fields in the SEGS record.
+  template <Archive Ar>
+  void serialize(Ar& ar) {
+    ar(field("number", number), field("first", first), field("count", count), field("bytes", bytes),
+       field("digest", digest));
+  }
 };
 
 /// @brief The SEGS record: which segments hold the replay.
@@ -67,7 +76,28 @@ struct segment_list {
   std::int64_t next_id = 0;        ///< identity of the next rollout to be added
   std::uint64_t next_number = 0;   ///< number of the next segment to be written
   std::vector<segment_info> live;  ///< oldest first, consecutive numbers
+  /// @brief Its fields, the SEGS record.
+  template <Archive Ar>
+  void serialize(Ar& ar) {
+    ar(field("capacity", capacity), field("first_live", first_live), field("next_id", next_id),
+       field("next_number", next_number), field("live", live));
+  }
 };
+
+/// @brief The SEGH record at the head of a segment file: which rollouts it holds.
+struct segment_header {
+  std::uint64_t number = 0;  ///< the segment's number
+  std::int64_t first = 0;    ///< identity of its first rollout
+  std::uint64_t count = 0;   ///< rollouts it holds
+  /// @brief Its fields.
+  template <Archive Ar>
+  void serialize(Ar& ar) {
+    ar(field("number", number), field("first", first), field("count", count));
+  }
+};
+
+/// @brief Versions of the index records (SEGS of state.bin, SEGH of a segment) and of END.
+inline constexpr std::uint32_t segs_version = 2, segh_version = 2, end_version = 0;
 
 /// @brief The state file inside a checkpoint directory.
 [[nodiscard]] inline std::filesystem::path state_path(const std::filesystem::path& dir) {
@@ -88,44 +118,42 @@ namespace detail {
 
 inline constexpr std::array<char, 8> checkpoint_magic = {'L', 'A', 'N', 'S', 'C', 'K', 'P', 'T'};
 inline constexpr std::array<char, 8> segment_magic = {'L', 'A', 'N', 'S', 'S', 'E', 'G', 'M'};
-// Bytes of one SEGS entry and of the SEGS header.
-inline constexpr std::uint64_t segs_head = 32, segs_entry = 40;
+
+// The END record closing each file: no fields.
+struct end_record {
+  template <Archive Ar>
+  void serialize(Ar&) {}
+};
 
 // A file of the checkpoint that is not there is damage to the checkpoint (record_error), not a failure
 // of the device: refused before any open that would report it as one.
 inline void require_file(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path))
-    throw record_error(path.string() +
-                       ": missing: the checkpoint's state file cannot be opened (no such file)");
+    throw record_error(path, "missing: the checkpoint's state file cannot be opened (no such file)");
 }
 
 // Checks the magic and version at the start of `f`, leaving its stream just past them.
 template <FileSystem FS>
 void check_lans_file(input_file<FS>& f, const std::array<char, 8>& magic, std::uint32_t version,
                      const char* kind) {
-  const std::string where = f.path().string();
   std::istream& is = f.stream();
   std::array<char, 8> m{};
   std::uint32_t v = 0;
   is.read(m.data(), m.size());
   is.read(reinterpret_cast<char*>(&v), sizeof v);
-  if (!is) throw record_error(where + ": truncated (shorter than its header)");
-  if (m == checkpoint_magic && magic == checkpoint_magic && v == 2) {
-    throw record_error(where +
-                       ": a version-2 checkpoint (one file, FNV-1a checksums) of an earlier lans; this "
-                       "build reads version " +
-                       std::to_string(version) +
-                       " checkpoint directories: "
-                       "retrain, or resume it with the lans version that wrote it");
-  }
-  if (m != magic) throw record_error(where + ": bad magic: not a lans " + kind);
+  if (!is) throw record_error(f.path(), "truncated (shorter than its header)");
+  if (m != magic) throw record_error(f.path(), std::string("bad magic: not a lans ") + kind);
   if (v != version) {
-    throw record_error(where + ": " + kind + " version " + std::to_string(v) + "; this build reads version " +
-                       std::to_string(version));
+    throw record_error(f.path(), "a version-" + std::to_string(v) + " " + kind + " of " +
+                                     (v < version ? "an earlier" : "a later") +
+                                     " lans; this build reads version " + std::to_string(version) +
+                                     ": retrain, or resume it with the lans version that wrote it");
   }
 }
 
-// Prefixes an error with the file it came from; keeps record_error for the caller's exit status.
+// Runs `f`, giving every error the file `path` when it names none: a record_error keeps its type (the
+// caller's exit status), another runtime_error of the data becomes one; the file is the error's field,
+// never looked for in its text.
 template <class F>
 void naming_file(const std::filesystem::path& path, F&& f) {
   try {
@@ -133,77 +161,55 @@ void naming_file(const std::filesystem::path& path, F&& f) {
   } catch (const storage_error&) {
     throw;  // names its file and operation already, and must keep its type (a device, not the data, failed)
   } catch (const record_error& e) {
-    const std::string msg = e.what();
-    if (msg.find(path.string()) != std::string::npos) throw;
-    throw record_error("checkpoint " + path.string() + ": " + msg);
+    if (!e.file().empty()) throw;
+    throw record_error(path, e.what());
   } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    if (msg.find(path.string()) != std::string::npos) throw record_error(msg);
-    throw record_error("checkpoint " + path.string() + ": " + msg);
+    throw record_error(path, e.what());
   }
 }
 
 // Verifies the record layout of state.bin (TRNR, AGNT, SEGS, END, nothing after), leaves the stream
-// positioned at TRNR and returns the SEGS payload in `segs`; checksums of TRNR and AGNT are verified as
-// the trainer reads them.
+// positioned at TRNR and reads SEGS into `segs`; checksums of TRNR and AGNT are verified as the trainer
+// reads them. Errors name no file: the caller's naming_file adds it.
 template <FileSystem FS>
-void check_state(input_file<FS>& f, std::string* segs) {
+void check_state(input_file<FS>& f, segment_list* segs) {
   check_lans_file(f, checkpoint_magic, checkpoint_version, "checkpoint state");
   std::istream& is = f.stream();
-  const std::string where = f.path().string();
   const auto start = is.tellg();
   const std::uint64_t file_size = f.size();
   std::uint64_t offset = static_cast<std::uint64_t>(start);
   for (const char* tag : {"TRNR", "AGNT", "SEGS", "END "}) {
-    const record_header h = read_record_header(is, where);
+    const record_header h = read_record_header(is, "");
     if (tag_string(h.tag) != tag)
-      throw record_error(where + ": expected record " + tag + ", found " + tag_string(h.tag));
-    offset += 16;
-    if (h.size > file_size || offset + h.size + 8 > file_size) {
-      throw record_error(where + ": truncated: record " + std::string(tag) + " announces " +
-                         std::to_string(h.size) + " bytes, the file ends " +
-                         std::to_string(file_size - std::min(file_size, offset)) + " bytes later");
+      throw record_error("expected record " + std::string(tag) + ", found " + tag_string(h.tag));
+    if (h.size > file_size || offset + record_bytes(h.size) > file_size) {
+      throw record_error("truncated: record " + std::string(tag) + " announces " + std::to_string(h.size) +
+                         " bytes, the file ends " +
+                         std::to_string(file_size - std::min(file_size, offset + record_header_bytes)) +
+                         " bytes later");
     }
-    offset += h.size + 8;
+    offset += record_bytes(h.size);
     if (segs != nullptr && h.tag == make_tag("SEGS")) {
-      if (h.version != 1)
-        throw record_error(where + ": record SEGS has version " + std::to_string(h.version) +
-                           "; this build reads version 1");
-      *segs = read_record_payload(is, h, where, file_size);
+      if (h.version != segs_version)
+        throw record_error("record SEGS has version " + std::to_string(h.version) +
+                           "; this build reads version " + std::to_string(segs_version));
+      from_archive_bytes(read_record_payload(is, h, "", file_size), "record SEGS", *segs);
     } else {
-      skip_record(is, h, where);
+      skip_record(is, h, "");
     }
   }
   if (offset != file_size)
-    throw record_error(where + ": " + std::to_string(file_size - offset) +
-                       " trailing bytes after the END record");
+    throw record_error(std::to_string(file_size - offset) + " trailing bytes after the END record");
   is.seekg(start);
 }
 
-inline segment_list parse_segs(const std::string& p, const std::string& where) {
-  segment_list s;
-  if (p.size() < segs_head || (p.size() - segs_head) % segs_entry != 0)
-    throw record_error(where + ": record SEGS has " + std::to_string(p.size()) + " bytes, not a whole list");
-  std::memcpy(&s.capacity, p.data(), 8);
-  std::memcpy(&s.first_live, p.data() + 8, 8);
-  std::memcpy(&s.next_id, p.data() + 16, 8);
-  std::memcpy(&s.next_number, p.data() + 24, 8);
-  const std::uint64_t n = (p.size() - segs_head) / segs_entry;
-  s.live.resize(n);
-  for (std::uint64_t k = 0; k < n; ++k) {
-    auto& e = s.live[k];
-    const char* q = p.data() + segs_head + k * segs_entry;
-    std::memcpy(&e.number, q, 8);
-    std::memcpy(&e.first, q + 8, 8);
-    std::memcpy(&e.count, q + 16, 8);
-    std::memcpy(&e.bytes, q + 24, 8);
-    std::memcpy(&e.digest, q + 32, 8);
-  }
-  // The invariants save_checkpoint keeps; anything else is a corrupt or forged list.
-  const auto bad = [&](const std::string& what) { throw record_error(where + ": record SEGS: " + what); };
+// The invariants save_checkpoint keeps of a SEGS list; anything else is a corrupt or forged list.
+inline void check_segs(const segment_list& s) {
+  const auto bad = [&](const std::string& what) { throw record_error("record SEGS: " + what); };
+  const std::size_t n = s.live.size();
   if (s.capacity < 1 || s.first_live < 0 || s.next_id < s.first_live) bad("corrupt header");
   std::int64_t expect = n ? s.live.front().first : s.first_live;
-  for (std::uint64_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     const auto& e = s.live[k];
     if (e.count < 1 || e.count > (std::uint64_t{1} << 32) || e.first != expect ||
         (k > 0 && e.number != s.live[k - 1].number + 1) || e.number >= s.next_number)
@@ -215,25 +221,6 @@ inline segment_list parse_segs(const std::string& p, const std::string& where) {
     bad("the first segment does not hold the oldest live rollout");
   if (expect != s.next_id)
     bad("the segments end at rollout " + std::to_string(expect) + ", not " + std::to_string(s.next_id));
-  return s;
-}
-
-inline std::string format_segs(const segment_list& s) {
-  std::string p(segs_head + segs_entry * s.live.size(), '\0');
-  std::memcpy(p.data(), &s.capacity, 8);
-  std::memcpy(p.data() + 8, &s.first_live, 8);
-  std::memcpy(p.data() + 16, &s.next_id, 8);
-  std::memcpy(p.data() + 24, &s.next_number, 8);
-  for (std::size_t k = 0; k < s.live.size(); ++k) {
-    char* q = p.data() + segs_head + k * segs_entry;
-    const auto& e = s.live[k];
-    std::memcpy(q, &e.number, 8);
-    std::memcpy(q + 8, &e.first, 8);
-    std::memcpy(q + 16, &e.count, 8);
-    std::memcpy(q + 24, &e.bytes, 8);
-    std::memcpy(q + 32, &e.digest, 8);
-  }
-  return p;
 }
 
 // The segment number of a file name replay-<digits>.seg, if it is one.
@@ -253,57 +240,75 @@ inline std::optional<std::uint64_t> segment_number(const std::string& name) {
 }
 
 // Reads the live rollouts of segment `e` (those from `first_live` on) into `out`, verifying its header,
-// every record, its size and its digest.
+// every record, its size and its digest. Errors name no file: the caller's naming_file adds it.
 template <class Replay, FileSystem FS>
 void read_segment(const std::filesystem::path& dir, const segment_info& e, std::int64_t first_live,
                   std::deque<typename Replay::rollout_type>& out) {
   const std::filesystem::path path = segment_path(dir, e.number);
-  const std::string where = path.string();
   if (!std::filesystem::exists(path))
-    throw record_error(
-        where + ": missing: state.bin lists this segment (rollouts " + std::to_string(e.first) + "–" +
-        std::to_string(e.first + static_cast<std::int64_t>(e.count) - 1) + ") but the file is gone");
+    throw record_error("missing: state.bin lists this segment (rollouts " + std::to_string(e.first) + "–" +
+                       std::to_string(e.first + static_cast<std::int64_t>(e.count) - 1) +
+                       ") but the file is gone");
   input_file<FS> file(path);
   const std::uint64_t size = file.size();
   if (size != e.bytes)
-    throw record_error(where + ": " + std::to_string(size) + " bytes, state.bin lists " +
-                       std::to_string(e.bytes) +
+    throw record_error(std::to_string(size) + " bytes, state.bin lists " + std::to_string(e.bytes) +
                        (size < e.bytes ? " (truncated)" : " (extended or replaced)"));
   check_lans_file(file, segment_magic, segment_version, "replay segment");
   std::istream& is = file.stream();
-  const std::string h = read_record(is, make_tag("SEGH"), 1, where);
-  std::uint64_t number = 0, count = 0;
-  std::int64_t first = 0;
-  if (h.size() != 24)
-    throw record_error(where + ": record SEGH has " + std::to_string(h.size()) + " bytes, expected 24");
-  std::memcpy(&number, h.data(), 8);
-  std::memcpy(&first, h.data() + 8, 8);
-  std::memcpy(&count, h.data() + 16, 8);
-  if (number != e.number || first != e.first || count != e.count)
-    throw record_error(where + ": holds segment " + std::to_string(number) + " (rollouts from " +
-                       std::to_string(first) + ", " + std::to_string(count) + "), state.bin lists segment " +
-                       std::to_string(e.number) + " (from " + std::to_string(e.first) + ", " +
-                       std::to_string(e.count) + ")");
+  segment_header h;
+  read_archive_record(is, make_tag("SEGH"), segh_version, "", h);
+  if (h.number != e.number || h.first != e.first || h.count != e.count)
+    throw record_error("holds segment " + std::to_string(h.number) + " (rollouts from " +
+                       std::to_string(h.first) + ", " + std::to_string(h.count) +
+                       "), state.bin lists segment " + std::to_string(e.number) + " (from " +
+                       std::to_string(e.first) + ", " + std::to_string(e.count) + ")");
   lans::detail::checksum64 digest;
-  for (std::uint64_t k = 0; k < count; ++k) {
-    const std::int64_t id = first + static_cast<std::int64_t>(k);
+  for (std::uint64_t k = 0; k < h.count; ++k) {
+    const std::int64_t id = h.first + static_cast<std::int64_t>(k);
     std::uint64_t sum = 0;
     if (id < first_live) {
       // Evicted from the replay: only its stored checksum enters the digest.
-      const record_header rh = read_record_header(is, where);
-      if (rh.tag != make_tag("ROLL"))
-        throw record_error(where + ": expected record ROLL, found " + tag_string(rh.tag));
-      sum = skip_record(is, rh, where);
+      const record_header rh = read_record_header(is, "");
+      if (rh.tag != make_tag("ROLL")) throw record_error("expected record ROLL, found " + tag_string(rh.tag));
+      sum = skip_record(is, rh, "");
     } else {
-      out.push_back(Replay::read_rollout(is, id, where, &sum));
+      out.push_back(Replay::read_rollout(is, id, "", &sum));
     }
     digest.add(&sum, sizeof sum);
   }
-  read_record(is, make_tag("END "), 0, where);
+  end_record end;
+  read_archive_record(is, make_tag("END "), end_version, "", end);
   if (digest.value() != e.digest)
-    throw record_error(where +
-                       ": its records differ from those state.bin lists (digest mismatch: a segment of "
-                       "another checkpoint?)");
+    throw record_error(
+        "its records differ from those state.bin lists (digest mismatch: a segment of another checkpoint?)");
+}
+
+// The files of a save, written to `out` (a record_stream) or counted (a record_count): one function, so
+// that the size a save needs is what it writes. A segment of the rollouts [h.first, h.first + h.count)
+// of `rep`; returns the digest of its records' checksums.
+template <RecordSink Sink, class Replay>
+std::uint64_t write_segment(Sink& out, const segment_header& h, const Replay& rep) {
+  out.file_header(segment_magic, segment_version);
+  out(make_tag("SEGH"), segh_version, h);
+  lans::detail::checksum64 digest;
+  for (std::int64_t id = h.first; id < h.first + static_cast<std::int64_t>(h.count); ++id) {
+    const auto& r = rep.at(static_cast<std::size_t>(id - rep.first_id()));
+    const std::uint64_t sum =
+        out(make_tag("ROLL"), Replay::rollout_record_version, typename Replay::rollout_record_view{id, &r});
+    digest.add(&sum, sizeof sum);
+  }
+  out(make_tag("END "), end_version, end_record{});
+  return digest.value();
+}
+
+// The state file: the trainer's records, the list of segments, END.
+template <RecordSink Sink, class Trainer>
+void write_state(Sink& out, const Trainer& tr, const segment_list& segs) {
+  out.file_header(checkpoint_magic, checkpoint_version);
+  tr.save_state(out);
+  out(make_tag("SEGS"), segs_version, segs);
+  out(make_tag("END "), end_version, end_record{});
 }
 
 }  // namespace detail
@@ -312,13 +317,14 @@ void read_segment(const std::filesystem::path& dir, const segment_info& e, std::
 /// is not a valid one, `storage_error` if it cannot be read.
 template <FileSystem FS = posix_file_system>
 [[nodiscard]] segment_list read_segment_list(const std::filesystem::path& dir) {
-  std::string p;
+  segment_list s;
   detail::naming_file(state_path(dir), [&] {
     detail::require_file(state_path(dir));
     input_file<FS> f(state_path(dir));
-    detail::check_state(f, &p);
+    detail::check_state(f, &s);
+    detail::check_segs(s);
   });
-  return detail::parse_segs(p, state_path(dir).string());
+  return s;
 }
 
 namespace detail {
@@ -367,55 +373,22 @@ save_plan plan_save(const std::filesystem::path& dir, const Replay& rep) {
   return plan;
 }
 
-// A stream buffer that only counts what is written to it.
-class byte_counter : public std::streambuf {
- public:
-  [[nodiscard]] std::uint64_t bytes() const noexcept { return n_; }
-
- protected:
-  int_type overflow(int_type c) override {
-    if (!traits_type::eq_int_type(c, traits_type::eof())) ++n_;
-    return traits_type::not_eof(c);
-  }
-  std::streamsize xsputn(const char*, std::streamsize n) override {
-    n_ += static_cast<std::uint64_t>(n);
-    return n;
-  }
-
- private:
-  std::uint64_t n_ = 0;
-};
-
-// Bytes of a record of `payload` bytes, with its header and checksum (core/record_io.hpp).
-constexpr std::uint64_t record_bytes(std::uint64_t payload) { return 4 + 4 + 8 + payload + 8; }
-
-template <class Trainer>
-std::uint64_t state_bytes(const Trainer& tr, std::size_t live_segments) {
-  byte_counter counter;
-  std::ostream os(&counter);
-  tr.save_state(os);
-  return checkpoint_magic.size() + sizeof checkpoint_version + counter.bytes() +
-         record_bytes(segs_head + segs_entry * live_segments) + record_bytes(0);
-}
-
 }  // namespace detail
 
 /// @brief Bytes the next `save_checkpoint(dir, tr)` writes: the new segment and the new state file, each
 /// of which exists beside the file it replaces until its rename; the free space it needs.
 template <FileSystem FS = posix_file_system, class Trainer>
 [[nodiscard]] std::uint64_t checkpoint_bytes_needed(const std::filesystem::path& dir, const Trainer& tr) {
-  using replay_t = typename Trainer::replay_type;
-  const replay_t& rep = tr.replay();
-  const detail::save_plan plan = detail::plan_save<FS>(dir, rep);
-  std::uint64_t segment = 0;
+  const auto& rep = tr.replay();
+  detail::save_plan plan = detail::plan_save<FS>(dir, rep);
+  record_count count;
   if (plan.persisted < rep.next_id()) {
-    segment = detail::segment_magic.size() + sizeof segment_version + detail::record_bytes(24) +
-              detail::record_bytes(0);
-    for (std::int64_t id = plan.persisted; id < rep.next_id(); ++id)
-      segment += detail::record_bytes(
-          replay_t::rollout_record_size(rep.at(static_cast<std::size_t>(id - rep.first_id()))));
+    detail::write_segment(
+        count, {0, plan.persisted, static_cast<std::uint64_t>(rep.next_id() - plan.persisted)}, rep);
+    plan.next.live.emplace_back();  // its entry in the list: the fields' values do not change the size
   }
-  return segment + detail::state_bytes(tr, plan.next.live.size() + (segment > 0 ? 1 : 0));
+  detail::write_state(count, tr, plan.next);
+  return count.bytes();
 }
 
 /// @brief What a completed `save_checkpoint` reports: bytes written, and the files it could not remove.
@@ -428,7 +401,7 @@ struct save_report {
 /// @brief Writes `tr`'s state to the checkpoint directory `dir` (created if needed), incrementally:
 /// only the rollouts added since the checkpoint already in `dir` go to disk, as one new segment.
 ///
-/// `Trainer` provides `save_state(std::ostream&)` (TRNR and AGNT records), `replay()` and
+/// `Trainer` provides `save_state(RecordSink&)` (TRNR and AGNT records), `replay()` and
 /// `replay_type` (a `sequence_replay`). A crash at any moment leaves the previous checkpoint or this
 /// one. The checkpoint already in `dir` must be of the same run (as `lans-train` ensures); one that
 /// cannot be read, or whose rollouts do not precede `tr`'s, is replaced by a complete new one.
@@ -460,38 +433,22 @@ save_report save_checkpoint(const std::filesystem::path& dir, const Trainer& tr)
     e.number = next.next_number++;
     e.first = plan.persisted;
     e.count = static_cast<std::uint64_t>(rep.next_id() - plan.persisted);
-    lans::detail::checksum64 digest;
     try {
       e.bytes = write_file_atomically<FS>(segment_path(dir, e.number), [&](std::ostream& os) {
-        os.write(detail::segment_magic.data(), detail::segment_magic.size());
-        os.write(reinterpret_cast<const char*>(&segment_version), sizeof segment_version);
-        record_writer h(os, make_tag("SEGH"), 1, 24);
-        h.add_value(e.number);
-        h.add_value(e.first);
-        h.add_value(e.count);
-        h.finish();
-        for (std::int64_t id = e.first; id < rep.next_id(); ++id) {
-          const auto& r = rep.at(static_cast<std::size_t>(id - rep.first_id()));
-          const std::uint64_t sum = replay_t::write_rollout(os, r, id);
-          digest.add(&sum, sizeof sum);
-        }
-        write_record(os, make_tag("END "), 0, {});
+        record_stream out(os);
+        e.digest = detail::write_segment(out, {e.number, e.first, e.count}, rep);
       });
     } catch (const storage_error& err) {
       // Even a failed fsync of the directory leaves the previous state file, which does not list it.
       throw err.with_context(unchanged);
     }
-    e.digest = digest.value();
     report.bytes_written += e.bytes;
     next.live.push_back(e);
   }
   try {
     report.bytes_written += write_file_atomically<FS>(state_path(dir), [&](std::ostream& os) {
-      os.write(detail::checkpoint_magic.data(), detail::checkpoint_magic.size());
-      os.write(reinterpret_cast<const char*>(&checkpoint_version), sizeof checkpoint_version);
-      tr.save_state(os);
-      write_record(os, make_tag("SEGS"), 1, detail::format_segs(next));
-      write_record(os, make_tag("END "), 0, {});
+      record_stream out(os);
+      detail::write_state(out, tr, next);
     });
   } catch (const storage_error& err) {
     if (err.op() != storage_op::fsync_directory) throw err.with_context(unchanged);
@@ -534,18 +491,14 @@ template <FileSystem FS = posix_file_system, class Trainer>
 void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
   using replay_t = typename Trainer::replay_type;
   const std::filesystem::path sp = state_path(dir);
-  std::string segs;
+  segment_list list;
   std::optional<input_file<FS>> state;
   detail::naming_file(sp, [&] {
     detail::require_file(sp);
     state.emplace(sp);
-    detail::check_state(*state, &segs);
+    detail::check_state(*state, &list);
+    detail::check_segs(list);
   });
-  const segment_list list = [&] {
-    segment_list l;
-    detail::naming_file(sp, [&] { l = detail::parse_segs(segs, sp.string()); });
-    return l;
-  }();
   // Files the state does not list: only the two kinds a crash leaves behind are tolerated.
   const std::uint64_t lo = list.live.empty() ? list.next_number : list.live.front().number;
   for (const auto& name : list_directory<FS>(dir)) {
@@ -555,14 +508,13 @@ void load_checkpoint(const std::filesystem::path& dir, Trainer& tr) {
     const auto n = detail::segment_number(name);
     if (!n)
       throw record_error(
-          f.string() +
-          ": extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
+          f, "extra file in the checkpoint directory (not part of a lans checkpoint; move it elsewhere)");
     const bool listed = *n >= lo && *n < list.next_number;
     if (!listed && *n > list.next_number)
-      throw record_error(f.string() + ": extra segment: state.bin lists segments " + std::to_string(lo) +
-                         " to " + std::to_string(list.next_number) +
-                         " (exclusive) and a save writes only the next "
-                         "one, so no save of this checkpoint wrote this file; move it elsewhere");
+      throw record_error(f, "extra segment: state.bin lists segments " + std::to_string(lo) + " to " +
+                                std::to_string(list.next_number) +
+                                " (exclusive) and a save writes only the next "
+                                "one, so no save of this checkpoint wrote this file; move it elsewhere");
   }
   std::deque<typename replay_t::rollout_type> rollouts;
   for (const auto& e : list.live) {
@@ -588,10 +540,8 @@ void load_agent(const std::filesystem::path& path, agent<Spec>& a) {
     detail::require_file(sp);
     input_file<FS> f(sp);
     detail::check_state(f, nullptr);
-    const std::string where = sp.string();
     std::istream& is = f.stream();
-    const record_header h = read_record_header(is, where);
-    skip_record(is, h, where);  // TRNR
+    skip_record(is, read_record_header(is, ""), "");  // TRNR
     a.load(is);
   });
 }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <deque>
 #include <istream>
 #include <ostream>
@@ -14,13 +13,59 @@
 
 #include <Eigen/Core>
 
+#include "lans/core/archive.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
 #include "lans/data/rollout.hpp"
 #include "lans/data/sequence_batch.hpp"
 
+namespace lans {
+
+/// @brief The episode starts a ROLL record may hold.
+template <>
+struct archive_enum<episode_start> {
+  static constexpr episode_start min = episode_start::all_read;    ///< the first
+  static constexpr episode_start max = episode_start::stationary;  ///< the last
+};
+
+}  // namespace lans
+
 namespace lans::sac {
+
+namespace detail {
+
+// The ROLL record of one rollout: its identity, T, the end flag, the start, then each member at its
+// stored width; on read every member's shape must be the one T gives (T + 1 observations, T steps).
+template <class Rollout>
+struct rollout_record {
+  std::int64_t id;
+  Rollout* r;
+
+  template <Archive Ar>
+  void serialize(Ar& ar) {
+    auto& x = const_cast<std::remove_const_t<Rollout>&>(*r);  // written only when reading
+    std::int32_t T = x.transitions();
+    ar(field("identity", id), field("transitions", T), field("terminated", x.terminated),
+       field("start", x.start));
+    if constexpr (Ar::is_reading) {
+      if (T < 1) ar.fail("T = " + std::to_string(T) + " (a rollout has at least one transition; corrupt)");
+      // Each member's shape must follow from T (checked as it is read), and no larger than what is left.
+      if (static_cast<std::uint64_t>(T) > ar.remaining()) ar.fail("T = " + std::to_string(T) + " (corrupt)");
+      x.imputed.resize(Eigen::NoChange, T + 1);
+      x.received.resize(Eigen::NoChange, T + 1);
+      x.delta.resize(Eigen::NoChange, T + 1);
+      x.history.resize(Eigen::NoChange, T + 1);
+      x.actions.resize(Eigen::NoChange, T);
+      x.rewards.resize(Eigen::NoChange, T);
+    }
+    ar(field("imputed", same_shape(x.imputed)), field("received", same_shape(x.received)),
+       field("delta", same_shape(x.delta)), field("history", same_shape(x.history)),
+       field("actions", same_shape(x.actions)), field("rewards", same_shape(x.rewards)));
+  }
+};
+
+}  // namespace detail
 
 /// @brief A sampled training batch: L_w = burn_in + L + 1 observation steps per window, time-major.
 template <class Space, int ActionDim, int HistoryK>
@@ -76,6 +121,8 @@ class sequence_replay {
  public:
   using rollout_type = lans::rollout<Space::dim, Space::n_channels, ActionDim, HistoryK>;  ///< stored unit
   using batch_type = replay_batch<Space, ActionDim, HistoryK>;                             ///< sampled unit
+  /// @brief What a ROLL record archives: a rollout with its identity (`{id, &rollout}`).
+  using rollout_record_view = detail::rollout_record<const rollout_type>;
 
   /// @brief A buffer keeping at most `capacity_frames` observations (≥ 1).
   explicit sequence_replay(std::int64_t capacity_frames) : capacity_(capacity_frames) {
@@ -181,73 +228,33 @@ class sequence_replay {
     }
   }
 
-  /// @brief Version of the RPLY record (capacity, first identity, count; the ROLL records follow it).
-  static constexpr std::uint32_t record_version = 2;
-  /// @brief Version of a ROLL record (one rollout).
-  static constexpr std::uint32_t rollout_record_version = 2;
+  /// @brief Version of a ROLL record (one rollout; 3: the archive's fields).
+  static constexpr std::uint32_t rollout_record_version = 3;
 
-  /// @brief Payload bytes of the ROLL record of `r`.
+  /// @brief Payload bytes of the ROLL record of `r` (counted by the archive that writes it).
   [[nodiscard]] static std::uint64_t rollout_record_size(const rollout_type& r) {
-    const auto T = static_cast<std::uint64_t>(r.transitions());
-    return roll_head + (T + 1) * frame_bytes + T * step_bytes;
+    return archived_size(rollout_record_view{0, &r});
   }
 
   /// @brief Writes `r` as one ROLL record carrying its identity `id`, streamed from the rollout's own
   /// storage (no copy); returns the record's checksum.
   static std::uint64_t write_rollout(std::ostream& os, const rollout_type& r, std::int64_t id) {
-    record_writer w(os, make_tag("ROLL"), rollout_record_version, rollout_record_size(r));
-    w.add_value(id);
-    w.add_value(static_cast<std::int32_t>(r.transitions()));
-    w.add_value(static_cast<std::uint8_t>(r.terminated));
-    w.add_value(static_cast<std::uint8_t>(r.start == episode_start::stationary));
-    add_block(w, r.imputed);
-    add_block(w, r.received);
-    add_block(w, r.delta);
-    add_block(w, r.history);
-    add_block(w, r.actions);
-    add_block(w, r.rewards);
-    w.finish();
-    return w.checksum();
+    return write_archive_record(os, make_tag("ROLL"), rollout_record_version, rollout_record_view{id, &r});
   }
 
   /// @brief Reads one ROLL record, which must carry identity `id`; throws `record_error` naming
-  /// `where` on a corrupt, short or foreign record. If `sum` is given it receives the stored checksum.
+  /// `where`, the rollout and the field on a corrupt, short or foreign record. If `sum` is given it
+  /// receives the stored checksum.
   [[nodiscard]] static rollout_type read_rollout(std::istream& is, std::int64_t id, std::string_view where,
                                                  std::uint64_t* sum = nullptr) {
-    const std::string w(where);
-    const std::string p = read_record(is, make_tag("ROLL"), rollout_record_version, where, sum);
-    const auto fail = [&](const std::string& what) -> void {
-      throw record_error(w + ": rollout " + std::to_string(id) + ": " + what);
-    };
-    if (p.size() < roll_head) fail("record shorter than its header");
-    std::int64_t got = 0;
-    std::int32_t T = 0;
-    std::uint8_t term = 0;
-    std::memcpy(&got, p.data(), 8);
-    std::memcpy(&T, p.data() + 8, 4);
-    std::memcpy(&term, p.data() + 12, 1);
-    std::uint8_t start = 0;
-    std::memcpy(&start, p.data() + 13, 1);
-    if (got != id)
-      fail("the record is rollout " + std::to_string(got) + " (segment out of order or foreign)");
-    if (T < 1 || term > 1 || start > 1) fail("corrupt header (T = " + std::to_string(T) + ")");
-    const auto Tu = static_cast<std::uint64_t>(T);
-    if (p.size() != roll_head + (Tu + 1) * frame_bytes + Tu * step_bytes)
-      fail(std::to_string(p.size()) + " payload bytes do not match T = " + std::to_string(T));
-    // A byte other than 0 or 1 is not a bool: refuse it rather than hold an invalid value.
-    const auto* flags = reinterpret_cast<const unsigned char*>(p.data() + roll_head + (Tu + 1) * float_frame);
-    for (std::uint64_t k = 0; k < (Tu + 1) * Space::n_channels; ++k)
-      if (flags[k] > 1) fail("corrupt received flag");
     rollout_type r;
-    r.terminated = term != 0;
-    r.start = start != 0 ? episode_start::stationary : episode_start::all_read;
-    std::size_t at = roll_head;
-    take_block(p, at, r.imputed, T + 1);
-    take_block(p, at, r.received, T + 1);
-    take_block(p, at, r.delta, T + 1);
-    take_block(p, at, r.history, T + 1);
-    take_block(p, at, r.actions, T);
-    take_block(p, at, r.rewards, T);
+    detail::rollout_record<rollout_type> rec{id, &r};
+    read_archive_record(is, make_tag("ROLL"), rollout_record_version,
+                        lans::detail::at_where(where) + "rollout " + std::to_string(id), rec, sum);
+    if (rec.id != id)
+      throw record_error(lans::detail::at_where(where) + "rollout " + std::to_string(id) +
+                         ": the record is rollout " + std::to_string(rec.id) +
+                         " (segment out of order or foreign)");
     return r;
   }
 
@@ -269,68 +276,12 @@ class sequence_replay {
     rebuild_index();
   }
 
-  /// @brief Writes the whole replay: an RPLY record (capacity, first identity, count), then one ROLL
-  /// record per rollout, streamed without copying the replay.
-  void save(std::ostream& out) const {
-    record_writer w(out, make_tag("RPLY"), record_version, 24);
-    w.add_value(capacity_);
-    w.add_value(first_id_);
-    w.add_value(static_cast<std::uint64_t>(rollouts_.size()));
-    w.finish();
-    for (std::size_t i = 0; i < rollouts_.size(); ++i)
-      write_rollout(out, rollouts_[i], first_id_ + static_cast<std::int64_t>(i));
-  }
-  /// @brief Replaces the contents with what save() wrote; throws `record_error` on a corrupt or short
-  /// record, and then leaves the replay unchanged.
-  void load(std::istream& in) {
-    constexpr const char* where = "lans::sac::sequence_replay::load";
-    const std::string h = read_record(in, make_tag("RPLY"), record_version, where);
-    if (h.size() != 24)
-      throw record_error(std::string(where) + ": record RPLY has " + std::to_string(h.size()) +
-                         " bytes, expected 24");
-    std::int64_t cap = 0, first = 0;
-    std::uint64_t count = 0;
-    std::memcpy(&cap, h.data(), 8);
-    std::memcpy(&first, h.data() + 8, 8);
-    std::memcpy(&count, h.data() + 16, 8);
-    if (cap < 1 || first < 0 || count > (std::uint64_t{1} << 32))
-      throw record_error(std::string(where) + ": corrupt RPLY header");
-    std::deque<rollout_type> loaded;
-    for (std::uint64_t k = 0; k < count; ++k)
-      loaded.push_back(read_rollout(in, first + static_cast<std::int64_t>(k), where));
-    sequence_replay next(cap);
-    next.restore(first, std::move(loaded));
-    *this = std::move(next);
-  }
-
  private:
   void rebuild_index() {
     cumulative_.resize(rollouts_.size());
     std::int64_t acc = 0;
     for (std::size_t i = 0; i < rollouts_.size(); ++i) cumulative_[i] = acc += rollouts_[i].transitions();
   }
-  // Bytes of one observation's members and one transition's, as write_rollout lays them out.
-  static constexpr std::uint64_t roll_head = 8 + 4 + 1 + 1;
-  static constexpr std::uint64_t float_frame = sizeof(float) * Space::dim;
-  static constexpr std::uint64_t frame_bytes = float_frame + sizeof(bool) * Space::n_channels +
-                                               sizeof(typename rollout_type::delta_type) * Space::n_channels +
-                                               sizeof(float) * HistoryK * ActionDim;
-  static constexpr std::uint64_t step_bytes = sizeof(float) * ActionDim + sizeof(float);
-  static_assert(sizeof(bool) == 1, "received flags are stored as one byte each");
-
-  template <class M>
-  static void add_block(record_writer& w, const M& m) {
-    w.add(m.data(), sizeof(typename M::Scalar) * static_cast<std::size_t>(m.size()));
-  }
-  template <class M>
-  static void take_block(const std::string& p, std::size_t& at, M& m, std::int64_t cols) {
-    static_assert(M::RowsAtCompileTime != Eigen::Dynamic, "rollout blocks have fixed row counts");
-    m.resize(M::RowsAtCompileTime, static_cast<Eigen::Index>(cols));
-    const std::size_t n = sizeof(typename M::Scalar) * static_cast<std::size_t>(m.size());
-    if (n > 0) std::memcpy(static_cast<void*>(m.data()), p.data() + at, n);
-    at += n;
-  }
-
   std::int64_t capacity_;
   std::int64_t frames_ = 0;
   std::int64_t first_id_ = 0;

@@ -5,10 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <istream>
-#include <ostream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -20,6 +17,7 @@
 #include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/evaluate.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
+#include "lans/core/archive.hpp"
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
 #include "lans/noise/noise_concepts.hpp"
@@ -28,6 +26,40 @@
 #include "lans/sac/sac_spec.hpp"
 
 namespace lans::sac {
+
+namespace detail {
+
+// The TRNR record: the trainer's counters, loss sums and RNG states (everything of its state but the
+// agent and the replay). Counters are refused negative on read.
+struct trainer_progress {
+  std::int64_t rollouts = 0, grad_steps = 0, env_frames = 0, learning_frames = 0, evaluations = 0,
+               loss_count = 0, pending_steps = 0;
+  double critic_sum = 0, actor_sum = 0, wall = 0;
+  rng::state_type collect_rng{}, train_rng{}, eval_rng{};
+
+  template <Archive Ar>
+  void serialize(Ar& ar) {
+    counter(ar, "rollouts", rollouts);
+    counter(ar, "grad_steps", grad_steps);
+    counter(ar, "env_frames", env_frames);
+    counter(ar, "learning_frames", learning_frames);
+    counter(ar, "evaluations", evaluations);
+    counter(ar, "loss_count", loss_count);
+    counter(ar, "pending_steps", pending_steps);
+    ar(field("critic_sum", critic_sum), field("actor_sum", actor_sum), field("wall_time", wall),
+       field("collect_rng", collect_rng), field("train_rng", train_rng), field("eval_rng", eval_rng));
+  }
+
+ private:
+  template <Archive Ar>
+  static void counter(Ar& ar, const char* name, std::int64_t& c) {
+    ar(field(name, c));
+    if constexpr (Ar::is_reading)
+      if (c < 0) ar.fail(std::string(name) + " = " + std::to_string(c) + " is negative (corrupt)");
+  }
+};
+
+}  // namespace detail
 
 /// @brief One evaluation: the metrics CSV row.
 struct eval_record {
@@ -71,7 +103,8 @@ struct never_stop {
 /// Each rollout is collected with `collect_rollout`, each evaluation is `evaluate` on the evaluation
 /// copy; between them the trainer owns the replay, the noise step and the SAC update. Determinism:
 /// three streams (collection, training, evaluation) derive from one seed; with the same seed the
-/// numbers are the same, and save()/load() at rollout boundaries resume a run exactly. The last rollout
+/// numbers are the same, and a checkpoint (sac/checkpoint.hpp: save_state(), load_state() and the
+/// replay) between gradient steps resumes a run exactly. The last rollout
 /// of the budget always ends with an evaluation.
 template <AsyncMdp A, NoisePolicy Noise, class Spec = default_spec>
 class trainer {
@@ -86,7 +119,7 @@ class trainer {
   using replay_type = sequence_replay<space_type, action_dim, history>;  ///< replay
   /// @brief The trained policy: the actor with its encoding.
   using policy_type = encoded_policy<typename agent_type::actor_type, encoding_type>;
-  static constexpr std::uint32_t state_version = 2;  ///< version of the TRNR record
+  static constexpr std::uint32_t state_version = 3;  ///< version of the TRNR record (3: archived fields)
 
   /// @brief A trainer with spec Spec's hyperparameters, collecting on `train_env` and evaluating on
   /// `eval_env` (two copies of the target).
@@ -199,43 +232,25 @@ class trainer {
   /// @brief The configuration.
   [[nodiscard]] const train_config& config() const noexcept { return cfg_; }
 
-  /// @brief Writes the training state but the replay as two records: TRNR (counters, loss sums, RNG
-  /// states) and AGNT (networks, optimisers, α): a checkpoint's state file (sac/checkpoint.hpp).
-  void save_state(std::ostream& os) const {
-    std::string st(trnr_bytes, '\0');
-    const std::int64_t counters[] = {rollouts_,   grad_steps_, env_frames_,   learning_frames_,
-                                     evals_done_, loss_count_, pending_steps_};
-    const double sums[] = {critic_sum_, actor_sum_, wall_};
-    std::memcpy(st.data(), counters, sizeof counters);
-    std::memcpy(st.data() + sizeof counters, sums, sizeof sums);
-    std::size_t at = sizeof counters + sizeof sums;
-    for (const rng* g : {&collect_rng_, &train_rng_, &eval_rng_}) {
-      std::memcpy(st.data() + at, g->state().data(), sizeof(rng::state_type));
-      at += sizeof(rng::state_type);
-    }
-    write_record(os, make_tag("TRNR"), state_version, st);
-    agent_.save(os);
+  /// @brief Writes the training state but the replay to `out` as two records: TRNR (counters, loss
+  /// sums, RNG states) and AGNT (networks, optimisers, α): a checkpoint's state file
+  /// (sac/checkpoint.hpp). A `record_count` as `out` sizes them without writing.
+  template <RecordSink Sink>
+  void save_state(Sink& out) const {
+    out(make_tag("TRNR"), state_version, progress());
+    out(make_tag("AGNT"), agent_type::record_version, agent_);
   }
 
   /// @brief Restores what save_state() wrote, with `replay` as the replay. Everything is read and
-  /// verified into temporaries first: on any error (`record_error`, `nn::serialize_error`,
-  /// `std::runtime_error`) the trainer is unchanged.
+  /// verified into temporaries first: on any error (`record_error`, naming the record and the field)
+  /// the trainer is unchanged.
   void load_state(std::istream& is, replay_type&& replay) {
-    constexpr const char* where = "lans::sac::trainer::load";
-    const std::string st = read_record(is, make_tag("TRNR"), state_version, where);
-    std::int64_t counters[7];
-    double sums[3];
-    rng::state_type rs[3];
-    if (st.size() != trnr_bytes)
-      throw record_error(std::string(where) + ": record TRNR has " + std::to_string(st.size()) +
-                         " bytes, expected " + std::to_string(trnr_bytes));
-    std::memcpy(counters, st.data(), sizeof counters);
-    std::memcpy(sums, st.data() + sizeof counters, sizeof sums);
-    std::memcpy(rs, st.data() + sizeof counters + sizeof sums, sizeof rs);
-    for (const std::int64_t c : counters)
-      if (c < 0) throw record_error(std::string(where) + ": record TRNR holds a negative counter (corrupt)");
-    if (counters[6] > cfg_.grad_steps_per_rollout)
-      throw record_error(std::string(where) + ": " + std::to_string(counters[6]) +
+    constexpr const char* where = "lans::sac::trainer::load_state";
+    detail::trainer_progress p;
+    read_archive_record(is, make_tag("TRNR"), state_version, where, p);
+    const std::string trnr = std::string(where) + ": record TRNR: ";
+    if (p.pending_steps > cfg_.grad_steps_per_rollout)
+      throw record_error(trnr + std::to_string(p.pending_steps) +
                          " pending gradient steps, more than grad_steps_per_rollout = " +
                          std::to_string(cfg_.grad_steps_per_rollout) +
                          " (a checkpoint of another configuration?)");
@@ -243,10 +258,10 @@ class trainer {
       throw record_error(std::string(where) + ": the checkpoint's replay capacity is " +
                          std::to_string(replay.capacity()) + " frames, the configuration's replay_capacity " +
                          std::to_string(cfg_.replay_capacity));
-    if (replay.next_id() != counters[0])
+    if (replay.next_id() != p.rollouts)
       throw record_error(std::string(where) + ": the replay holds rollouts up to " +
                          std::to_string(replay.next_id()) + ", the counters say " +
-                         std::to_string(counters[0]) + " were collected");
+                         std::to_string(p.rollouts) + " were collected");
     agent_type a = agent_;
     a.load(is);
     encoding_type enc = encoding_type::from_layout(a.layout(), where);
@@ -254,43 +269,30 @@ class trainer {
     agent_ = std::move(a);
     encoding_ = enc;
     replay_ = std::move(replay);
-    rollouts_ = counters[0];
-    grad_steps_ = counters[1];
-    env_frames_ = counters[2];
-    learning_frames_ = counters[3];
-    evals_done_ = counters[4];
-    loss_count_ = counters[5];
-    pending_steps_ = static_cast<int>(counters[6]);
-    critic_sum_ = sums[0];
-    actor_sum_ = sums[1];
-    wall_ = sums[2];
-    collect_rng_.set_state(rs[0]);
-    train_rng_.set_state(rs[1]);
-    eval_rng_.set_state(rs[2]);
-  }
-
-  /// @brief Writes the complete training state to one stream: save_state()'s records, then the replay
-  /// (RPLY and its ROLL records). Call between gradient steps.
-  void save(std::ostream& os) const {
-    save_state(os);
-    replay_.save(os);
-  }
-
-  /// @brief Restores what save() wrote; on any error the trainer is unchanged.
-  void load(std::istream& is) {
-    // The replay follows the state records: read past them first, keeping their bytes for load_state.
-    const std::string trnr = read_record(is, make_tag("TRNR"), state_version, "lans::sac::trainer::load");
-    const record_header ah = read_record_header(is, "lans::sac::trainer::load");
-    const std::string agnt = read_record_payload(is, ah, "lans::sac::trainer::load");
-    replay_type r(cfg_.replay_capacity);
-    r.load(is);
-    std::stringstream st;
-    write_record(st, make_tag("TRNR"), state_version, trnr);
-    write_record(st, ah.tag, ah.version, agnt);
-    load_state(st, std::move(r));
+    rollouts_ = p.rollouts;
+    grad_steps_ = p.grad_steps;
+    env_frames_ = p.env_frames;
+    learning_frames_ = p.learning_frames;
+    evals_done_ = p.evaluations;
+    loss_count_ = p.loss_count;
+    pending_steps_ = static_cast<int>(p.pending_steps);
+    critic_sum_ = p.critic_sum;
+    actor_sum_ = p.actor_sum;
+    wall_ = p.wall;
+    collect_rng_.set_state(p.collect_rng);
+    train_rng_.set_state(p.train_rng);
+    eval_rng_.set_state(p.eval_rng);
   }
 
  private:
+  // The TRNR record's fields, as they stand.
+  [[nodiscard]] detail::trainer_progress progress() const {
+    return {rollouts_,        grad_steps_, env_frames_,          learning_frames_,
+            evals_done_,      loss_count_, pending_steps_,       critic_sum_,
+            actor_sum_,       wall_,       collect_rng_.state(), train_rng_.state(),
+            eval_rng_.state()};
+  }
+
   static double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   }
@@ -337,8 +339,6 @@ class trainer {
   std::int64_t rollouts_ = 0, grad_steps_ = 0, env_frames_ = 0, learning_frames_ = 0, evals_done_ = 0,
                loss_count_ = 0;
   int pending_steps_ = 0;
-  static constexpr std::size_t trnr_bytes =
-      7 * sizeof(std::int64_t) + 3 * sizeof(double) + 3 * sizeof(rng::state_type);
   double critic_sum_ = 0, actor_sum_ = 0, wall_ = 0;
   std::chrono::steady_clock::time_point rollout_start_ = std::chrono::steady_clock::now();
 };
