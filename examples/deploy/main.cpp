@@ -793,11 +793,15 @@ int run_mujoco(const options& o, const run_info& run) {
   s.title = title;
   double trained_omega = 0;
   for (const auto& law : laws) trained_omega += law.rate() / setup_t::n_channels;
+  // The checkpoint is loaded before anything runs, so that one this build cannot read (corrupt, of an
+  // older lans, of another shape) is refused at once; the fitted AMDP has the same shape and bounds.
+  const fs::path dir = run.dir / "checkpoint";
+  const controller_t loaded = controller_t::template from_run<spec_t>(
+      dir, amdp_t(Task{}, laws, lans::async_options{lans::episode_start::stationary}));
   return session(s, o, [&](const amdp_t& amdp) {
-    const fs::path dir = run.dir / "checkpoint";
     std::printf("policy loaded from %s (env %s, trained on renewal \"%s\", omega %.4f; fitted omega %.4f)\n",
                 dir.string().c_str(), run.env.c_str(), run.renewal.c_str(), trained_omega, amdp.omega());
-    return controller_t::template from_run<spec_t>(dir, amdp);
+    return loaded;
   });
 }
 #endif
