@@ -1,9 +1,25 @@
 // Neural core benchmarks at the paper's shape (32 sub-trajectories x 64 steps, obs 40, act 6).
 // Fast build: -DLANS_NATIVE=ON -DLANS_OPENMP=ON (see benchmarks/nn/README.md).
+//
+// Against the hardware (issue 19): main first measures this CPU's fp32 FMA peak in this process
+// (../peak_flops.hpp, 1 and 2 threads); every GFLOP/s counter has an of_peak beside it (the fraction of
+// the peak for the benchmark's thread count), BM_sac_step gives each phase's FLOPs, GFLOP/s and fraction,
+// BM_step_passes the production (replayed) step pass by pass (sac_passes.hpp), BM_gru_recurrence the
+// serial part; tables after the run say where the time goes. Allocations of the acting step are counted
+// by tests/support/allocation_counter.hpp (included first, before Eigen).
+#include "../../tests/support/allocation_counter.hpp"  // first: before Eigen
+
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <vector>
 
+#include "../peak_flops.hpp"
+#include "../ratio_main.hpp"
+#include "sac_passes.hpp"
 #include "sac_step_work.hpp"
 
 namespace {
@@ -15,6 +31,26 @@ constexpr Eigen::Index kObs = 40, kAct = 6, kB = 32, kL = 64, kN = kB * kL;
 // spin-waiting block synchronisation collapses when the other core is busy with another process.
 void set_threads(int n) { lans::nn::use_network_level_threading(n); }
 
+// of_peak: the benchmark's GFLOP/s (flops per iteration over the mean real time) over the peak for
+// `threads` threads measured at start-up.
+void fraction_of_peak(benchmark::State& st, double flops, double seconds, int threads) {
+  const double pk = lans_bench::process_peak().for_threads(threads);
+  if (pk > 0 && seconds > 0)
+    st.counters["of_peak"] = flops / (seconds / static_cast<double>(st.iterations())) * 1e-9 / pk;
+}
+
+// The phases of BM_sac_step (sac_step_work.hpp) with their FLOPs by the reference's matched count, left
+// for the table after the run.
+struct sac_step_report {
+  bool filled = false;
+  double step_ms = 0;
+  std::array<double, 6> ms{}, flops{};
+};
+std::array<sac_step_report, 3> step_reports;
+constexpr std::array<const char*, 6> phase_names = {"actor forward",          "target critics",
+                                                    "critic updates (+Adam)", "frozen critics dX",
+                                                    "actor backward + Adam",  "temperature, Polyak"};
+
 void BM_sac_step(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
   lans_bench::sac_step_work w(kObs, kAct, kB, kL);
@@ -25,14 +61,48 @@ void BM_sac_step(benchmark::State& st) {
     w.step();
     benchmark::ClobberMemory();
   }
+  const int threads = static_cast<int>(st.range(0));
   const double flops = lans_bench::step_flops(kObs, kAct, kN);
+  const auto pf = lans_bench::phase_flops(kObs, kAct, kN);
   const char* names[] = {"ms_actor_fwd",  "ms_targets",   "ms_critic_upd",
                          "ms_frozen_bwd", "ms_actor_bwd", "ms_rest"};
+  const double it = static_cast<double>(st.iterations()),
+               pk = lans_bench::process_peak().for_threads(threads);
+  sac_step_report& r = step_reports[static_cast<std::size_t>(std::min(threads, 2))];
+  r = {};
   for (std::size_t k = 0; k < 6; ++k) {
-    st.counters[names[k]] = 1e3 * w.phase_s[k] / static_cast<double>(st.iterations());
+    r.ms[k] = 1e3 * w.phase_s[k] / it;
+    r.flops[k] = pf[k];
+    r.step_ms += r.ms[k];
+    st.counters[names[k]] = r.ms[k];
   }
+  r.filled = true;
   st.counters["steps/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  if (pk > 0) st.counters["of_peak"] = flops / (r.step_ms * 1e6) / pk;
+}
+
+void print_sac_step_table() {
+  for (std::size_t t = 1; t < step_reports.size(); ++t) {
+    const sac_step_report& r = step_reports[t];
+    if (!r.filled) continue;
+    const double pk = lans_bench::process_peak().for_threads(static_cast<int>(t));
+    std::printf(
+        "\nBM_sac_step/%zu (the reference's passes, matched FLOP count), fractions of the %.1f GFLOP/s "
+        "peak measured above\n",
+        t, pk);
+    std::printf("  %-28s %8s %9s %9s %8s %8s\n", "phase", "GFLOP", "ms", "GFLOP/s", "of peak", "of step");
+    double total = 0;
+    for (std::size_t k = 0; k < 6; ++k) {
+      total += r.flops[k];
+      const double g = r.ms[k] > 0 ? r.flops[k] / (r.ms[k] * 1e6) : 0;
+      std::printf("  %-28s %8.3f %9.2f %9.1f %7.1f%% %7.1f%%\n", phase_names[k], r.flops[k] * 1e-9, r.ms[k],
+                  g, 100 * g / pk, 100 * r.ms[k] / r.step_ms);
+    }
+    const double g = total / (r.step_ms * 1e6);
+    std::printf("  %-28s %8.3f %9.2f %9.1f %7.1f%% %7.1f%%\n", "whole step", total * 1e-9, r.step_ms, g,
+                100 * g / pk, 100.0);
+  }
 }
 BENCHMARK(BM_sac_step)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
@@ -42,13 +112,16 @@ void BM_actor_fwd_bwd(benchmark::State& st) {
   const matrix<float> obs = matrix<float>::Random(kObs, kN), da = matrix<float>::Random(kAct, kN);
   const row_vector<float> dl = row_vector<float>::Random(kN);
   lans::rng g(1);
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     pi.forward(obs, kB, g);
     pi.zero_grad();
     pi.backward(da, dl, grad_mode::params);
     benchmark::ClobberMemory();
   }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flops = 3 * 2 * lans_bench::net_macs(kObs, 2 * kAct) * kN;
+  fraction_of_peak(st, flops, secs, static_cast<int>(st.range(0)));
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_actor_fwd_bwd)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -58,13 +131,16 @@ void BM_critic_fwd_bwd(benchmark::State& st) {
   critic<float> q(kObs, kAct, 2);
   const matrix<float> obs = matrix<float>::Random(kObs, kN), act = matrix<float>::Random(kAct, kN);
   const row_vector<float> dq = row_vector<float>::Random(kN);
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     q.forward(obs, act, kB);
     q.zero_grad();
     q.backward(dq, grad_mode::params);
     benchmark::ClobberMemory();
   }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flops = 3 * 2 * lans_bench::net_macs(kObs + kAct, 1) * kN;
+  fraction_of_peak(st, flops, secs, static_cast<int>(st.range(0)));
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_critic_fwd_bwd)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -75,12 +151,15 @@ void BM_critic_fwd_input_grad(benchmark::State& st) {
   critic<float> q(kObs, kAct, 2);
   const matrix<float> obs = matrix<float>::Random(kObs, kN), act = matrix<float>::Random(kAct, kN);
   const row_vector<float> dq = row_vector<float>::Random(kN);
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     q.forward(obs, act, kB);
     q.backward(dq, grad_mode::input);
     benchmark::DoNotOptimize(q.net().input_grad().data());
   }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flops = 2 * 2 * lans_bench::net_macs(kObs + kAct, 1) * kN;
+  fraction_of_peak(st, flops, secs, static_cast<int>(st.range(0)));
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_critic_fwd_input_grad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -89,10 +168,13 @@ void BM_critic_fwd(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
   critic<float> q(kObs, kAct, 2);
   const matrix<float> obs = matrix<float>::Random(kObs, kN), act = matrix<float>::Random(kAct, kN);
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     benchmark::DoNotOptimize(q.forward(obs, act, kB).data());
   }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flops = 2 * lans_bench::net_macs(kObs + kAct, 1) * kN;
+  fraction_of_peak(st, flops, secs, static_cast<int>(st.range(0)));
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_critic_fwd)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -108,17 +190,76 @@ void BM_actor_inference(benchmark::State& st) {
     benchmark::DoNotOptimize(pi.act(obs.col(i++ & 255), s, g).data());
   }
 }
-BENCHMARK(BM_actor_inference)->Unit(benchmark::kMicrosecond)->UseRealTime();
+// Nanoseconds, the unit ratio_main's budgets and ratios assume.
+BENCHMARK(BM_actor_inference)->UseRealTime();
+
+// Issue 19 item 3: one deterministic acting step (GRU cell + MLP + tanh(mu)), single thread, with the
+// heap allocations inside the loop counted (operator new and Eigen's malloc; the target is 0). At the
+// paper's obs 40; benchmarks/deploy's deploy_act is the same step on HalfCheetah's encoded input
+// behind the deploy controller.
+void BM_actor_inference_deterministic(benchmark::State& st) {
+  set_threads(1);
+  actor<float> pi(kObs, kAct, 1);
+  auto s = pi.make_step_state();
+  const matrix<float> obs = matrix<float>::Random(kObs, 256);
+  {
+    // The hooks must see an allocation of each kind, or their count of 0 below would mean nothing.
+    const long n0 = lans_test::news.load(), e0 = lans_test::eigen_mallocs.load();
+    const std::vector<int> probe(8);
+    Eigen::internal::set_is_malloc_allowed(false);
+    const Eigen::MatrixXd m(3, 3);
+    Eigen::internal::set_is_malloc_allowed(true);
+    benchmark::DoNotOptimize(probe.data());
+    benchmark::DoNotOptimize(m.data());
+    if (lans_test::news.load() == n0 || lans_test::eigen_mallocs.load() == e0) {
+      st.SkipWithError("the allocation hooks count nothing");
+      return;
+    }
+  }
+  Eigen::Index i = 0;
+  // Everything inside the timed loop, the benchmark library's bookkeeping included, is counted.
+  const long n0 = lans_test::news.load(), e0 = lans_test::eigen_mallocs.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(pi.act_deterministic(obs.col(i++ & 255), s).data());
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  st.counters["allocs"] = static_cast<double>(lans_test::news.load() - n0);
+  st.counters["eigen_allocs"] = static_cast<double>(lans_test::eigen_mallocs.load() - e0);
+}
+BENCHMARK(BM_actor_inference_deterministic)->UseRealTime();
+
+// The production (replayed) step pass by pass and the serial GRU recurrence (sac_passes.hpp).
+BENCHMARK(lans_bench::bm_step_passes)
+    ->Name("BM_step_passes")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
+BENCHMARK(lans_bench::bm_gru_recurrence)
+    ->Name("BM_gru_recurrence")
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 }  // namespace
 
-// BENCHMARK_MAIN with the malloc setting a training binary would use (see malloc_tuning.hpp);
-// LANS_BENCH_DEFAULT_MALLOC=1 in the environment measures without it.
+// The malloc setting a training binary would use (see malloc_tuning.hpp); LANS_BENCH_DEFAULT_MALLOC=1 in
+// the environment measures without it. The peak is measured first; the ratios (ratio_main.hpp, ns) set the
+// deterministic acting step against the 5 us target of issue 19 and against the sampled step.
 int main(int argc, char** argv) {
   if (std::getenv("LANS_BENCH_DEFAULT_MALLOC") == nullptr) lans::nn::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  lans_bench::process_peak() = lans_bench::measure_peak();
+  lans_bench::print_peak(lans_bench::process_peak());
+  const int rc = lans_bench::ratio_main(argc, argv,
+                                        {{"BM_actor_inference_deterministic", "@5e-6"},
+                                         {"BM_actor_inference_deterministic", "BM_actor_inference"},
+                                         {"BM_step_passes/2", "BM_sac_step/2"}});
+  print_sac_step_table();
+  lans_bench::print_pass_table(lans_bench::process_peak());
+  return rc;
 }

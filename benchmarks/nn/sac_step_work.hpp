@@ -29,6 +29,14 @@ inline double step_flops(double obs, double act, double frames) {
   return 3 * fa + 2 * fc + 6 * fc + 4 * fc;
 }
 
+// The same count split over sac_step_work's six phases: actor forward (1x actor), target critics (2x
+// critic), critic updates (2 x (forward + dX + dW) plus the forward on the actor's actions), frozen
+// critics (2x dX), actor backward (dX + dW), temperature and Polyak (no matrix work).
+inline std::array<double, 6> phase_flops(double obs, double act, double frames) {
+  const double fa = 2 * net_macs(obs, 2 * act) * frames, fc = 2 * net_macs(obs + act, 1) * frames;
+  return {fa, 2 * fc, 8 * fc, 2 * fc, 2 * fa, 0.0};
+}
+
 struct sac_step_work {
   Eigen::Index O, A, B, L, N;
   actor<float> pi;

@@ -3,6 +3,11 @@
 // frozen critics, α update, Polyak; with critic_memory = replayed (default) against sampled, as a ratio
 // (target: replayed at most 1.15x sampled). Also the data path of a gradient step (replay sampling, LANS
 // masking, input building) on an Ant-sized AMDP batch, and the step's share of it.
+//
+// Against the hardware (issue 19): main measures this CPU's fp32 FMA peak first (benchmarks/peak_flops.hpp,
+// 1 and 2 threads, same process); sac_update reports the step's GFLOP/s and fraction of the 2-thread peak
+// (of_peak_2t), sac_update_passes/{1,2} the step pass by pass (nn/sac_passes.hpp: FLOPs, ms, GFLOP/s and
+// fraction of peak of each), gru_recurrence the serial part; a table after the run says where the time goes.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -13,6 +18,8 @@
 #include "lans/sac/agent.hpp"
 #include "lans/sac/replay.hpp"
 #include "lans/space/signaled_space.hpp"
+#include "nn/sac_passes.hpp"
+#include "peak_flops.hpp"
 #include "ratio_main.hpp"
 
 namespace {
@@ -48,11 +55,28 @@ void run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
   lans::sac::agent<> a(lans::input_layout::flat(obs_dim, act_dim), 7, config(m));
   lans::rng g(3);
   for (int k = 0; k < 2; ++k) a.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, g);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     const auto s = a.update(d.obs, d.actions, d.rewards, d.terminated, d.mask, B, g);
     benchmark::DoNotOptimize(s);
   }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+                    static_cast<double>(state.iterations());
   state.counters["steps_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  if (m == lans::sac::critic_memory_mode::replayed) {
+    // The replayed step's matrix work, pass by pass from the App. B shapes (nn/sac_passes.hpp).
+    const auto& ac = a.actor();
+    const auto f = lans_bench::replayed_pass_flops(obs_dim, act_dim, static_cast<double>(B * Lw),
+                                                   static_cast<double>(ac.param_count()),
+                                                   static_cast<double>(a.critic1().param_count()));
+    double flops = 0;
+    for (double x : f) flops += x;
+    lans_bench::agent_step_ms() = ms;
+    state.counters["GFLOP_per_s"] =
+        benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+    const double pk = lans_bench::process_peak().gflops_2t;
+    if (pk > 0) state.counters["of_peak_2t"] = flops / (ms * 1e6) / pk;
+  }
 }
 
 // The default, critic_memory = replayed (the paper's critics: states from the replayed actions).
@@ -98,6 +122,24 @@ void sac_update_alternating(benchmark::State& state) {
 }
 BENCHMARK(sac_update_alternating)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(10.0);
 
+// The replayed step pass by pass (agent::update's calls with a clock between the passes), 1 and 2 threads.
+BENCHMARK(lans_bench::bm_step_passes)
+    ->Name("sac_update_passes")
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
+// The serial part: one half batch's GRU recurrence, {threads, 0 forward / 1 BPTT}.
+BENCHMARK(lans_bench::bm_gru_recurrence)
+    ->Name("gru_recurrence")
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
 // The data path: 105 values in 22 channels (Ant), 8 actions, history 1.
 using ant_space = lans::signaled_space<11, 2, 2, 2, 2, 2, 2, 2, 2, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6>;
 void data_path(benchmark::State& state) {
@@ -140,6 +182,12 @@ BENCHMARK(data_path)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   lans::nn::use_network_level_threading();
   lans::nn::keep_freed_memory();
-  return lans_bench::ratio_main(argc, argv,
-                                {{"sac_update", "sac_update_sampled"}, {"data_path", "sac_update"}});
+  lans_bench::process_peak() = lans_bench::measure_peak();
+  lans_bench::print_peak(lans_bench::process_peak());
+  const int rc = lans_bench::ratio_main(argc, argv,
+                                        {{"sac_update", "sac_update_sampled"},
+                                         {"data_path", "sac_update"},
+                                         {"sac_update_passes/2", "sac_update"}});
+  lans_bench::print_pass_table(lans_bench::process_peak());
+  return rc;
 }
