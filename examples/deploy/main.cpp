@@ -518,9 +518,15 @@ typename Setup::amdp_type fit_laws(const Setup& setup, const fs::path& csv, doub
   const auto w = r::omega_of(rates);
   std::printf("    omega: requested %.4f, fitted %.4f [%.4f, %.4f]\n", requested_omega, w.value, w.low,
               w.high);
-  std::printf(
-      "    (requested: the share of steps the thread's rate and blind spells give; renewal flagged:\n"
-      "    |lag-1 r| > 3 SE, the intervals are not independent, as a periodic sensor's are)\n");
+  if (setup.sensors.front().law) {
+    std::printf(
+        "    (requested: lambda of the run's law, which the threads draw their intervals from; renewal\n"
+        "    flagged: |lag-1 r| > 3 SE, the intervals are not independent)\n");
+  } else {
+    std::printf(
+        "    (requested: the share of steps the thread's rate and blind spells give; renewal flagged:\n"
+        "    |lag-1 r| > 3 SE, the intervals are not independent, as a periodic sensor's are)\n");
+  }
   // A stream cannot show a reading from before its start: the fitted AMDP starts its episodes
   // stationary (a channel may be unread at o_0), as the observer after a reset does (docs/deploy.md).
   return typename Setup::amdp_type(setup.make_plant(setup.episode_steps), to_array<n_channels>(laws),
