@@ -241,8 +241,10 @@ BENCHMARK(lans_bench::bm_gru_recurrence)
     ->Name("BM_gru_recurrence")
     ->Args({1, 0})
     ->Args({1, 1})
+    ->Args({1, 2})
     ->Args({2, 0})
     ->Args({2, 1})
+    ->Args({2, 2})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

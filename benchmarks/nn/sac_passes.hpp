@@ -21,6 +21,7 @@
 #include <benchmark/benchmark.h>
 
 #include "../peak_flops.hpp"
+#include "lans/nn/detail/gemm.hpp"
 #include "lans/nn/nn.hpp"
 
 namespace lans_bench {
@@ -250,9 +251,22 @@ struct gru_recurrence {
     cell.forward_begin(x, batch, nullptr, nullptr, tp, 128, batch * len);
     cell.project_input(p.data(), x, tp, 0, batch * len);
     cell.forward_recurrent(p.data(), tp, out);
+    h_start = matrix<float>::Random(128, batch);
+    gh.resize(384, batch);
   }
   void forward() { cell.forward_recurrent(p.data(), tp, out); }
   void backward() { cell.backward_recurrent(p.data(), out, dout, tp); }
+  // The 64 dependent W_hh products alone (the library's gemm, no gates): h_t = top rows of W_hh h_{t-1}.
+  // From the same start each call; the values shrink but stay far from denormals in 64 steps.
+  void products() {
+    const Eigen::Index b = tp.batch, steps = x.cols() / b;
+    h = h_start;
+    for (Eigen::Index t = 0; t < steps; ++t) {
+      lans::nn::detail::gemm<float>(gh, cell.w_hh(p.data()), h, false);
+      h = gh.topRows(128);
+    }
+  }
+  matrix<float> h, h_start, gh;
   // FLOPs of the W_hh products of one recurrence.
   [[nodiscard]] double flops() const { return 2.0 * static_cast<double>(x.cols()) * backbone_macs::whh(); }
 };
@@ -269,9 +283,10 @@ inline std::array<pass_report, 3>& pass_reports() {
   static std::array<pass_report, 3> r;
   return r;
 }
-// ms of one half-batch recurrence (forward, backward) with `threads` halves side by side; 0 if not run.
-inline std::array<std::array<double, 2>, 3>& recurrence_ms() {
-  static std::array<std::array<double, 2>, 3> r{};
+// ms of one half-batch recurrence (forward, backward, products alone) with `threads` halves side by side;
+// 0 if not run.
+inline std::array<std::array<double, 3>, 3>& recurrence_ms() {
+  static std::array<std::array<double, 3>, 3> r{};
   return r;
 }
 // ms per agent::update (critic_memory = replayed), 0 if not run.
@@ -319,14 +334,19 @@ inline void bm_step_passes(benchmark::State& st) {
   if (pk > 0) st.counters["of_peak"] = total / (r.step_ms * 1e6) / pk;
 }
 
-// Benchmark body: the serial part, one half batch's GRU recurrence (16 columns x 64 steps), forward or BPTT
-// (range(1) = 0, 1), `threads` = range(0) halves side by side (one per core, as in the step).
+// Benchmark body: the serial part, one half batch's GRU recurrence (16 columns x 64 steps): forward, BPTT or
+// the 64 W_hh products alone (range(1) = 0, 1, 2), `threads` = range(0) halves side by side (one per core, as
+// in the step).
 inline void bm_gru_recurrence(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
-  const bool backward = st.range(1) != 0;
+  const int what = static_cast<int>(st.range(1));
   use_network_level_threading(threads);
   gru_recurrence a, b;
-  auto run = [&](gru_recurrence& r) { backward ? r.backward() : r.forward(); };
+  auto run = [&](gru_recurrence& r) {
+    if (what == 0) r.forward();
+    if (what == 1) r.backward();
+    if (what == 2) r.products();
+  };
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     if (threads > 1) {
@@ -340,10 +360,12 @@ inline void bm_gru_recurrence(benchmark::State& st) {
                     static_cast<double>(st.iterations());
   use_network_level_threading();
   const double flops = a.flops() * threads, pk = process_peak().for_threads(threads);
-  recurrence_ms()[static_cast<std::size_t>(std::min(threads, 2))][backward ? 1 : 0] = ms;
+  recurrence_ms()[static_cast<std::size_t>(std::min(threads, 2))][static_cast<std::size_t>(what)] = ms;
   st.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   if (pk > 0) st.counters["of_peak"] = flops / (ms * 1e6) / pk;
-  st.SetLabel(backward ? "BPTT, W_hh^T products" : "forward, W_hh products");
+  st.SetLabel(what == 0   ? "forward (W_hh products + gates)"
+              : what == 1 ? "BPTT (W_hh^T products + gates)"
+                          : "the W_hh products alone");
 }
 
 // The table: pass, GFLOP, ms, GFLOP/s, fraction of the peak for the run's threads, share of the step.
@@ -376,8 +398,14 @@ inline void print_pass_table(const peak_flops& peak) {
       const double sf = step_serial_flops(r.frames);
       std::printf(
           "  %-28s %8.3f %9.2f %9.1f %7.1f%% %7.1f%%   (inside the passes above, from gru_recurrence)\n",
-          "serial: 10 W_hh recurrences", sf * 1e-9, est, sf / (est * 1e6), 100 * sf / (est * 1e6) / pk,
+          "serial: 10 GRU recurrences", sf * 1e-9, est, sf / (est * 1e6), 100 * sf / (est * 1e6) / pk,
           100 * est / r.step_ms);
+      if (rec[2] > 0) {
+        const double prod = halves * (step_forward_recurrences + step_backward_recurrences) * rec[2];
+        std::printf("  %-28s %8.3f %9.2f %9.1f %7.1f%% %7.1f%%   (the same products without the gates)\n",
+                    "  of which W_hh products", sf * 1e-9, prod, sf / (prod * 1e6),
+                    100 * sf / (prod * 1e6) / pk, 100 * prod / r.step_ms);
+      }
     }
     if (r.threads > 1 && agent_step_ms() > 0) {
       const double g = total_flops / (agent_step_ms() * 1e6);

@@ -50,7 +50,8 @@ lans::sac::train_config config(lans::sac::critic_memory_mode m) {
   return cfg;
 }
 
-void run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
+// Returns ms per step.
+double run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
   const batch_data d;
   lans::sac::agent<> a(lans::input_layout::flat(obs_dim, act_dim), 7, config(m));
   lans::rng g(3);
@@ -77,6 +78,7 @@ void run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
     const double pk = lans_bench::process_peak().gflops_2t;
     if (pk > 0) state.counters["of_peak_2t"] = flops / (ms * 1e6) / pk;
   }
+  return ms;
 }
 
 // The default, critic_memory = replayed (the paper's critics: states from the replayed actions).
@@ -86,8 +88,10 @@ BENCHMARK(sac_update)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0
 // critic_memory = sampled: the critics rerun over the sampled window (the earlier update; the work the
 // PyTorch reference of compare_torch.sh does). The GFLOP figure counts this step's matrix work.
 void sac_update_sampled(benchmark::State& state) {
-  run_updates(state, lans::sac::critic_memory_mode::sampled);
+  const double ms = run_updates(state, lans::sac::critic_memory_mode::sampled);
   state.counters["GFLOP_per_s"] = benchmark::Counter(10.54, benchmark::Counter::kIsIterationInvariantRate);
+  const double pk = lans_bench::process_peak().gflops_2t;
+  if (pk > 0) state.counters["of_peak_2t"] = 10.54 / (1e-3 * ms) / pk;
 }
 BENCHMARK(sac_update_sampled)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
@@ -130,13 +134,15 @@ BENCHMARK(lans_bench::bm_step_passes)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);
-// The serial part: one half batch's GRU recurrence, {threads, 0 forward / 1 BPTT}.
+// The serial part: one half batch's GRU recurrence, {threads, 0 forward / 1 BPTT / 2 W_hh products alone}.
 BENCHMARK(lans_bench::bm_gru_recurrence)
     ->Name("gru_recurrence")
     ->Args({1, 0})
     ->Args({1, 1})
+    ->Args({1, 2})
     ->Args({2, 0})
     ->Args({2, 1})
+    ->Args({2, 2})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
