@@ -1,5 +1,5 @@
-// Run directories of lans-train: the metrics CSV, its truncation on resume, progress output and the
-// closing learning-curve summary. Checkpoints and atomic writes are the library's (lans/sac/checkpoint.hpp).
+// lans-train's output while a run trains (the events of lans::run::train_in) and the closing
+// learning-curve summary. The run directory itself is the library's (lans/run/run_directory.hpp).
 #pragma once
 
 #include <unistd.h>
@@ -11,47 +11,42 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <lans/core/record_io.hpp>
+#include <lans/core/file_system.hpp>
+#include <lans/run/run_directory.hpp>
 #include <lans/sac/trainer.hpp>
 
 namespace lans_train {
 
 namespace fs = std::filesystem;
 
-inline constexpr const char* csv_header =
-    "env_frames,learning_frames,grad_steps,rollouts,eval_return_mean,eval_return_std,critic_loss,actor_loss,"
-    "alpha,wall_time_s\n";
-
-inline std::string csv_row(const lans::sac::eval_record& e) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.3f\n",
-                static_cast<long long>(e.env_frames), static_cast<long long>(e.learning_frames),
-                static_cast<long long>(e.grad_steps), static_cast<long long>(e.rollouts), e.return_mean,
-                e.return_std, e.critic_loss, e.actor_loss, e.alpha, e.wall_time);
-  return buf;
-}
-
-// Keeps the first `rows` data rows of a CSV with a header (rows written after the checkpoint are
-// produced again by the resumed run).
-inline void truncate_csv(const fs::path& path, std::int64_t rows) {
-  if (!fs::exists(path)) return;
-  std::istringstream in(lans::read_file(path));
-  std::string line, out;
-  std::int64_t k = -1;
-  while (std::getline(in, line) && k < rows) {
-    out += line + "\n";
-    ++k;
-  }
-  lans::write_file_atomically(path, out);
-}
-
-// A progress bar on a terminal, one log line per evaluation otherwise.
+// A progress bar on a terminal, one log line per evaluation otherwise; the opening lines of a run.
 class progress {
  public:
-  progress(bool quiet, std::int64_t total) : tty_(!quiet && isatty(2)), quiet_(quiet), total_(total) {}
-  void update(std::int64_t done, double last_return) {
+  progress(bool quiet, std::int64_t total, std::string dir, std::string banner)
+      : tty_(!quiet && isatty(2)),
+        quiet_(quiet),
+        total_(total),
+        dir_(std::move(dir)),
+        banner_(std::move(banner)) {}
+  void opened(const lans::run::run_plan& p, std::int64_t rollouts, std::int64_t grad_steps) {
+    using k = lans::run::start_kind;
+    if (p.kind == k::restart)
+      std::fprintf(stderr, "restarting %s: it stopped before its first checkpoint\n", dir_.c_str());
+    if (p.kind == k::extend)
+      std::fprintf(stderr, "extending %s from %d to %lld rollouts\n", dir_.c_str(), p.stored_rollouts,
+                   static_cast<long long>(total_));
+    if (p.kind == k::resume || p.kind == k::extend)
+      std::fprintf(stderr, "resuming %s at rollout %lld (%lld gradient steps)\n", dir_.c_str(),
+                   static_cast<long long>(rollouts), static_cast<long long>(grad_steps));
+    std::printf("%s\n", banner_.c_str());
+    std::fflush(stdout);
+    first_ = rollouts;
+  }
+  void warning(const std::string& text) { std::fprintf(stderr, "lans-train: warning: %s\n", text.c_str()); }
+  void rollout_done(std::int64_t done, double last_return) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = (done - first_) / std::max(el, 1e-9);
     const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
@@ -65,17 +60,17 @@ class progress {
       if (done >= total_) std::fprintf(stderr, "\n");
     }
   }
-  void log(const lans::sac::eval_record& e) {
+  void evaluated(const lans::sac::eval_record& e) {
     if (tty_ || quiet_) return;
     std::fprintf(stderr, "rollout %lld/%lld  grad steps %lld  eval return %.2f ± %.2f  alpha %.3f  %.1fs\n",
                  static_cast<long long>(e.rollouts), static_cast<long long>(total_),
                  static_cast<long long>(e.grad_steps), e.return_mean, e.return_std, e.alpha, e.wall_time);
   }
-  void start_from(std::int64_t done) { first_ = done; }
 
  private:
   bool tty_, quiet_;
   std::int64_t total_, first_ = 0;
+  std::string dir_, banner_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

@@ -24,6 +24,7 @@
 #include <lans/renewal/any_process.hpp>
 #include <lans/renewal/from_string.hpp>
 #include <lans/renewal/sensor_log.hpp>
+#include <lans/run/run_config.hpp>
 #include <lans/sac/checkpoint.hpp>
 #include <lans/sac/presets.hpp>
 
@@ -45,6 +46,7 @@
 #include <Eigen/Core>
 
 #include "fit_renewal_command.hpp"
+#include "run_settings.hpp"
 #include "task_amdp.hpp"
 
 #ifdef LANS_TRAIN_WITH_MUJOCO
@@ -99,13 +101,11 @@ namespace replay_detail {
 
 namespace fs = std::filesystem;
 
-// What replay-log needs of a run: where it is, its task and channel processes, and every entry of its
-// config.txt (for the learner's settings).
+// What replay-log needs of a run: where it is, its task and channel processes.
 struct run_info {
   fs::path dir;
   std::string env = "point-mass";
   std::string renewal = "gamma";
-  std::vector<lans::config_entry> entries;
 };
 
 inline run_info read_run(const std::string& run) {
@@ -117,39 +117,17 @@ inline run_info read_run(const std::string& run) {
   if (!fs::exists(conf)) throw std::invalid_argument("run directory " + run + " has no config.txt");
   if (!lans::sac::checkpoint_exists(r.dir / "checkpoint"))
     throw std::invalid_argument("run directory " + run + " has no checkpoint (checkpoint/state.bin)");
-  r.entries = lans::parse_key_values(lans::read_file(conf), conf.string());
-  for (const auto& e : r.entries) {
+  for (const auto& e : lans::parse_key_values(lans::read_file(conf), conf.string())) {
     if (e.key == "env") r.env = e.value;
     if (e.key == "renewal") r.renewal = e.value;
   }
   return r;
 }
 
-// The run's learner settings: its spec's, overridden by every key of config.txt that names one.
+// The run's learner settings: its spec's, overridden by its config.txt, as lans-train resolves them.
 template <class Spec>
 lans::sac::train_config train_settings(const run_info& r) {
-  auto cfg = lans::sac::train_config::from_spec<Spec>();
-  for (const auto& e : r.entries)
-    if (lans::config_table<lans::sac::train_config>::has(e.key)) cfg.set(e.key, e.value);
-  return cfg;
-}
-
-// Calls f(spec, task) with the run's task and spec, chosen as lans-train's `with_env` chooses them
-// (point-mass: small_spec and 100-step episodes; a MuJoCo task: the paper's networks).
-template <class F>
-int with_run_task(const std::string& env, F&& f) {
-  if (env == "point-mass")
-    return f(std::type_identity<lans::sac::small_spec>{}, lans::point_mass<double>(100));
-#ifdef LANS_TRAIN_WITH_MUJOCO
-  if (std::find(lans_mujoco::task_names.begin(), lans_mujoco::task_names.end(), env) !=
-      lans_mujoco::task_names.end()) {
-    return lans_mujoco::with_task(env, [&](auto t) {
-      using task = typename decltype(t)::type;
-      return f(std::type_identity<lans::sac::default_spec>{}, task{});
-    });
-  }
-#endif
-  throw std::invalid_argument("env = \"" + env + "\" of the run's config.txt is unknown to this build");
+  return lans::run::resolve_config<Spec>({r.dir / "config.txt", {}, {}}, lans_train::run_settings{}).train;
 }
 
 // Channel names: the task's, or the indices for a task without names (point-mass: "0", "1").
@@ -534,7 +512,7 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
 inline int run_replay_log(const replay_log_options& o) {
   try {
     const auto run = replay_detail::read_run(o.run);
-    return replay_detail::with_run_task(run.env, [&](auto spec, auto task) {
+    return with_task(run.env, [&](auto spec, auto task) {
       using spec_t = typename decltype(spec)::type;
       return o.simulate ? replay_detail::simulate<spec_t>(o, run, std::move(task))
                         : replay_detail::replay<spec_t>(o, run, std::move(task));

@@ -1,24 +1,20 @@
-// lans-train's run-level settings (env, seed, renewal): a configuration table like the library's
-// `noise_config` and `sac::train_config`, so that every key of a run is parsed, checked, printed and
-// described (`--config-schema`) from one table.
+// lans-train's run-level settings: the library's (lans::run::run_settings: env, seed, renewal) with the
+// tasks this program knows as the choices of `env`, for `--config-schema` and error messages; the
+// command line's training options and their resolution into a run's configuration.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
-#include <tuple>
+#include <vector>
 
-#include <lans/core/config.hpp>
+#include <lans/run/run_config.hpp>
 
 namespace lans_train {
 
-struct run_settings {
-  std::string env = "point-mass";
-  std::uint64_t seed = 1;
-  std::string renewal = "gamma";
-
+struct run_settings : lans::run::run_settings {
   static constexpr std::string_view where = "lans-train";
-  static constexpr std::string_view key_kind = "setting";
   static constexpr std::string_view envs =
       "point-mass, async-halfcheetah, async-hopper, async-walker2d, async-ant, async-ant-nocontact, "
       "async-reacher";
@@ -26,16 +22,40 @@ struct run_settings {
   static constexpr std::string_view choices(std::string_view key) {
     return key == "env" ? envs : std::string_view{};
   }
-  static constexpr auto fields() {
-    using r = run_settings;
-    // clang-format off
-    return std::tuple{
-      lans::field("env", &r::env, [](auto) { return std::string("point-mass"); }, "the task"),
-      lans::field("seed", &r::seed, [](auto) { return std::uint64_t{1}; }, "seed of every random stream"),
-      lans::field("renewal", &r::renewal, [](auto) { return std::string("gamma"); }, "each channel's renewal process, e.g. gamma, bernoulli(0.5), \"gamma; rootz=always\" (lans::renewal::from_string)"),
-    };
-    // clang-format on
-  }
 };
+
+// A run's whole configuration as lans-train resolves it, for the task's spec.
+template <class Spec>
+using run_config = lans::run::basic_run_config<run_settings, Spec>;
+
+// The command line of a training run (and of a saved run, read back from its config.txt).
+struct options {
+  std::string env = "point-mass";
+  std::string method;  // empty: the noise configuration's (lans)
+  std::uint64_t seed = 1;
+  std::string out;
+  std::optional<int> rollouts, grad_steps;
+  std::vector<std::string> sets;
+  std::string config_file;
+  int checkpoint_every = 1;
+  std::string renewal = "gamma";
+  bool quiet = false;
+  std::string time_limit;  // empty: none
+};
+
+// Precedence: spec defaults and the run flags < config file < --set < explicit flags.
+template <class Spec>
+run_config<Spec> resolve(const options& o) {
+  lans::run::config_sources src{o.config_file, o.sets, {}};
+  if (!o.method.empty()) src.flags.push_back({"method", o.method, "--method"});
+  if (o.rollouts) src.flags.push_back({"rollouts", std::to_string(*o.rollouts), "--rollouts"});
+  if (o.grad_steps)
+    src.flags.push_back({"grad_steps_per_rollout", std::to_string(*o.grad_steps), "--grad-steps"});
+  run_settings base;
+  base.env = o.env;
+  base.seed = o.seed;
+  base.renewal = o.renewal;
+  return lans::run::resolve_config<Spec>(src, base);
+}
 
 }  // namespace lans_train

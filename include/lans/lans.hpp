@@ -4,12 +4,13 @@
 /// The include graph follows the data: `space/`, `env/`, `renewal/` → `data/` (observations, batches,
 /// the input encoding) → `amdp/` (async_env, AsyncMdp, A[ω]) → `noise/` (batch noise policies) →
 /// `acting/` (collection, evaluation) → `nn/` → `sac/` (replay, agent, trainer, checkpoints) →
-/// `analysis/` (curvature, Prop. 2).
+/// `analysis/` (curvature, Prop. 2) → `run/` (a training run's lifecycle in its directory).
 #pragma once
 
 #include "lans/acting/acting.hpp"
 #include "lans/amdp/amdp.hpp"
 #include "lans/analysis/analysis.hpp"
+#include "lans/core/archive.hpp"
 #include "lans/core/config.hpp"
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
@@ -22,6 +23,7 @@
 #include "lans/nn/nn.hpp"
 #include "lans/noise/noise.hpp"
 #include "lans/renewal/renewal.hpp"
+#include "lans/run/run.hpp"
 #include "lans/sac/sac.hpp"
 #include "lans/space/signaled_space.hpp"
 #include "lans/space/space_concepts.hpp"

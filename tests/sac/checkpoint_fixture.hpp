@@ -27,7 +27,7 @@ using tr_t = lans::sac::trainer<amdp_t, lans::no_noise, quick>;
 
 inline amdp_t target() { return amdp_t(env_t(30), lans::renewal::discrete_gamma::paper()); }
 
-inline lans::sac::train_config tiny() {
+inline lans::sac::train_config_for<quick> tiny() {
   auto cfg = lans::sac::train_config::from_spec<quick>();
   cfg.rollouts = 4;
   cfg.random_rollouts = 1;
@@ -40,7 +40,7 @@ inline lans::sac::train_config tiny() {
 }
 
 // Rollouts of 31 frames (30 steps) and room for two: every third rollout evicts one.
-inline lans::sac::train_config evicting() {
+inline lans::sac::train_config_for<quick> evicting() {
   auto cfg = tiny();
   cfg.rollouts = 7;
   cfg.max_rollout_frames = 40;

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <stdexcept>
+#include <type_traits>
 
 namespace {
 struct small : lans::sac::default_spec {
@@ -30,9 +31,11 @@ TEST_CASE("train_config: App. B defaults, overridden by inheritance and by name"
         doctest::Approx(4.03e8).epsilon(0.01));
   auto s = lans::sac::train_config::from_spec<small>();
   CHECK(s.batch == 8);
-  CHECK(s.made_from<small>());
-  CHECK_FALSE(s.made_from<lans::sac::default_spec>());
-  CHECK(lans::sac::train_config{}.made_from<lans::sac::default_spec>());
+  // The type carries the spec (a trainer of another spec does not take it: tests/compile_fail).
+  static_assert(std::is_same_v<decltype(s), lans::sac::train_config_for<small>>);
+  static_assert(std::is_same_v<decltype(s)::spec_type, small>);
+  static_assert(!std::is_convertible_v<lans::sac::train_config, lans::sac::train_config_for<small>>);
+  CHECK(lans::sac::train_config{}.to_string() == d.to_string());
   s.set("seq_len", "16");
   s.set("gamma", " 0.95 ");
   CHECK(s.seq_len == 16);

@@ -110,12 +110,12 @@ TEST_CASE("Algorithm 1: save at a rollout boundary, load, continue = the uninter
   }
 }
 
-TEST_CASE("trainer: the spec is given once; a config from another spec is refused, naming the fix") {
-  const auto other = lans::sac::train_config::from_spec<lans::sac::default_spec>();
+TEST_CASE("trainer: the spec is given once, by its type (another spec's config: tests/compile_fail)") {
   using tr_t = lans::sac::trainer<amdp_t, lans::no_noise, quick>;
-  CHECK_THROWS_WITH_AS(tr_t(target(), target(), lans::no_noise{}, other, 1),
-                       doctest::Contains("start from train_config::from_spec<Spec>()"),
-                       std::invalid_argument);
+  auto cfg = lans::sac::train_config::from_spec<quick>();
+  cfg.batch = 3;
+  tr_t modified(target(), target(), lans::no_noise{}, cfg, 1);
+  CHECK(modified.config().batch == 3);
   tr_t from_spec(target(), target(), lans::no_noise{}, 1);
   CHECK(from_spec.config().batch == quick::batch);
 }

@@ -17,12 +17,6 @@
 
 namespace lans::sac {
 
-namespace detail {
-// One address per spec type: a train_config remembers which spec it was made from.
-template <class S>
-inline constexpr char spec_tag = 0;
-}  // namespace detail
-
 /// @brief The paper's values (App. B, docs/paper-readings.md §10–14, §18) as compile-time defaults; override
 /// by inheritance.
 ///
@@ -59,10 +53,15 @@ struct default_spec {
   static constexpr double delta_scale = 0.25;
 };
 
+template <class S>
+struct train_config_for;
+
 /// @brief Run-time hyperparameters: a spec's values, overridable by name (command line, config file).
 ///
-/// Default-constructed, it holds `default_spec`'s values; `from_spec<S>()` gives spec S's. Every
-/// operation (set, validate, to_string, from_spec) iterates the one table in `fields()`.
+/// Default-constructed, it holds `default_spec`'s values; `from_spec<S>()` gives spec S's as a
+/// `train_config_for<S>`, the form a `trainer<A, Noise, S>` takes, so that the spec is given once (by
+/// type) and a configuration of another spec does not compile. Every operation (set, validate,
+/// to_string, from_spec) iterates the one table in `fields()`.
 struct train_config {
   double gamma = default_spec::gamma;                                 ///< see default_spec
   double tau = default_spec::tau;                                     ///< see default_spec
@@ -82,13 +81,6 @@ struct train_config {
   std::int64_t replay_capacity = default_spec::replay_capacity;       ///< see default_spec
   critic_memory_mode critic_memory = default_spec::critic_memory;     ///< see default_spec
   double delta_scale = default_spec::delta_scale;                     ///< see default_spec
-
-  /// @brief True when this configuration was made by `from_spec<S>()` (default-constructed: S =
-  /// default_spec); the trainer checks it, so that a spec and a configuration cannot disagree.
-  template <class S>
-  [[nodiscard]] bool made_from() const noexcept {
-    return origin_ == &detail::spec_tag<S>;
-  }
 
   /// @brief Prefix of error messages.
   static constexpr std::string_view where = "lans::sac::train_config";
@@ -125,7 +117,7 @@ struct train_config {
 
   /// @brief The values of spec S (its constants must lie in their ranges: checked at compile time).
   template <class S>
-  [[nodiscard]] static train_config from_spec();
+  [[nodiscard]] static train_config_for<S> from_spec();
 
   /// @brief Sets the field `key` from text; throws `std::invalid_argument` naming an unknown key, a
   /// value that does not parse or one out of range, and then leaves the configuration unchanged.
@@ -144,9 +136,6 @@ struct train_config {
                     "must be at least max_rollout_frames = " + std::to_string(max_rollout_frames));
     }
   }
-
- private:
-  const char* origin_ = &detail::spec_tag<default_spec>;
 };
 
 namespace detail {
@@ -186,12 +175,18 @@ constexpr bool check_spec() {
   return true;
 }
 
+/// @brief The hyperparameters of spec S: a `train_config` whose type carries S, default-constructed
+/// with S's values; what `trainer<A, Noise, S>` takes.
 template <class S>
-train_config train_config::from_spec() {
+struct train_config_for : train_config {
   static_assert(check_spec<S>());
-  train_config c = config_table<train_config>::from_spec<S>();
-  c.origin_ = &detail::spec_tag<S>;
-  return c;
+  using spec_type = S;  ///< the spec the values came from
+  train_config_for() : train_config(config_table<train_config>::from_spec<S>()) {}
+};
+
+template <class S>
+train_config_for<S> train_config::from_spec() {
+  return {};
 }
 
 }  // namespace lans::sac

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <istream>
 #include <stdexcept>
@@ -28,6 +29,10 @@
 namespace lans::sac {
 
 namespace detail {
+
+// False, but only once C is known: the trainer's misuse overload fails when it is chosen, not declared.
+template <class C>
+inline constexpr bool spec_mismatch = false;
 
 // The TRNR record: the trainer's counters, loss sums and RNG states (everything of its state but the
 // agent and the replay). Counters are refused negative on read.
@@ -127,9 +132,18 @@ class trainer {
       : trainer(std::move(train_env), std::move(eval_env), std::move(noise), train_config::from_spec<Spec>(),
                 seed) {}
 
-  /// @brief As above with run-time hyperparameters `cfg`, which must come from
-  /// `train_config::from_spec<Spec>()` (possibly modified): the spec is given once, as Spec.
-  trainer(A train_env, A eval_env, Noise noise, const train_config& cfg, std::uint64_t seed)
+  /// @brief As above with run-time hyperparameters `cfg`: spec Spec's values
+  /// (`train_config::from_spec<Spec>()`), possibly modified; the spec is given once, as Spec.
+  /// @brief Refused at compile time: a configuration of another spec, or one that carries no spec.
+  template <class C>
+  requires(!std::same_as<C, train_config_for<Spec>> && std::derived_from<C, train_config>)
+      trainer(A, A, Noise, const C&, std::uint64_t) {
+    static_assert(detail::spec_mismatch<C>,
+                  "lans::sac::trainer: the train_config does not carry this trainer's Spec; make it with "
+                  "train_config::from_spec<Spec>() (the spec is given once, as the trainer's Spec)");
+  }
+
+  trainer(A train_env, A eval_env, Noise noise, const train_config_for<Spec>& cfg, std::uint64_t seed)
       : cfg_(validated(cfg)),
         env_(std::move(train_env)),
         eval_env_(std::move(eval_env)),
@@ -299,12 +313,6 @@ class trainer {
 
   static train_config validated(const train_config& c) {
     c.validate();
-    if (!c.made_from<Spec>()) {
-      throw std::invalid_argument(
-          "lans::sac::trainer: the train_config was made from another spec than the trainer's Spec; start "
-          "from "
-          "train_config::from_spec<Spec>() so that the two cannot disagree");
-    }
     return c;
   }
 

@@ -1,0 +1,147 @@
+/// @file run_config.hpp
+/// @brief A training run's whole configuration (run settings, `noise_config`, `sac::train_config`) and
+/// its resolution from a spec, a config file, `key=value` overrides and explicit flags.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <vector>
+
+#include "lans/core/config.hpp"
+#include "lans/core/file_system.hpp"
+#include "lans/noise/noise_config.hpp"
+#include "lans/sac/sac_spec.hpp"
+
+namespace lans::run {
+
+/// @brief The run-level settings: the task, the seed of every random stream and the channels'
+/// renewal processes; a configuration table like `noise_config`, so every key of a run is parsed,
+/// checked, printed and described from one table.
+///
+/// A program that knows its tasks derives from it and gives `choices("env")`, as lans-train does.
+struct run_settings {
+  std::string env = "point-mass";  ///< the task, by name
+  std::uint64_t seed = 1;          ///< seed of every random stream
+  std::string renewal = "gamma";   ///< `renewal::from_string` text
+
+  /// @brief Prefix of error messages.
+  static constexpr std::string_view where = "lans::run";
+  /// @brief What a key is called in error messages.
+  static constexpr std::string_view key_kind = "setting";
+
+  /// @brief The table: name, member, default, description.
+  static constexpr auto fields() {
+    using r = run_settings;
+    // clang-format off
+    return std::tuple{
+      field("env", &r::env, [](auto) { return std::string("point-mass"); }, "the task"),
+      field("seed", &r::seed, [](auto) { return std::uint64_t{1}; }, "seed of every random stream"),
+      field("renewal", &r::renewal, [](auto) { return std::string("gamma"); }, "each channel's renewal process, e.g. gamma, bernoulli(0.5), \"gamma; rootz=always\" (lans::renewal::from_string)"),
+    };
+    // clang-format on
+  }
+};
+
+/// @brief Every key of a run: `Settings` (run_settings or a program's refinement of it), the noise
+/// policy's and the learner's, whose defaults and type come from `Spec` (what a
+/// `sac::trainer<A, Noise, Spec>` takes). `text()` is the run directory's `config.txt`.
+template <class Settings = run_settings, class Spec = sac::default_spec>
+struct basic_run_config {
+  using spec_type = Spec;             ///< the learner's spec
+  Settings run;                       ///< env, seed, renewal
+  noise_config noise;                 ///< the noise policy (Sec. 5.2)
+  sac::train_config_for<Spec> train;  ///< the learner (App. B)
+
+  /// @brief `key = value` lines of every key, in table order (the resolved configuration).
+  [[nodiscard]] std::string text() const {
+    return config_table<Settings>::to_string(run) + noise.to_string() + train.to_string();
+  }
+
+  /// @brief Every key, comma-separated, in table order.
+  [[nodiscard]] static std::string known_keys() {
+    return config_table<Settings>::names() + ", " + config_table<noise_config>::names() + ", " +
+           config_table<sac::train_config>::names();
+  }
+
+  /// @brief Sets the key of whichever table has it; throws `std::invalid_argument` naming an unknown
+  /// key (with every known one) or a bad value, and leaves the configuration unchanged.
+  void set(std::string_view key, std::string_view value) {
+    if (config_table<Settings>::has(key)) {
+      config_table<Settings>::set(run, key, value);
+    } else if (config_table<noise_config>::has(key)) {
+      noise.set(key, value);
+    } else if (config_table<sac::train_config>::has(key)) {
+      train.set(key, value);
+    } else {
+      throw std::invalid_argument("unknown hyperparameter \"" + std::string(key) +
+                                  "\"; known: " + known_keys());
+    }
+  }
+
+  /// @brief The JSON schema of every key: `{"run": [...], "noise": [...], "train": [...]}`, each
+  /// default the spec's.
+  [[nodiscard]] static std::string schema() {
+    return "{\"run\": " + config_table<Settings>::schema() +
+           ",\n\"noise\": " + config_table<noise_config>::schema() +
+           ",\n\"train\": " + config_table<sac::train_config>::schema(sac::train_config::from_spec<Spec>()) +
+           "}\n";
+  }
+};
+
+/// @brief The configuration of spec `Spec` with the library's run settings.
+template <class Spec = sac::default_spec>
+using run_config = basic_run_config<run_settings, Spec>;
+
+/// @brief Where a run's configuration comes from, weakest first after the spec's defaults: a config
+/// file of `key = value` lines, `key=value` overrides, then flags (each with the label errors use,
+/// e.g. "--rollouts").
+struct config_sources {
+  /// @brief One explicit flag: the key it sets, its value and its label.
+  struct flag {
+    std::string key, value, label;
+  };
+  std::filesystem::path file;     ///< empty: none
+  std::vector<std::string> sets;  ///< "key=value"
+  std::vector<flag> flags;        ///< applied last, in order
+};
+
+/// @brief The configuration of spec `Spec` (its App. B values) with `base`'s run settings, then the
+/// file, the sets and the flags applied in that order; every error is a `std::invalid_argument`
+/// naming where the bad entry came from (`file:line`, `--set key=value`, the flag's label).
+template <class Spec, class Settings = run_settings>
+[[nodiscard]] basic_run_config<Settings, Spec> resolve_config(const config_sources& src, Settings base = {}) {
+  basic_run_config<Settings, Spec> rc{std::move(base), {}, {}};
+  const auto apply = [&](std::string_view key, std::string_view value, const std::string& where) {
+    try {
+      rc.set(key, value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(where + ": " + e.what());
+    }
+  };
+  if (!src.file.empty()) {
+    std::string text;
+    try {
+      text = read_file(src.file);
+    } catch (const storage_error& e) {
+      // A configuration that cannot be read is bad input, not a failing device of the run.
+      throw std::invalid_argument("config file \"" + src.file.string() +
+                                  "\" cannot be read: " + e.code().message());
+    }
+    for (const auto& e : parse_key_values(text, src.file.string()))
+      apply(e.key, e.value, src.file.string() + ":" + std::to_string(e.line));
+  }
+  for (const auto& s : src.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("--set " + s + ": expected key=value");
+    apply(lans::detail::trim(std::string_view(s).substr(0, eq)), std::string_view(s).substr(eq + 1),
+          "--set " + s);
+  }
+  for (const auto& f : src.flags) apply(f.key, f.value, f.label);
+  return rc;
+}
+
+}  // namespace lans::run

@@ -1,0 +1,180 @@
+/// @file saved_run.hpp
+/// @brief What a finished or stopped run's directory answers: its stored settings, its agent (networks
+/// only, the replay stays on disk), its returns across the noise spectrum A[ω] and its diagnostics
+/// (curvature, Sec. 5.3; Prop. 2).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lans/acting/encoded_policy.hpp"
+#include "lans/acting/evaluate.hpp"
+#include "lans/amdp/at_omega.hpp"
+#include "lans/analysis/async_input.hpp"
+#include "lans/analysis/curvature.hpp"
+#include "lans/analysis/jacobian_penalty.hpp"
+#include "lans/core/config.hpp"
+#include "lans/core/error.hpp"
+#include "lans/core/file_system.hpp"
+#include "lans/core/random.hpp"
+#include "lans/run/run_directory.hpp"
+#include "lans/sac/agent.hpp"
+#include "lans/sac/checkpoint.hpp"
+
+namespace lans::run {
+
+/// @brief The value of `key` in the run's `config.txt`; throws `std::invalid_argument` when the
+/// directory has no `config.txt` or it lacks the key.
+[[nodiscard]] inline std::string stored_setting(const run_directory& dir, std::string_view key) {
+  if (!std::filesystem::exists(dir.config_path()))
+    throw std::invalid_argument("run directory " + dir.path().string() + " has no config.txt");
+  const auto where = dir.config_path().string();
+  for (const auto& e : parse_key_values(read_file(dir.config_path()), where))
+    if (e.key == key) return e.value;
+  throw std::invalid_argument(where + " has no key \"" + std::string(key) + "\"");
+}
+
+/// @brief The saved agent of the run in `dir`, refused (by `load_agent`, naming the mismatch) when its
+/// input does not fit `Amdp`'s; `train` and `seed` are the run's (its resolved configuration).
+template <class Spec, class Amdp>
+[[nodiscard]] sac::agent<Spec> load_run_agent(const run_directory& dir, const sac::train_config& train,
+                                              std::uint64_t seed) {
+  if (!dir.has_checkpoint())
+    throw std::invalid_argument("run directory " + dir.path().string() +
+                                " has no checkpoint (checkpoint/state.bin)");
+  sac::agent<Spec> a(encoding_for<Amdp>(train.delta_scale).layout(), seed, train);
+  sac::load_agent(dir.checkpoint_path(), a);
+  return a;
+}
+
+/// @brief One row of a robustness table: a deterministic evaluation on one AMDP.
+struct robustness_row {
+  std::string kind;  ///< "omega" (A[ω] of the target) or "sync" (every channel read every step)
+  double omega = 0;  ///< the AMDP's ω
+  eval_result result;
+};
+
+/// @brief The ω a robustness table covers by default: the target's, then those of 0.3, 0.2, 0.1 and
+/// 0.05 below it (Fig. 3).
+[[nodiscard]] inline std::vector<double> default_omegas(double target_omega) {
+  std::vector<double> w{target_omega};
+  for (double x : {0.3, 0.2, 0.1, 0.05})
+    if (x < target_omega) w.push_back(x);
+  return w;
+}
+
+/// @brief Deterministic returns of `policy` on A[ω] of `target` for each ω (refused above the
+/// target's, naming it), each from the same evaluation seed so that the rows differ only in the
+/// sensors' readings.
+template <class Policy, class Amdp>
+[[nodiscard]] std::vector<robustness_row> evaluate_across_omega(const Policy& policy, const Amdp& target,
+                                                                const std::vector<double>& omegas,
+                                                                int episodes, std::uint64_t seed,
+                                                                int max_frames) {
+  if (episodes < 1)
+    throw std::invalid_argument("--episodes = " + std::to_string(episodes) + " must be at least 1");
+  std::vector<robustness_row> rows;
+  for (double w : omegas) {
+    auto noisier = at_omega(target, w);
+    rng g(seed);
+    const double got = noisier.omega();
+    rows.push_back({"omega", got, evaluate(policy, noisier, episodes, max_frames, g)});
+  }
+  return rows;
+}
+
+/// @brief The row of `policy` on `amdp` under `kind` (e.g. "sync" for the synchronous task).
+template <class Policy, class Amdp>
+[[nodiscard]] robustness_row evaluate_row(std::string kind, const Policy& policy, Amdp& amdp, int episodes,
+                                          std::uint64_t seed, int max_frames) {
+  rng g(seed);
+  const double w = amdp.omega();
+  return {std::move(kind), w, evaluate(policy, amdp, episodes, max_frames, g)};
+}
+
+/// @brief `robustness.csv`: kind, omega, mean, std, stderr, episodes (9 significant digits).
+[[nodiscard]] inline std::string robustness_csv(const std::vector<robustness_row>& rows) {
+  std::string csv = "kind,omega,mean,std,stderr,episodes\n";
+  for (const auto& r : rows) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s,%.9g,%.9g,%.9g,%.9g,%d\n", r.kind.c_str(), r.omega, r.result.mean,
+                  r.result.stddev, r.result.stderr_mean, r.result.episodes);
+    csv += buf;
+  }
+  return csv;
+}
+
+/// @brief What `diagnose_run` computes: the curvature (Sec. 5.3), Prop. 2's two sides, or both.
+struct diagnose_options {
+  std::string what = "both";      ///< curvature | prop2 | both
+  int observations = 1000;        ///< recorded observations (Sec. 5.3 uses 1,000)
+  double h = 0;                   ///< finite-difference step; 0: the actor scalar's default
+  std::string coords = "values";  ///< values (the imputed readings) | all (the whole input)
+  int samples = 200;              ///< Monte-Carlo draws per observation for Prop. 2
+  std::uint64_t seed = 7;         ///< seed of the episodes and noise draws
+
+  /// @brief Throws `std::invalid_argument` naming the first bad option.
+  void validate() const {
+    if (observations < 1)
+      throw std::invalid_argument("--observations = " + std::to_string(observations) + " must be at least 1");
+    if (what != "curvature" && what != "prop2" && what != "both")
+      throw std::invalid_argument("--what = \"" + what + "\" is unknown; known: curvature, prop2, both");
+    if (coords != "values" && coords != "all")
+      throw std::invalid_argument("--coords = \"" + coords + "\" is unknown; known: values, all");
+  }
+};
+
+/// @brief The diagnostics of a policy and the text `diagnostics.txt` holds.
+struct diagnostics {
+  std::optional<analysis::curvature_stats> curvature;  ///< when asked for
+  std::optional<analysis::penalty_summary> prop2;      ///< when asked for
+  std::string text;                                    ///< the report
+};
+
+/// @brief Records `d.observations` steps of the deterministic `policy` (an `encoded_policy` over a
+/// `sac::agent`'s actor) on `amdp`, then the curvature of tanh(μ) with respect to the readings or the
+/// whole input and/or both sides of Prop. 2 for one-step LANS noise with factor `lans_c`.
+template <class Policy, class Amdp>
+[[nodiscard]] diagnostics diagnose_policy(const Policy& policy, Amdp& amdp, const diagnose_options& d,
+                                          double lans_c, int max_frames, const std::string& name) {
+  d.validate();
+  const auto& pi = policy.actor();
+  using T = typename Policy::actor_type::scalar;
+  rng g(d.seed);
+  const auto rec = analysis::record_inputs(policy, amdp, d.observations, max_frames, g);
+  diagnostics out;
+  std::ostringstream report;
+  report << "diagnostics of " << name << ", " << rec.samples.size()
+         << " observations of the deterministic policy\n";
+  if (d.what != "prop2") {
+    analysis::curvature_options co;
+    if (d.coords == "values")
+      for (int i = 0; i < Amdp::state_dim; ++i) co.coords.push_back(i);
+    const double h = d.h > 0 ? d.h : analysis::default_hessian_step<T>();
+    const auto c = analysis::policy_curvature(pi, rec.samples, h, co);
+    report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords
+           << "||_F = " << c.mean << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h
+           << ")\n";
+    out.curvature = c;
+  }
+  if (d.what != "curvature") {
+    analysis::penalty_options po;
+    po.samples = d.samples;
+    const auto p =
+        analysis::lans_step_penalty(pi, rec.samples, rec.masked, lans_c, policy.encoding().groups(), g, po);
+    report << "Prop. 2 (one-step LANS noise, c = " << lans_c << "): Var[pi(o*)] = " << p.variance << " ± "
+           << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), "
+           << p.trace_sampled << " (sampled covariance); ratio " << p.ratio_model() << "\n";
+    out.prop2 = p;
+  }
+  out.text = report.str();
+  return out;
+}
+
+}  // namespace lans::run

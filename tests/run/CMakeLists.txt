@@ -1,0 +1,7 @@
+lans_add_test(test_run_run_config SOURCES test_run_config.cpp)
+    lans_add_test(test_run_stop SOURCES test_stop.cpp)
+        lans_add_test(test_run_run_directory SOURCES test_run_directory.cpp)
+            lans_add_test(test_run_train_run SOURCES test_train_run.cpp)
+                lans_add_test(test_run_exit_status SOURCES test_exit_status.cpp)
+                    lans_add_test(test_run_saved_run SOURCES test_saved_run.cpp)
+                        lans_add_test(test_run_estimate SOURCES test_estimate.cpp)
