@@ -3,8 +3,9 @@
 # AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
 # build's learning runs and are not memory-safety checks of other code; so are the Python tools'
 # tests, which run no C++ of their own, and the format check), then, on a CPU with
-# AVX-512, the neural-network and SAC unit tests (not the slow learning runs) once more in the build the
-# benchmarks use (-march=native register tiles, OpenMP halves), which the default x86-64 build does not take.
+# FMA (AVX2 or AVX-512), the neural-network and SAC unit tests (not the slow learning runs) once more in the
+# build the benchmarks use (-march=native register tiles, OpenMP halves), which the default x86-64 build
+# (SSE2, Eigen's products) does not take.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -21,7 +22,7 @@ cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs|tools|format"
 
-if grep -qw avx512f /proc/cpuinfo; then
+if grep -qwE "avx512f|fma" /proc/cpuinfo; then
   cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DLANS_NATIVE=ON -DLANS_OPENMP=ON \
     -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
   # Not the slow learning runs (the optimised build above ran them): the unit tests of the native kernels.

@@ -94,19 +94,9 @@ void deploy_step(benchmark::State& state) {
                               lans::sac::train_config::from_spec<lans::sac::default_spec>());
   controller_t ctrl(ag.actor(), lans::encoding_for<amdp_t>(), amdp.action_low(), amdp.action_high());
   observer_t obs;
-  {
-    // The hooks must see an allocation of each kind, or their count of 0 below would mean nothing.
-    const long n0 = lans_test::news.load(), e0 = lans_test::eigen_mallocs.load();
-    const std::vector<int> probe(8);
-    Eigen::internal::set_is_malloc_allowed(false);
-    const Eigen::MatrixXd m(3, 3);
-    Eigen::internal::set_is_malloc_allowed(true);
-    benchmark::DoNotOptimize(probe.data());
-    benchmark::DoNotOptimize(m.data());
-    if (lans_test::news.load() == n0 || lans_test::eigen_mallocs.load() == e0) {
-      state.SkipWithError("the allocation hooks count nothing");
-      return;
-    }
+  if (!lans_test::hooks_count()) {
+    state.SkipWithError("the allocation hooks count nothing");
+    return;
   }
   std::vector<std::int64_t> times;
   times.reserve(static_cast<std::size_t>(state.max_iterations));

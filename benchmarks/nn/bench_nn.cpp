@@ -202,19 +202,9 @@ void BM_actor_inference_deterministic(benchmark::State& st) {
   actor<float> pi(kObs, kAct, 1);
   auto s = pi.make_step_state();
   const matrix<float> obs = matrix<float>::Random(kObs, 256);
-  {
-    // The hooks must see an allocation of each kind, or their count of 0 below would mean nothing.
-    const long n0 = lans_test::news.load(), e0 = lans_test::eigen_mallocs.load();
-    const std::vector<int> probe(8);
-    Eigen::internal::set_is_malloc_allowed(false);
-    const Eigen::MatrixXd m(3, 3);
-    Eigen::internal::set_is_malloc_allowed(true);
-    benchmark::DoNotOptimize(probe.data());
-    benchmark::DoNotOptimize(m.data());
-    if (lans_test::news.load() == n0 || lans_test::eigen_mallocs.load() == e0) {
-      st.SkipWithError("the allocation hooks count nothing");
-      return;
-    }
+  if (!lans_test::hooks_count()) {
+    st.SkipWithError("the allocation hooks count nothing");
+    return;
   }
   Eigen::Index i = 0;
   // Everything inside the timed loop, the benchmark library's bookkeeping included, is counted.
@@ -229,24 +219,9 @@ void BM_actor_inference_deterministic(benchmark::State& st) {
 }
 BENCHMARK(BM_actor_inference_deterministic)->UseRealTime();
 
-// The production (replayed) step pass by pass and the serial GRU recurrence (sac_passes.hpp).
-BENCHMARK(lans_bench::bm_step_passes)
-    ->Name("BM_step_passes")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(3.0);
-BENCHMARK(lans_bench::bm_gru_recurrence)
-    ->Name("BM_gru_recurrence")
-    ->Args({1, 0})
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 0})
-    ->Args({2, 1})
-    ->Args({2, 2})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+// The replayed step pass by pass and the serial GRU recurrence (sac_passes.hpp).
+[[maybe_unused]] const bool passes_registered =
+    lans_bench::register_pass_benchmarks("BM_step_passes", "BM_gru_recurrence");
 
 }  // namespace
 

@@ -368,6 +368,23 @@ inline void bm_gru_recurrence(benchmark::State& st) {
                           : "the W_hh products alone");
 }
 
+// Registers both under the given names: the step pass by pass (1 and 2 threads) and one half batch's
+// GRU recurrence {threads, 0 forward / 1 BPTT / 2 the W_hh products alone}; the value initialises a
+// namespace-scope constant of the benchmark's file, as BENCHMARK does.
+inline bool register_pass_benchmarks(const char* passes, const char* recurrence) {
+  benchmark::RegisterBenchmark(passes, bm_step_passes)
+      ->Arg(2)
+      ->Arg(1)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(3.0);
+  auto* r = benchmark::RegisterBenchmark(recurrence, bm_gru_recurrence);
+  for (int threads : {1, 2})
+    for (int what : {0, 1, 2}) r->Args({threads, what});
+  r->Unit(benchmark::kMicrosecond)->UseRealTime();
+  return true;
+}
+
 // The table: pass, GFLOP, ms, GFLOP/s, fraction of the peak for the run's threads, share of the step.
 inline void print_pass_table(const peak_flops& peak) {
   for (const pass_report& r : pass_reports()) {

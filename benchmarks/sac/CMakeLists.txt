@@ -2,6 +2,11 @@
 # -DLANS_NATIVE=ON -DLANS_OPENMP=ON for the figures in the README; compare with compare_torch.sh.
 lans_add_benchmark(bench_sac_update SOURCES bench_sac_update.cpp)
 target_include_directories(bench_sac_update PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# The same step with Eigen's products everywhere (nn/detail/gemm.hpp's register tiles off): run it
+# right after bench_sac_update for the tiles' ratio on this CPU.
+lans_add_benchmark(bench_sac_update_eigen SOURCES bench_sac_update.cpp)
+target_include_directories(bench_sac_update_eigen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(bench_sac_update_eigen PRIVATE LANS_GEMM_TILES=0)
 
 # Incremental checkpoints at the paper's scale (HalfCheetah shape): ~1.5 M vs ~15 k frames of replay,
 # and the projected share of checkpoints in a paper-scale run.

@@ -126,25 +126,9 @@ void sac_update_alternating(benchmark::State& state) {
 }
 BENCHMARK(sac_update_alternating)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(10.0);
 
-// The replayed step pass by pass (agent::update's calls with a clock between the passes), 1 and 2 threads.
-BENCHMARK(lans_bench::bm_step_passes)
-    ->Name("sac_update_passes")
-    ->Arg(2)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(3.0);
-// The serial part: one half batch's GRU recurrence, {threads, 0 forward / 1 BPTT / 2 W_hh products alone}.
-BENCHMARK(lans_bench::bm_gru_recurrence)
-    ->Name("gru_recurrence")
-    ->Args({1, 0})
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 0})
-    ->Args({2, 1})
-    ->Args({2, 2})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+// The replayed step pass by pass and the serial GRU recurrence (sac_passes.hpp).
+[[maybe_unused]] const bool passes_registered =
+    lans_bench::register_pass_benchmarks("sac_update_passes", "gru_recurrence");
 
 // The data path: 105 values in 22 channels (Ant), 8 actions, history 1.
 using ant_space = lans::signaled_space<11, 2, 2, 2, 2, 2, 2, 2, 2, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6>;

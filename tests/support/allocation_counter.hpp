@@ -49,3 +49,23 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lans_test {
+// True when both hooks see an allocation of their kind (a std::vector, and an Eigen matrix while
+// allocations are forbidden): without that, a count of 0 in a no-allocation check would mean nothing.
+inline bool hooks_count() {
+  const long n0 = news.load(), e0 = eigen_mallocs.load();
+  const std::vector<int> probe(8);
+  Eigen::internal::set_is_malloc_allowed(false);
+  const Eigen::MatrixXd m(3, 3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  // Volatile reads, so that neither allocation is optimised away.
+  [[maybe_unused]] volatile const void* keep_probe = probe.data();
+  [[maybe_unused]] volatile const void* keep_matrix = m.data();
+  return news.load() != n0 && eigen_mallocs.load() != e0;
+}
+}  // namespace lans_test

@@ -9,8 +9,9 @@ using lans::nn::matrix;
 
 namespace {
 
-// Shapes around the tile sizes of every target (packets of 2..16 scalars, 4 or 8 columns), the
-// paper's shapes, and a contraction longer than one depth block.
+// Shapes around the tile sizes of every target (packets of 2..16 scalars, 6 or 8 columns), the
+// paper's shapes, a contraction longer than one depth block, and gemm_at on both sides of
+// transpose_min_cols.
 struct shape {
   idx m, n, k;
 };

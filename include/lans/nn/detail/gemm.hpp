@@ -5,10 +5,11 @@
 /// 4-column micro-kernel. At the shapes of this library (weights of at most a few hundred rows and
 /// columns times 2,048-column sequence batches, and the GRU's 64 serial products of W_hh with a
 /// 32-column state) the operands already sit in L1/L2, so packing is pure overhead. These kernels
-/// read the operands in place and keep a 3-packet x 8-column block of C in registers (32 vector
-/// registers), which reaches about 1.4x Eigen's throughput on AVX-512. Rows that do not fill a
-/// packet go to Eigen's product, so any shape is correct on any target; on targets with 16 vector
-/// registers (the default x86-64 build) Eigen's product is faster and is used throughout.
+/// read the operands in place and keep a block of C in registers: 3 packets x 8 columns with 32
+/// vector registers (AVX-512: about 1.4x Eigen's throughput), 2 packets x 6 columns with 16 and FMA
+/// (AVX2: 1.3-2.1x Eigen's at the App. B shapes on Zen 2, benchmarks/nn/README.md). Rows that do not
+/// fill a packet go to Eigen's product, so any shape is correct on any target; without FMA (the
+/// default x86-64 build, SSE2) Eigen's product is as fast and is used throughout.
 #pragma once
 
 #include <algorithm>
@@ -25,11 +26,27 @@ template <class T>
 struct gemm_traits {
   using packet = typename Eigen::internal::packet_traits<T>::type;
   static constexpr index ps = Eigen::internal::packet_traits<T>::size;
-  // Accumulators 3 x nr, three packets of A and one broadcast must fit the register file.
-  static constexpr int nr = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 8 : 4;
-  // With 16 registers (SSE, AVX2) Eigen's own kernel is 10-20% faster than a 3 x 4 tile, with 32
-  // (AVX-512; also NEON on AArch64, not measured there) the 3 x 8 tile is about 1.4x faster than Eigen's.
-  static constexpr bool prefer_tiles = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
+  static constexpr bool many_registers = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
+#ifdef EIGEN_VECTORIZE_FMA
+  static constexpr bool fma = true;
+#else
+  static constexpr bool fma = false;
+#endif
+  // Accumulators mr x nr, mr packets of A and one broadcast must fit the register file: 24 + 3 + 1 of
+  // 32, or 12 + 2 + 1 of 16. With 16 registers the 2 x 6 tile loads 8 values per 12 FMAs, which
+  // Zen 2's two load ports sustain; a 3 x 4 tile (7 per 12) was no faster than Eigen's 3 x 4 kernel,
+  // because it has the same shape and also pays the pass over B's columns in steps of 4.
+  static constexpr int mr = many_registers ? 3 : 2;
+  static constexpr int nr = many_registers ? 8 : 6;
+  // With 32 registers (AVX-512; also NEON on AArch64, not measured there) the 3 x 8 tile is about 1.4x
+  // Eigen's, with 16 and FMA (AVX2) the 2 x 6 tile 1.3-2.1x; without FMA (SSE2) the products are
+  // load-bound and no tile beats Eigen's.
+  // LANS_GEMM_TILES=0 or 1 overrides the choice (the benchmarks build both to compare them).
+#ifdef LANS_GEMM_TILES
+  static constexpr bool prefer_tiles = LANS_GEMM_TILES != 0;
+#else
+  static constexpr bool prefer_tiles = many_registers || fma;
+#endif
   // Columns of B (and C) per cache block: B's block then stays in L2 while every row block of A
   // passes over it.
   static constexpr index column_block = 256;
@@ -74,16 +91,17 @@ inline void tile_cols(int nr, index depth, const T* a, index lda, const T* b, in
 }
 template <class T, bool NT, bool Acc>
 inline void tile(int mp, int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
-  switch (mp) {
-    case 3:
+  // Only the row blocks the target's tile can hold are instantiated (3 packets would spill on 16).
+  if constexpr (gemm_traits<T>::mr >= 3) {
+    if (mp == 3) {
       tile_cols<T, NT, Acc, 3>(nr, depth, a, lda, b, ldb, c, ldc);
-      break;
-    case 2:
-      tile_cols<T, NT, Acc, 2>(nr, depth, a, lda, b, ldb, c, ldc);
-      break;
-    default:
-      tile_cols<T, NT, Acc, 1>(nr, depth, a, lda, b, ldb, c, ldc);
-      break;
+      return;
+    }
+  }
+  if (mp == 2) {
+    tile_cols<T, NT, Acc, 2>(nr, depth, a, lda, b, ldb, c, ldc);
+  } else {
+    tile_cols<T, NT, Acc, 1>(nr, depth, a, lda, b, ldb, c, ldc);
   }
 }
 
@@ -95,8 +113,8 @@ void gemm_nn_main(index m_main, index n, index k, const T* a, index lda, const T
   constexpr index nr = gemm_traits<T>::nr;
   for (index j0 = 0; j0 < n; j0 += gemm_traits<T>::column_block) {
     const index j1 = std::min(n, j0 + gemm_traits<T>::column_block);
-    for (index i = 0; i < m_main; i += 3 * ps) {
-      const int mp = static_cast<int>(std::min<index>(3, (m_main - i) / ps));
+    for (index i = 0; i < m_main; i += gemm_traits<T>::mr * ps) {
+      const int mp = static_cast<int>(std::min<index>(gemm_traits<T>::mr, (m_main - i) / ps));
       for (index j = j0; j < j1; j += nr) {
         const int cols = static_cast<int>(std::min(nr, j1 - j));
         tile<T, false, Acc>(mp, cols, k, a + i, lda, b + j * ldb, ldb, c + i + j * ldc, ldc);
@@ -114,8 +132,8 @@ void gemm_nt_main(index m_main, index kr, index n, const T* a, index lda, const 
   for (index t0 = 0; t0 < n; t0 += gemm_traits<T>::depth_block) {
     const index nt = std::min(gemm_traits<T>::depth_block, n - t0);
     const bool acc = Acc || t0 > 0;
-    for (index i = 0; i < m_main; i += 3 * ps) {
-      const int mp = static_cast<int>(std::min<index>(3, (m_main - i) / ps));
+    for (index i = 0; i < m_main; i += gemm_traits<T>::mr * ps) {
+      const int mp = static_cast<int>(std::min<index>(gemm_traits<T>::mr, (m_main - i) / ps));
       for (index j = 0; j < kr; j += nr) {
         const int cols = static_cast<int>(std::min(nr, kr - j));
         const T* ai = a + i + t0 * lda;
@@ -213,6 +231,9 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
   tiles_then_eigen<T, true>(c, a, b, accumulate, m_main, n);
 }
 
+// Fewest columns of B for which gemm_at transposes A into the tiles' layout.
+inline constexpr index transpose_min_cols = 64;
+
 /// @brief C = A^T B or C += A^T B; A is k x m (e.g. a weight matrix), B k x n, C m x n.
 ///
 /// A is transposed into a per-thread buffer first (A is small next to B), so that C's rows are
@@ -221,7 +242,9 @@ template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
 void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
              const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
   eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows());
-  if constexpr (!Tiles) {
+  // With few columns (a GRU step's state: 16-32) the transpose of A costs more than the tiles gain:
+  // Eigen's product was 1.1-1.4x faster there on AVX2 (benchmarks/nn/README.md).
+  if (!Tiles || c.cols() < transpose_min_cols) {
     if (accumulate) {
       c.noalias() += a.transpose() * b;
     } else {
