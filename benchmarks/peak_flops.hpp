@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,14 +46,6 @@ using peak_vec = __m512;
 inline peak_vec peak_set1(float x) { return _mm512_set1_ps(x); }
 inline peak_vec peak_fma(peak_vec acc, peak_vec a, peak_vec b) { return _mm512_fmadd_ps(acc, a, b); }
 inline peak_vec peak_add(peak_vec x, peak_vec y) { return _mm512_add_ps(x, y); }
-inline float peak_sum(peak_vec x) {
-  // Through memory, not _mm512_reduce_add_ps: GCC 12's version of that trips -Wuninitialized (PR 105593).
-  alignas(64) float v[16];
-  _mm512_store_ps(v, x);
-  float s = 0;
-  for (float e : v) s += e;
-  return s;
-}
 #elif defined(__AVX2__) && defined(__FMA__)
 constexpr int peak_lanes = 8;
 constexpr const char* peak_isa = "AVX2/FMA (ymm, 8 floats)";
@@ -60,13 +53,6 @@ using peak_vec = __m256;
 inline peak_vec peak_set1(float x) { return _mm256_set1_ps(x); }
 inline peak_vec peak_fma(peak_vec acc, peak_vec a, peak_vec b) { return _mm256_fmadd_ps(acc, a, b); }
 inline peak_vec peak_add(peak_vec x, peak_vec y) { return _mm256_add_ps(x, y); }
-inline float peak_sum(peak_vec x) {
-  alignas(32) float v[8];
-  _mm256_store_ps(v, x);
-  float s = 0;
-  for (float e : v) s += e;
-  return s;
-}
 #elif defined(__SSE2__)
 constexpr int peak_lanes = 4;
 constexpr const char* peak_isa = "SSE2 (xmm, 4 floats, multiply + add: no FMA in this build)";
@@ -74,11 +60,6 @@ using peak_vec = __m128;
 inline peak_vec peak_set1(float x) { return _mm_set1_ps(x); }
 inline peak_vec peak_fma(peak_vec acc, peak_vec a, peak_vec b) { return _mm_add_ps(_mm_mul_ps(acc, a), b); }
 inline peak_vec peak_add(peak_vec x, peak_vec y) { return _mm_add_ps(x, y); }
-inline float peak_sum(peak_vec x) {
-  alignas(16) float v[4];
-  _mm_store_ps(v, x);
-  return v[0] + v[1] + v[2] + v[3];
-}
 #else
 constexpr int peak_lanes = 1;
 constexpr const char* peak_isa = "scalar";
@@ -86,8 +67,18 @@ using peak_vec = float;
 inline peak_vec peak_set1(float x) { return x; }
 inline peak_vec peak_fma(peak_vec acc, peak_vec a, peak_vec b) { return acc * a + b; }
 inline peak_vec peak_add(peak_vec x, peak_vec y) { return x + y; }
-inline float peak_sum(peak_vec x) { return x; }
 #endif
+
+// The lanes' sum, through memory for every width (not _mm512_reduce_add_ps: GCC 12's version of that
+// trips -Wuninitialized, PR 105593).
+static_assert(sizeof(peak_vec) == sizeof(float) * peak_lanes, "a vector is its lanes");
+inline float peak_sum(peak_vec x) {
+  float v[peak_lanes];
+  std::memcpy(v, &x, sizeof v);
+  float s = 0;
+  for (float e : v) s += e;
+  return s;
+}
 
 // `iters` x 2 rounds x 12 chains of acc = acc * a + b. With a = 1 - 2^-20 and b = 2^-20 every chain stays
 // near 1 (no overflow, no denormals). Not inlined, so that objdump shows it by name.
