@@ -3,7 +3,7 @@
 # AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
 # build's learning runs and are not memory-safety checks of other code; so are the Python tools'
 # tests, which run no C++ of their own, and the format check), then, on a CPU with
-# FMA (AVX2 or AVX-512), the neural-network and SAC unit tests (not the slow learning runs) once more in the
+# FMA (AVX2 or AVX-512), the neural-network and agent unit tests (not the slow learning runs) once more in the
 # build the benchmarks use (-march=native register tiles, OpenMP halves), which the default x86-64 build
 # (SSE2, Eigen's products) does not take.
 set -euo pipefail
@@ -25,8 +25,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 if grep -qwE "avx512f|fma" /proc/cpuinfo; then
   cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DLANS_NATIVE=ON -DLANS_OPENMP=ON \
     -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
-  # Not the slow learning runs (the optimised build above ran them): the unit tests of the native kernels.
-  mapfile -t native_tests < <(ctest --test-dir build-native -N -R '^test_(nn|sac)_' -LE 'compile|slow' | awk '/Test +#/ {print $3}')
+  # Not the slow learning runs (the optimised build above ran them): the unit tests of the native kernels,
+  # the networks' and the agent's (the rest of sac/ runs the same products through the agent).
+  native='^test_(nn_|sac_agent$)'
+  mapfile -t native_tests < <(ctest --test-dir build-native -N -R "$native" -LE 'compile|slow' | awk '/Test +#/ {print $3}')
   cmake --build build-native -j "$jobs" --target "${native_tests[@]}"
-  OMP_WAIT_POLICY=passive ctest --test-dir build-native --output-on-failure -j "$jobs" -R '^test_(nn|sac)_' -LE 'compile|slow'
+  OMP_WAIT_POLICY=passive ctest --test-dir build-native --output-on-failure -j "$jobs" -R "$native" -LE 'compile|slow'
 fi
