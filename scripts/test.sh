@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds and runs the whole test suite: an optimised build, then an
-# AddressSanitizer/UBSan build (tests labelled `slow` are skipped there: they are the optimised
-# build's learning runs and are not memory-safety checks of other code; so are the Python tools'
-# tests, which run no C++ of their own, and the format check), then, on a CPU with
-# FMA (AVX2 or AVX-512), the neural-network and agent unit tests (not the slow learning runs) once more in the
-# build the benchmarks use (-march=native register tiles, OpenMP halves), which the default x86-64 build
-# (SSE2, Eigen's products) does not take.
+# Installs dependencies, builds and runs the whole test suite:
+# - an optimised build with GCC, every test;
+# - an AddressSanitizer/UBSan build with clang, skipping the tests labelled `slow` (the optimised build's
+#   learning runs, not memory-safety checks of other code), the Python tools' tests (they run no C++ of
+#   their own) and the format check;
+# - on a CPU with FMA (AVX2 or AVX-512), the neural-network and agent unit tests (not the slow learning
+#   runs) once more in the build the benchmarks use (-march=native register tiles, OpenMP halves), which
+#   the default x86-64 build (SSE2, Eigen's products) does not take.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -16,8 +17,11 @@ cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 # -O1 -g1: line tables are enough for sanitizer reports, and full debug info would double the build.
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DLANS_SANITIZE=ON \
-  -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
+# clang, not GCC: GCC's ASan+UBSan instrumentation of the Eigen-heavy tests takes about 2.4 times as long
+# to compile (UBSan's null, alignment and object-size checks on every inlined accessor), and the suite
+# then also builds with a second compiler.
+cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" \
+  -DLANS_SANITIZE=ON -DLANS_BUILD_BENCHMARKS=OFF -DLANS_BUILD_EXAMPLES=OFF
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|compile|consumer|docs|tools|format"

@@ -1,4 +1,7 @@
 find_package(doctest REQUIRED)
+# CHECK_THROWS(expr) and friends cast expr to void: clang then neither warns about a discarded
+# [[nodiscard]] result nor parses `T(std::numeric_limits<double>::infinity());` as a declaration.
+add_compile_definitions(DOCTEST_CONFIG_VOID_CAST_EXPRESSIONS)
 
 add_library(lans_doctest_main OBJECT doctest_main.cpp)
 target_link_libraries(lans_doctest_main PRIVATE doctest::doctest lans_dev_flags)

@@ -2,5 +2,7 @@
 lans_add_benchmark(bench_nn SOURCES bench_nn.cpp)
 # bench_nn.cpp includes ../peak_flops.hpp, ../ratio_main.hpp and tests/support/allocation_counter.hpp by
 # relative path.
-# GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's AVX-512 packet code.
-target_compile_options(bench_nn PRIVATE -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's AVX-512 packet code.
+  target_compile_options(bench_nn PRIVATE -Wno-maybe-uninitialized)
+endif()

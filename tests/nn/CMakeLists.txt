@@ -24,11 +24,13 @@ lans_add_test(test_nn_detail_gemm SOURCES detail/test_gemm.cpp)
 lans_add_compile_test(test_nn_spec_ko compile_fail_bad_spec.cpp KO REGEX "Spec::gru_hidden must be positive")
 lans_add_compile_test(test_nn_spec_ok compile_ok_spec.cpp OK)
 
-# GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's SIMD packet code.
-foreach(t IN ITEMS dense relu concat sequential gru backbone actor critic adam grad_clip polyak parallel serialize
-               layer_concepts network_concepts grad_mode types umbrella malloc_tuning detail_gemm)
-  target_compile_options(test_nn_${t} PRIVATE -Wno-maybe-uninitialized)
-endforeach()
-# test_actor replaces the global operator new/delete (allocation counting), which GCC 12 flags as
-# mismatched; with -march=native its throwing eigen_assert also exposes an Eigen AVX-512 false positive.
-target_compile_options(test_nn_actor PRIVATE -Wno-mismatched-new-delete -Wno-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's SIMD packet code.
+  foreach(t IN ITEMS dense relu concat sequential gru backbone actor critic adam grad_clip polyak parallel
+                 serialize layer_concepts network_concepts grad_mode types umbrella malloc_tuning detail_gemm)
+    target_compile_options(test_nn_${t} PRIVATE -Wno-maybe-uninitialized)
+  endforeach()
+  # test_actor replaces the global operator new/delete (allocation counting), which GCC 12 flags as
+  # mismatched; with -march=native its throwing eigen_assert also exposes an Eigen AVX-512 false positive.
+  target_compile_options(test_nn_actor PRIVATE -Wno-mismatched-new-delete -Wno-uninitialized)
+endif()

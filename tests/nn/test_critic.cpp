@@ -74,7 +74,9 @@ struct branch_data {
 
 TEST_CASE_TEMPLATE("critic branch with the replayed actions gives forward()'s Q", T, float, double) {
   // Even and odd batches (two halves, one shard), and widths that split the columns on two cores.
-  for (const auto& [B, L] : {std::pair<Eigen::Index, Eigen::Index>{6, 32}, {5, 32}, {3, 4}}) {
+  for (const auto& shape : {std::pair<Eigen::Index, Eigen::Index>{6, 32}, {5, 32}, {3, 4}}) {
+    // Named variables, not a structured binding: CAPTURE's lambda cannot name one before clang 16.
+    const Eigen::Index B = shape.first, L = shape.second;
     critic<T> q(40, 6, 2);
     const branch_data<T> d(40, 6, L * B);
     const row_mask<T> mask = lans_test::test_mask(L, B).template cast<T>();

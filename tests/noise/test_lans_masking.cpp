@@ -163,7 +163,9 @@ TEST_CASE("lans_masking with the history: a masked window is an exact sample of 
       law keys = masked;
       for (const auto& [k, v] : direct) keys[k] += 0;
       int checked = 0;
-      for (const auto& [k, ignored] : keys) {
+      for (const auto& entry : keys) {
+        // Not a structured binding: INFO's lambda cannot name one before clang 16.
+        const auto& k = entry.first;
         const double p1 = masked[k] / double(N), p2 = direct[k] / double(N);
         const double p = 0.5 * (p1 + p2);
         const double se = std::sqrt(std::max(p * (1 - p), 1.0 / N) * 2.0 / N);

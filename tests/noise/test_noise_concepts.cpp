@@ -10,7 +10,8 @@ struct no_name {
   void apply(lans::sequence_batch<S, Sp>&, lans::rng&) const {}
 };
 struct only_double {
-  static constexpr std::string_view name = "d";
+  // Present so that only the float instantiation is missing; never read.
+  [[maybe_unused]] static constexpr std::string_view name = "d";
   template <class Sp>
   void apply(lans::sequence_batch<double, Sp>&, lans::rng&) const {}
 };

@@ -235,9 +235,7 @@ struct config_table {
   /// @brief True when every constant of spec S lies in its field's range (usable in static_assert).
   template <class S>
   [[nodiscard]] static constexpr bool spec_in_range() {
-    bool ok = true;
-    for_each([&](const auto& fd) { ok = ok && fd.in_range(fd.from_spec(std::type_identity<S>{})); });
-    return ok;
+    return first_spec_out_of_range<S>().empty();
   }
 
   /// @brief Name of the first constant of spec S outside its range ("" if none).
@@ -245,7 +243,12 @@ struct config_table {
   [[nodiscard]] static constexpr std::string_view first_spec_out_of_range() {
     std::string_view bad;
     for_each([&](const auto& fd) {
-      if (bad.empty() && !fd.in_range(fd.from_spec(std::type_identity<S>{}))) bad = fd.name;
+      // Only numeric fields have a range; evaluating a string field's default would build a
+      // std::string in a constant expression, which clang 14 refuses with libstdc++ 12.
+      using V = typename std::remove_cvref_t<decltype(fd)>::value_type;
+      if constexpr (std::is_arithmetic_v<V>) {
+        if (bad.empty() && !fd.in_range(fd.from_spec(std::type_identity<S>{}))) bad = fd.name;
+      }
     });
     return bad;
   }
