@@ -160,10 +160,12 @@ TEST_CASE("the acting path performs no heap allocation") {
   const long before = g_new_calls.load();
   Eigen::internal::set_is_malloc_allowed(false);
   float sum = 0;
-  CHECK_NOTHROW(for (Eigen::Index t = 0; t < 100; ++t) {
-    sum += pi.act(obs.col(t), s, g)(0, 0);
-    sum += pi.act_deterministic(obs.col(t), s)(0, 0);
-  });
+  CHECK_NOTHROW([&] {
+    for (Eigen::Index t = 0; t < 100; ++t) {
+      sum += pi.act(obs.col(t), s, g)(0, 0);
+      sum += pi.act_deterministic(obs.col(t), s)(0, 0);
+    }
+  }());
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_new_calls.load();
   CHECK(after == before);
