@@ -160,7 +160,12 @@ enum class time_unit {
   const std::uint64_t m = neg ? 0 - static_cast<std::uint64_t>(ns) : static_cast<std::uint64_t>(ns);
   std::string frac = std::to_string(m % 1000000000u);
   frac.insert(0, 9 - frac.size(), '0');
-  return (neg ? "-" : "") + std::to_string(m / 1000000000u) + "." + frac;
+  // Appended piece by piece: GCC 12 -O2 flags `"-" + std::string&&` with a false -Wrestrict.
+  std::string out = neg ? "-" : "";
+  out += std::to_string(m / 1000000000u);
+  out += '.';
+  out += frac;
+  return out;
 }
 
 /// @brief Timestamped readings grouped by channel, in the order the channels first appear.
@@ -230,7 +235,10 @@ class sensor_log {
   [[nodiscard]] const std::string& source() const noexcept { return source_; }
   /// @brief "source:line" (or the source alone for line 0), the prefix of this log's error messages.
   [[nodiscard]] std::string where(long line) const {
-    return "lans::renewal::sensor_log: " + source_ + (line > 0 ? ":" + std::to_string(line) : "");
+    // Appended, not `":" + std::to_string(line)`: GCC 12 -O2 flags that with a false -Wrestrict.
+    std::string out = "lans::renewal::sensor_log: " + source_;
+    if (line > 0) (out += ':') += std::to_string(line);
+    return out;
   }
 
  private:
