@@ -2,8 +2,8 @@
 #
 # Builds, as part of the default build, one translation unit per header under ROOT matching GLOB. Each
 # unit is nothing but that header included twice, so the build fails on a header that needs an include it
-# does not write (a user who includes only it gets the error), on a missing `#pragma once`, and, with
-# -Werror, on a warning the header raises by itself. The tests' own files include many headers and cannot
+# does not write (a user who includes only it gets the error) and on a missing `#pragma once`; with
+# LANS_WERROR, on a warning the header raises by itself. The tests' own files include many headers and cannot
 # show the first two: an include another header happens to bring in hides the missing one.
 include_guard(GLOBAL)
 
@@ -24,5 +24,4 @@ function(lans_add_header_check target)
   endforeach()
   add_library(${target} OBJECT ${units})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} lans_dev_flags)
-  target_compile_options(${target} PRIVATE -Werror)
 endfunction()

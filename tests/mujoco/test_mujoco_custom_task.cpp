@@ -33,7 +33,9 @@ class swing : public lans_mujoco::mujoco_env<swing, lans::signaled_space<2>, 1> 
  public:
   static constexpr std::string_view name = "swing";
   static constexpr std::array<std::string_view, 1> channel_names{"hinge"};
-  static constexpr std::array<int, 2> gymnasium_index{0, 1};
+  // Not the identity, so that the round trip below sees the permutation.
+  static constexpr std::array<int, 2> gymnasium_index{1, 0};
+  static_assert(lans_mujoco::is_permutation_of_iota(gymnasium_index));
   explicit swing(const std::filesystem::path& xml)
       : mujoco_env(xml, swing_spec::frame_skip, swing_spec::max_episode_steps), hinge_(sim_.joint("hinge")) {}
 
@@ -59,6 +61,10 @@ TEST_CASE("a user task in one small file runs raw and wrapped") {
   auto s = env.reset(g);
   CHECK(std::abs(s[0]) <= 0.1);
   CHECK(s[1] == 0.0);
+  const auto o = lans_mujoco::to_gymnasium<swing>(s);
+  CHECK(o[0] == s[1]);
+  CHECK(o[1] == s[0]);
+  CHECK(lans_mujoco::from_gymnasium<swing>(o) == s);
   int steps = 0;
   for (;;) {
     auto r = env.step(swing::action_type::Constant(0.3));
