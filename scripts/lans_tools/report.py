@@ -22,6 +22,9 @@ Rules:
   probability of improvement P(LANS > GRU+SAC) over all seed pairs, ties counting one half (rliable's
   definition), with its bootstrap interval; the same for the best return a run reached (the largest
   evaluation after the untrained one).
+* Against the paper's ordering (agreement.csv, in table1.md): per task, the final return's LANS − GRU+SAC
+  beside the paper's Table 1 difference: the same or the opposite sign (or a tie in the paper), and
+  whether our seeds decide the sign (at least two a side and a 95% interval without 0).
 * A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
   metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
@@ -51,6 +54,11 @@ TABLE_COLUMNS = ["task", "method", "setting", "seeds", "seeds_planned", "seed_li
 COMPARISON_COLUMNS = ["task", "measure", "lans_seeds", "gru_sac_seeds", "lans_mean", "gru_sac_mean",
                       "difference", "difference_ci95_low", "difference_ci95_high", "p_improvement",
                       "p_improvement_ci95_low", "p_improvement_ci95_high"]
+AGREEMENT_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "paper_lans", "paper_gru_sac", "paper_difference",
+                     "difference", "difference_ci95_low", "difference_ci95_high", "sign", "decided", "verdict"]
+# Below this many seeds on either side the bootstrap interval of a difference is no evidence: with one
+# seed a side it is a single point, whatever the methods' spread.
+MIN_SEEDS_TO_DECIDE = 2
 # The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
 METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
@@ -168,6 +176,57 @@ def comparison_rows(c: Collected) -> list[dict]:
     return rows
 
 
+def sign(x: float) -> int:
+    """-1, 0 or +1."""
+    return (x > 0) - (x < 0)
+
+
+def agreement_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
+    """Per task, the final return's LANS − GRU+SAC against the paper's Table 1: whether the signs agree
+    and whether our seeds decide the sign (at least MIN_SEEDS_TO_DECIDE a side and a 95% interval that
+    leaves out 0)."""
+    ref = paper.table1() if ref is None else ref
+    rows = []
+    for r in comparison:
+        if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
+            continue
+        pl, pg = ref[(r["task"], "lans")][0], ref[(r["task"], "gru_sac")][0]
+        theirs = sign(pl - pg)
+        lo, hi = r["difference_ci95_low"], r["difference_ci95_high"]
+        enough = min(r["lans_seeds"], r["gru_sac_seeds"]) >= MIN_SEEDS_TO_DECIDE
+        decided = enough and (lo > 0 or hi < 0)
+        ours = sign(r["difference"])
+        if theirs == 0:
+            agreement = "paper_tie"
+            verdict = ("the paper has a tie; ours decides for " + ("LANS" if ours > 0 else "GRU+SAC")
+                       if decided else "the paper has a tie; ours does not decide")
+        else:
+            agreement = "same" if ours == theirs else "opposite"
+            verdict = {("same", True): "agrees, and our seeds decide it",
+                       ("opposite", True): "disagrees, and our seeds decide it",
+                       ("same", False): "the same sign, not decided by our seeds",
+                       ("opposite", False): "the opposite sign, not decided by our seeds"}[(agreement, decided)]
+        if not enough:
+            verdict += f" (fewer than {MIN_SEEDS_TO_DECIDE} seeds a side)"
+        rows.append({"task": r["task"], "lans_seeds": r["lans_seeds"], "gru_sac_seeds": r["gru_sac_seeds"],
+                     "paper_lans": pl, "paper_gru_sac": pg, "paper_difference": pl - pg,
+                     "difference": r["difference"], "difference_ci95_low": lo, "difference_ci95_high": hi,
+                     "sign": agreement, "decided": decided, "verdict": verdict})
+    return rows
+
+
+def agreement_markdown(rows: list[dict]) -> list[str]:
+    """The table of our LANS − GRU+SAC against the paper's."""
+    lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC at 400M frames | paper: LANS − GRU+SAC "
+             "| ours: LANS − GRU+SAC [95% CI] | against the paper |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {paper.task_label(r['task'])} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
+                     f"| {fmt(r['paper_lans'], 1)}, {fmt(r['paper_gru_sac'], 1)} | {fmt(r['paper_difference'], 1)} "
+                     f"| {fmt(r['difference'], 1)} [{fmt(r['difference_ci95_low'], 1)}, "
+                     f"{fmt(r['difference_ci95_high'], 1)}] | {r['verdict']} |")
+    return lines
+
+
 def comparison_markdown(rows: list[dict]) -> list[str]:
     """The LANS vs GRU+SAC table."""
     lines = ["| task | return | seeds (LANS / GRU+SAC) | LANS − GRU+SAC | 95% CI | P(LANS > GRU+SAC) | 95% CI |",
@@ -213,6 +272,15 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                   "the same bootstrap's interval. With three seeds a side there are nine pairs: P = 1 means every "
                   "LANS seed beat every GRU+SAC seed, which three seeds can show; an interval that reaches 0.5 "
                   "means they cannot tell the methods apart. [comparison.csv](comparison.csv)\n")
+        agreement = agreement_rows(comparison)
+        if agreement:
+            write_csv(out / "agreement.csv", AGREEMENT_COLUMNS, agreement)
+            notes += ("\n## Against the paper's ordering\n\n" + "\n".join(agreement_markdown(agreement)) +
+                      "\n\nThe final return's LANS − GRU+SAC beside the paper's (Table 1, five runs at 400M "
+                      "frames; ours at the learning frames of the table above). Our seeds decide the sign when each "
+                      f"method has at least {MIN_SEEDS_TO_DECIDE} of them and the difference's 95% interval "
+                      "leaves out 0. Below the paper's budget, agreeing in sign is the most this table can show, "
+                      "not agreeing in size. [agreement.csv](agreement.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
 

@@ -1,11 +1,13 @@
 """lans-report on synthetic run directories: Table 1 and Fig. 3 numbers against a recomputation with
 the standard library, the pictures, and incomplete / corrupt / excluded runs being reported."""
 
+import csv
 import math
 import pathlib
 import random
 import re
 import statistics
+import sys
 import tempfile
 import unittest
 
@@ -198,6 +200,54 @@ class SyntheticReport(unittest.TestCase):
         text = (self.out / "table1.md").read_text()
         self.assertIn("## LANS vs GRU+SAC", text)
         self.assertIn("| Async-Hopper | best | 5 / 5 |", text)
+
+    def test_against_the_papers_ordering(self):
+        with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
+            paper = {(r["task"], r["method"]): float(r["mean"])
+                     for r in csv.DictReader(line for line in f if not line.startswith("#"))}
+        comparison = {r["task"]: r for r in synth.read_csv(self.out / "comparison.csv") if r["measure"] == "final"}
+        rows = synth.read_csv(self.out / "agreement.csv")
+        self.assertEqual([r["task"] for r in rows], sorted(TASKS))
+        for row in rows:
+            task = row["task"]
+            theirs = paper[(task, "lans")] - paper[(task, "gru_sac")]
+            self.assertAlmostEqual(float(row["paper_difference"]), theirs, delta=1e-9)
+            ours = comparison[task]
+            self.assertEqual(row["difference"], ours["difference"])
+            lo, hi = float(ours["difference_ci95_low"]), float(ours["difference_ci95_high"])
+            self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side: the interval decides
+            same = (float(ours["difference"]) > 0) == (theirs > 0)
+            self.assertEqual(row["sign"], "same" if same else "opposite")
+        text = (self.out / "table1.md").read_text()
+        self.assertIn("## Against the paper's ordering", text)
+        self.assertIn("| Async-Hopper | 5 / 5 | 1,400.0, 2,100.0 | -700.0 |", text)
+
+    def test_agreement_needs_seeds_and_an_interval_without_zero(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import report
+
+        ref = {("a", "lans"): (10.0, 1.0), ("a", "gru_sac"): (5.0, 1.0),
+               ("t", "lans"): (3.0, 1.0), ("t", "gru_sac"): (3.0, 1.0)}
+
+        def row(task, n, diff, lo, hi, measure="final"):
+            return {"task": task, "measure": measure, "lans_seeds": n, "gru_sac_seeds": n, "difference": diff,
+                    "difference_ci95_low": lo, "difference_ci95_high": hi}
+
+        cases = [(row("a", 3, 4.0, 1.0, 7.0), "same", True, "agrees, and our seeds decide it"),
+                 (row("a", 3, -4.0, -7.0, -1.0), "opposite", True, "disagrees, and our seeds decide it"),
+                 (row("a", 3, 2.0, -1.0, 5.0), "same", False, "the same sign, not decided by our seeds"),
+                 (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, "the opposite sign, not decided by our seeds"),
+                 # One seed a side: the bootstrap interval is the point itself, which decides nothing.
+                 (row("a", 1, -4.0, -4.0, -4.0), "opposite", False,
+                  "the opposite sign, not decided by our seeds (fewer than 2 seeds a side)"),
+                 (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True, "the paper has a tie; ours decides for LANS"),
+                 (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, "the paper has a tie; ours does not decide")]
+        for given, sign, decided, verdict in cases:
+            (got,) = report.agreement_rows([given, dict(given, measure="best")], ref)
+            self.assertEqual((got["sign"], got["decided"], got["verdict"]), (sign, decided, verdict), given)
+            self.assertEqual(got["paper_difference"], ref[(given["task"], "lans")][0] - ref[(given["task"], "gru_sac")][0])
+        # A task the paper's table does not have gets no row.
+        self.assertEqual(report.agreement_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
 
     def test_overview_normalised_per_task(self):
         rows = synth.read_csv(self.out / "overview.csv")
