@@ -3,11 +3,12 @@
 //
 // * FLOP counts per pass from the App. B shapes (embedding 32, GRU 128, MLP 256, 256; 2 FLOPs per
 //   multiply-add; matrix products only: biases, activations and the GRU's gate arithmetic are not counted).
-// * replayed_step_passes: lans::sac::agent::update (include/lans/sac/agent.hpp, critic_memory = replayed)
-//   call for call through the public lans::nn API, with a clock between the passes. Where the agent runs
-//   a critic's forward, backward and Adam in one parallel region, the replica runs three (one per pass),
-//   so that each can be timed; bench_sac_update reports the replica's total against agent::update's in
-//   the same run, the price of those extra joins.
+// * replayed_step_passes: lans::sac::agent::update (include/lans/sac/agent.hpp, critic_memory = replayed,
+//   the default spec's constants) call for call through the public lans::nn API, with a clock between the
+//   passes; benchmarks/sac/check_sac_passes.cpp checks that it computes the agent's parameters to the bit.
+//   Where the agent runs a critic's forward, backward and Adam in one parallel region, the replica runs three
+//   (one per pass), so that each can be timed; bench_sac_update reports the replica's total against
+//   agent::update's in the same run, the price of those extra joins.
 // * gru_recurrence: the serial part alone, the 64 dependent W_hh products (with the gate arithmetic
 //   between them) of one half batch (B/2 = 16 columns), forward and BPTT.
 #pragma once
@@ -23,6 +24,7 @@
 #include "../peak_flops.hpp"
 #include "lans/nn/detail/gemm.hpp"
 #include "lans/nn/nn.hpp"
+#include "lans/sac/sac_spec.hpp"
 
 namespace lans_bench {
 
@@ -114,12 +116,15 @@ inline double step_serial_flops(double frames) {
 // The replayed step of lans::sac::agent::update, pass by pass (see the top of this file).
 struct replayed_step_passes {
   using clock = std::chrono::steady_clock;
+  using spec = lans::sac::default_spec;
+  static constexpr adam_config adam_cfg{spec::lr, 0.9, 0.999, 1e-8, spec::max_grad_norm};
   Eigen::Index B;
   actor<float> pi;
   critic<float> q1, q2, q1t, q2t;
   adam<float> pi_opt, q1_opt, q2_opt;
-  adam<float> alpha_opt{lans::nn::index{1}};
-  vector<float> log_alpha_v = vector<float>::Zero(1), d_log_alpha = vector<float>::Zero(1);
+  adam<float> alpha_opt{lans::nn::index{1}, adam_config{spec::lr, 0.9, 0.999, 1e-8, 0.0}};
+  vector<float> log_alpha_v = vector<float>::Constant(1, static_cast<float>(std::log(spec::initial_alpha)));
+  vector<float> d_log_alpha = vector<float>::Zero(1);
   lans::rng gen{3};
   matrix<float> obs, actions;
   Eigen::Array<float, 1, Eigen::Dynamic> rewards, terminated, mask;
@@ -135,9 +140,9 @@ struct replayed_step_passes {
         q2(obs_dim, act_dim, 9),
         q1t(q1),
         q2t(q2),
-        pi_opt(pi),
-        q1_opt(q1),
-        q2_opt(q2) {
+        pi_opt(pi, adam_cfg),
+        q1_opt(q1, adam_cfg),
+        q2_opt(q2, adam_cfg) {
     const Eigen::Index n = batch * len;
     lans::rng g(1);
     obs.resize(obs_dim, n);
@@ -178,7 +183,8 @@ struct replayed_step_passes {
     for (Eigen::Index c = 0; c + B < n; ++c) {
       if (mask(c) == 0.f) continue;
       const float soft = std::min(qt1(c + B), qt2(c + B)) - alpha * logp(c + B);
-      y(c) = 5.0f * rewards(c) + 0.99f * (1.f - terminated(c)) * soft;
+      y(c) = static_cast<float>(spec::reward_scale) * rewards(c) +
+             static_cast<float>(spec::gamma) * (1.f - terminated(c)) * soft;
     }
     lap(p_rest);
     auto fwd = [&](critic<float>& q, row_vector<float>& dq) {
@@ -222,8 +228,8 @@ struct replayed_step_passes {
     lap(p_actor_adam);
     d_log_alpha[0] = static_cast<float>(-(logp_sum / valid - static_cast<double>(actions.rows())));
     alpha_opt.step(log_alpha_v, d_log_alpha);
-    polyak_update(q1t, q1, 5e-3f);
-    polyak_update(q2t, q2, 5e-3f);
+    polyak_update(q1t, q1, static_cast<float>(spec::tau));
+    polyak_update(q2t, q2, static_cast<float>(spec::tau));
     lap(p_rest);
   }
 

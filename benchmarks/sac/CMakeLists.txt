@@ -15,3 +15,10 @@ if(LANS_BUILD_MUJOCO)
   lans_add_benchmark(bench_checkpoint SOURCES bench_checkpoint.cpp LIBS lans_mujoco)
   target_include_directories(bench_checkpoint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 endif()
+
+# A test, not a benchmark: the pass-by-pass replica in nn/sac_passes.hpp computes agent::update's step.
+if(LANS_BUILD_TESTS)
+  find_package(doctest REQUIRED)  # imported targets are local to the folder that finds them
+  lans_add_test(check_sac_passes SOURCES check_sac_passes.cpp LIBS benchmark::benchmark)
+  target_include_directories(check_sac_passes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+endif()
