@@ -5,6 +5,8 @@ so that the README cannot drift from the data it reports."""
 import pathlib
 import re
 import statistics
+import sys
+import tempfile
 import unittest
 
 import synth
@@ -142,3 +144,17 @@ class Table1Section(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class QuickStartSection(unittest.TestCase):
+    def test_table_has_the_columns_main_sh_prints(self):
+        # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
+        # header must be the one lans-report writes today.
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import report
+
+        with tempfile.TemporaryDirectory() as tmp:
+            header = report.write_table([], pathlib.Path(tmp)).splitlines()[0]
+        text = section("## Quick start")
+        shown = next(line for line in text.splitlines() if line.startswith("| task | method |"))
+        self.assertEqual(shown, header)
