@@ -142,10 +142,6 @@ class Table1Section(unittest.TestCase):
         self.assertEqual(status.count("| done |"), len(done))
 
 
-if __name__ == "__main__":
-    unittest.main()
-
-
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):
         # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
@@ -158,3 +154,7 @@ class QuickStartSection(unittest.TestCase):
         text = section("## Quick start")
         shown = next(line for line in text.splitlines() if line.startswith("| task | method |"))
         self.assertEqual(shown, header)
+
+
+if __name__ == "__main__":
+    unittest.main()
