@@ -1,10 +1,11 @@
 # lans_add_header_check(<target> ROOT <include dir> GLOB <pattern relative to ROOT> LIBS <targets...>)
 #
-# Builds, as part of the default build, one translation unit per header under ROOT matching GLOB. Each
-# unit is nothing but that header included twice, so the build fails on a header that needs an include it
-# does not write (a user who includes only it gets the error) and on a missing `#pragma once`; with
-# LANS_WERROR, on a warning the header raises by itself. The tests' own files include many headers and cannot
-# show the first two: an include another header happens to bring in hides the missing one.
+# Builds, as part of the default build, one translation unit per header under ROOT matching GLOB (in
+# every subfolder). Each unit is nothing but that header included twice, so the build fails on a header
+# that needs an include it does not write (a user who includes only it gets the error) and on a missing
+# `#pragma once`; with LANS_WERROR, on a warning the header raises by itself. The tests' own files
+# include many headers and cannot show the first two: an include another header brings in hides the
+# missing one.
 include_guard(GLOBAL)
 
 function(lans_add_header_check target)
