@@ -53,6 +53,40 @@ def status_rows(sweep: Sweep) -> list[dict]:
     return rows
 
 
+def remaining_estimate(sweep: Sweep, rows: list[dict]) -> str:
+    """A sentence on the training time the unfinished cells still need, at the mean train wall time of the
+    finished ones, in all and phase by phase (the file's `phases`); "" while no cell is finished. A
+    started cell counts for the share of its rollouts still to run."""
+    finished = [r for r in rows if r["state"] in (COMMITTED, rundir.DONE)]
+    walls = [r["run"].last["wall_time_s"] for r in finished if r["run"] is not None and r["run"].last]
+    if not walls:
+        return ""
+    per_cell = sum(walls) / len(walls)
+    by_cell = {c.name: c for c in sweep.cells}
+
+    def left(r) -> float:
+        if r["state"] in (COMMITTED, rundir.DONE):
+            return 0.0
+        last = r["run"].last if r["run"] is not None else None
+        if not last or not r["run"].config:
+            return 1.0
+        return max(0.0, 1.0 - float(last["rollouts"]) / float(r["run"].config["rollouts"]))
+
+    def part(label: str, methods) -> str:
+        mine = [r for r in rows if by_cell[r["cell"]].method in methods]
+        cells = sum(1 for r in mine if left(r) > 0)
+        return f"{label}: {cells} cells, {sum(left(r) for r in mine) * per_cell / 3600:.1f} cell-hours"
+
+    phases = sweep.phases or ()
+    parts = [part("in all", {c.method for c in sweep.cells})]
+    parts += [part(f"phase {k} ({', '.join(p)})", set(p)) for k, p in enumerate(phases, 1)]
+    whose = f"{len(walls)} finished cell's" if len(walls) == 1 else f"{len(walls)} finished cells'"
+    return (f"Left to train, at the {whose} mean train wall time of "
+            f"{cellrun.format_duration(per_cell)} a cell (a started cell counting for the rollouts it has "
+            f"left): {'; '.join(parts)}. Cells run side by side share the machine: N at a time take about "
+            "1/N of those hours.")
+
+
 def write_status(sweep: Sweep, running: dict[str, str] | None = None) -> None:
     """RESULTS/status.md: every cell with its state (done / running / partial / not started / failed),
     the rollouts reached, its final return and its training wall time. `running`: cell -> step."""
@@ -82,6 +116,9 @@ def write_status(sweep: Sweep, running: dict[str, str] | None = None) -> None:
             f"{len(rows)} cells, {summary}. Cells run in the order below; a cell is done when its results "
             "(config, metrics, robustness, diagnostics) are in `runs/`. Train wall time: metrics.csv's last "
             "`wall_time_s` (the training run, evaluation and diagnosis not included).", ""]
+    estimate = remaining_estimate(sweep, rows)
+    if estimate:
+        head += [estimate, ""]
     sweep.results.mkdir(parents=True, exist_ok=True)
     tmp = sweep.results / "status.md.tmp"
     tmp.write_text("\n".join(head + lines) + "\n")

@@ -137,6 +137,7 @@ class Sweep:
     diagnose: Diagnose | None
     slurm: SlurmSettings
     results: pathlib.Path | None = None
+    phases: tuple[tuple[str, ...], ...] | None = None  # the file's `phases`, when it has them
 
 
 def _num(x) -> str:
@@ -290,7 +291,8 @@ def load(path, root_override=None) -> Sweep:
         cells = [cell(t, m, s) for phase in phases for s in seeds for t in per_task for m in phase]
 
     return Sweep(path, name, root, tuple(cells), _evaluate(top.sub("evaluate")),
-                 _diagnose(top.sub("diagnose")), _slurm(top.sub("slurm")), results)
+                 _diagnose(top.sub("diagnose")), _slurm(top.sub("slurm")), results,
+                 tuple(tuple(p) for p in phases) if phases is not None else None)
 
 
 def _phases(top: _Reader, methods: list[str]) -> list[list[str]] | None:

@@ -141,6 +141,23 @@ class Table1Section(unittest.TestCase):
         status = (TABLE1 / "status.md").read_text()
         self.assertEqual(status.count("| done |"), len(done))
 
+    def test_hours_left_are_status_md_s(self):
+        # The README's hours are status.md's cell-hours shared by the cells table1.sh runs side by side.
+        text = " ".join(section("## Table 1 at 6% of the paper's budget").split())
+        status = (TABLE1 / "status.md").read_text()
+        parallel = int(re.search(r"LANS_TABLE1_PARALLEL:-(\d+)",
+                                 (synth.SOURCE / "scripts/studies/table1.sh").read_text()).group(1))
+        est = re.search(r"in all: (\d+) cells, ([\d.]+) cell-hours; phase 1 \([^)]*\): \d+ cells, ([\d.]+) "
+                        r"cell-hours", status)
+        self.assertIsNotNone(est, "status.md must estimate the time left")
+        said = re.search(r"the (\d+) remaining cells need about ([\d.]+) hours of the machine, phase 1 \([^)]*\) "
+                         r"about ([\d.]+) of them", text)
+        self.assertIsNotNone(said, "the section must say how many hours are left")
+        self.assertEqual(int(said.group(1)), int(est.group(1)))
+        # The README rounds (to whole hours, or to a half below ten).
+        self.assertAlmostEqual(float(said.group(2)), float(est.group(2)) / parallel, delta=0.5)
+        self.assertAlmostEqual(float(said.group(3)), float(est.group(3)) / parallel, delta=0.5)
+
 
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):

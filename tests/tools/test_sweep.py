@@ -227,6 +227,28 @@ class SweepFiles(unittest.TestCase):
         self.assertIn("| 1 | async-hopper/lans/seed-1 | conflict |", status)
         self.assertIn("8 cells", status)
 
+    def test_status_md_estimates_the_time_left(self):
+        results = self.dir / "results"
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", "")
+                               .replace('renewal = "gamma"', f'renewal = "gamma"\nresults = "{results}"\n'
+                                        'phases = [["lans"], ["gru_sac"]]'))
+        done = results / "runs/async-hopper/lans/seed-1"
+        synth.write_run(done, env="async-hopper", seed=1, rollouts=8,
+                        extra={"lans_c": "0.10000000000000001", "grad_steps_per_rollout": 10})
+        lines = (done / "metrics.csv").read_text().splitlines()
+        lines[-1] = lines[-1].rsplit(",", 1)[0] + ",7200"  # two hours of training
+        (done / "metrics.csv").write_text("\n".join(lines) + "\n")
+        # Started, at rollout 6 of 8: a quarter of a cell left.
+        synth.write_run(self.root / "point-mass/lans/seed-1", env="point-mass", seed=1, rollouts=8, finished=False)
+        r = synth.run([synth.SWEEP, "collect", str(path)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        status = (results / "status.md").read_text()
+        # Eight cells, one finished in 2 h: 6 untouched cells and a quarter are 12.5 cell-hours; lans has two
+        # untouched and the quarter (4.5), gru_sac four (8.0).
+        self.assertIn("at the 1 finished cell's mean train wall time of 2h00m a cell", status)
+        self.assertIn("in all: 7 cells, 12.5 cell-hours; phase 1 (lans): 3 cells, 4.5 cell-hours; "
+                      "phase 2 (gru_sac): 4 cells, 8.0 cell-hours.", status)
+
     def test_root_override_and_help(self):
         path = self.sweep_file(GOOD)
         other = self.dir / "elsewhere"
