@@ -31,15 +31,18 @@ TEST_CASE("the pass-by-pass replica takes agent::update's replayed step, paramet
   lans::rng g(3);
   REQUIRE(first_difference(agent.actor().params(), replica.pi.params()) == -1);
   REQUIRE(first_difference(agent.critic1().params(), replica.q1.params()) == -1);
+  REQUIRE(first_difference(agent.critic2().params(), replica.q2.params()) == -1);
 
-  // Three steps: from the second on, the actor's step reads both critics and, through the targets y, the
-  // Polyak targets, so a difference in any network shows in the actor's parameters.
+  // Three steps, every network compared: a difference is reported with the network it is in.
   for (int step = 1; step <= 3; ++step) {
     CAPTURE(step);
     agent.update(replica.obs, replica.actions, replica.rewards, replica.terminated, replica.mask, batch, g);
     replica.step();
     CHECK(first_difference(agent.actor().params(), replica.pi.params()) == -1);
     CHECK(first_difference(agent.critic1().params(), replica.q1.params()) == -1);
+    CHECK(first_difference(agent.critic2().params(), replica.q2.params()) == -1);
+    CHECK(first_difference(agent.target_critic1().params(), replica.q1t.params()) == -1);
+    CHECK(first_difference(agent.target_critic2().params(), replica.q2t.params()) == -1);
     CHECK(agent.alpha() == std::exp(static_cast<double>(replica.log_alpha_v[0])));
   }
   // The steps moved the parameters (so the equality above is not that of two untouched networks).

@@ -207,6 +207,27 @@ TEST_CASE("agent: same seed, same updates; a fixed regression target is learnt")
   CHECK(a.actor().params() == b.actor().params());
 }
 
+TEST_CASE("agent: the target critics start as the critics and move a step tau towards them (Polyak)") {
+  fixture f;
+  const auto cfg = lans::sac::train_config::from_spec<tiny>();
+  lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, cfg);
+  CHECK(a.target_critic1().params() == a.critic1().params());
+  CHECK(a.target_critic2().params() == a.critic2().params());
+  CHECK(a.critic1().params() != a.critic2().params());  // seeded 4 and 5
+  const lans::nn::vector<float> q1 = a.critic1().params(), q2 = a.critic2().params();
+  lans::rng g(6);
+  (void)a.update(f.obs, f.actions, f.rewards, f.terminated, f.mask, f.B, g);
+  const auto tau = static_cast<float>(cfg.tau);
+  const lans::nn::vector<float> want1 = (1 - tau) * q1 + tau * a.critic1().params(),
+                                want2 = (1 - tau) * q2 + tau * a.critic2().params();
+  // One float rounding per coordinate apart at most (polyak_update may order the terms otherwise).
+  CHECK((a.target_critic1().params() - want1).cwiseAbs().maxCoeff() <=
+        1e-6f * (1 + want1.cwiseAbs().maxCoeff()));
+  CHECK((a.target_critic2().params() - want2).cwiseAbs().maxCoeff() <=
+        1e-6f * (1 + want2.cwiseAbs().maxCoeff()));
+  CHECK(a.target_critic1().params() != a.critic1().params());
+}
+
 TEST_CASE("agent: masked columns do not influence the update") {
   fixture f;
   const auto cfg = lans::sac::train_config::from_spec<tiny>();

@@ -175,6 +175,12 @@ class agent {
   [[nodiscard]] const input_layout& layout() const noexcept { return layout_; }
   /// @brief The first critic.
   [[nodiscard]] const critic_type& critic1() const noexcept { return q1_; }
+  /// @brief The second critic.
+  [[nodiscard]] const critic_type& critic2() const noexcept { return q2_; }
+  /// @brief The Polyak target of the first critic.
+  [[nodiscard]] const critic_type& target_critic1() const noexcept { return q1_target_; }
+  /// @brief The Polyak target of the second critic.
+  [[nodiscard]] const critic_type& target_critic2() const noexcept { return q2_target_; }
   /// @brief Current α.
   [[nodiscard]] double alpha() const { return std::exp(static_cast<double>(log_alpha_[0])); }
 
