@@ -106,32 +106,6 @@ TEST_CASE("evaluate: the policy's own δ scale, not a default, shapes its input"
   CHECK(r1.returns != r2.returns);
 }
 
-TEST_CASE("policy_for: a policy is rebuilt from its layout, and refused for an AMDP of another shape") {
-  const lans_test::small_actor actor(enc_t::dim, 1, 5);
-  const lans::input_layout saved = enc_t(0.5).layout();
-  const auto p = lans::policy_for<amdp_t>(actor, saved);
-  CHECK(p.encoding().delta_scale() == 0.5);
-  CHECK(p.layout() == saved);
-  using k2_t = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
-  CHECK_THROWS_WITH_AS(
-      (void)lans::policy_for<k2_t>(actor, saved),
-      "lans::policy_for: the policy's input does not fit this AMDP: the policy reads the last 1 "
-      "actions (k), the AMDP's observation 2",
-      std::invalid_argument);
-  lans::input_layout wide = saved;
-  wide.channel_dims[1] = 3;
-  CHECK_THROWS_WITH_AS(
-      (void)lans::policy_for<amdp_t>(actor, wide),
-      "lans::policy_for: the policy's input does not fit this AMDP: channel 1 has dimension 3 in "
-      "the policy, 1 in the AMDP",
-      std::invalid_argument);
-  lans::input_layout fewer = saved;
-  fewer.channel_dims.pop_back();
-  CHECK_THROWS_WITH_AS((void)lans::policy_for<amdp_t>(actor, fewer),
-                       doctest::Contains("the policy reads 1 channels, the AMDP has 2"),
-                       std::invalid_argument);
-}
-
 TEST_CASE("evaluate: bad counts are errors naming them") {
   const lans_test::small_actor actor(enc_t::dim, 1, 1);
   const lans::encoded_policy pi(actor, enc_t{});

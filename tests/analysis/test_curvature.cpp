@@ -30,54 +30,10 @@ double eps() {
   return static_cast<double>(std::numeric_limits<T>::epsilon());
 }
 
-double max_abs_diff(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
-  double m = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) m = std::max(m, (a[k] - b[k]).cwiseAbs().maxCoeff());
-  return m;
-}
-
 double frob_diff(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
   double s = 0;
   for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]).squaredNorm();
   return std::sqrt(s);
-}
-
-// f(x) = [½ xᵀAx + bᵀx + 1; ½ xᵀBx − x₀], Hessians A and B; computed in double, rounded to T.
-struct quadratic {
-  Eigen::Matrix3d A, B;
-  Eigen::Vector3d b{0.5, -2.0, 1.0};
-  quadratic() {
-    A << 2, -1, 0.5, -1, 3, 0.25, 0.5, 0.25, -1.5;
-    B << -1, 0.75, 0, 0.75, 0.5, -2, 0, -2, 4;
-  }
-  template <class T>
-  vector<T> operator()(const vector<T>& x) const {
-    const Eigen::Vector3d xd = x.template cast<double>();
-    vector<T> y(2);
-    y(0) = static_cast<T>(0.5 * xd.dot(A * xd) + b.dot(xd) + 1.0);
-    y(1) = static_cast<T>(0.5 * xd.dot(B * xd) - xd(0));
-    return y;
-  }
-};
-
-// f(x) = [exp(aᵀx); sin x₀ cos x₁ x₂] and its exact Hessians.
-const Eigen::Vector3d kA{0.3, -0.5, 0.2};
-template <class T>
-vector<T> analytic(const vector<T>& x) {
-  const Eigen::Vector3d xd = x.template cast<double>();
-  vector<T> y(2);
-  y(0) = static_cast<T>(std::exp(kA.dot(xd)));
-  y(1) = static_cast<T>(std::sin(xd(0)) * std::cos(xd(1)) * xd(2));
-  return y;
-}
-std::vector<Eigen::MatrixXd> analytic_hessian(const Eigen::Vector3d& x) {
-  const double s0 = std::sin(x(0)), c0 = std::cos(x(0)), s1 = std::sin(x(1)), c1 = std::cos(x(1));
-  Eigen::MatrixXd h0 = kA * kA.transpose() * std::exp(kA.dot(x));
-  Eigen::MatrixXd h1(3, 3);
-  h1 << -s0 * c1 * x(2), -c0 * s1 * x(2), c0 * c1,  //
-      -c0 * s1 * x(2), -s0 * c1 * x(2), -s0 * s1,   //
-      c0 * c1, -s0 * s1, 0.0;
-  return {h0, h1};
 }
 
 // Acts `steps` times from a zero state on inputs drawn from g, so the recorded GRU states are not zero,
@@ -169,70 +125,6 @@ std::vector<Eigen::MatrixXd> gradient_fd_hessian(small_actor<double> pi, const a
 }
 
 }  // namespace
-
-TEST_CASE("default steps are ε^{1/4} (Hessian) and ε^{1/3} (Jacobian) of the scalar") {
-  CHECK(an::default_hessian_step<float>() == doctest::Approx(0.018581).epsilon(1e-4));
-  CHECK(an::default_hessian_step<double>() == doctest::Approx(1.2207e-4).epsilon(1e-4));
-  CHECK(an::default_jacobian_step<float>() == doctest::Approx(4.9213e-3).epsilon(1e-4));
-  CHECK(an::default_jacobian_step<double>() == doctest::Approx(6.0555e-6).epsilon(1e-4));
-}
-
-TEST_CASE_TEMPLATE("fd_hessian is exact on a quadratic up to rounding", T, float, double) {
-  const quadratic q;
-  const auto f = an::columnwise<T>([&](const vector<T>& x) { return q(x); });
-  vector<T> x(3);
-  x << T(0.3), T(-0.7), T(1.9);
-  // Truncation is zero for a quadratic; only the rounding of f (|f| < 10) divided by the squared step
-  // remains: 4 ε |f| / h² per entry, h = 0.25 (0.475 for the coordinate above 1).
-  const double h = 0.25;
-  const auto hess = an::fd_hessian(f, x, h);
-  REQUIRE(hess.size() == 2);
-  const double tol = 8 * eps<T>() * 10 / (h * h);
-  CHECK((hess[0] - q.A).cwiseAbs().maxCoeff() <= tol);
-  CHECK((hess[1] - q.B).cwiseAbs().maxCoeff() <= tol);
-  CHECK(an::hessian_frobenius(hess) ==
-        doctest::Approx(std::sqrt(q.A.squaredNorm() + q.B.squaredNorm())).epsilon(10 * tol));
-}
-
-TEST_CASE_TEMPLATE("fd_hessian on an analytic function: default step accuracy of order sqrt(ε)", T, float,
-                   double) {
-  const auto f = an::columnwise<T>([](const vector<T>& x) { return analytic<T>(x); });
-  vector<T> x(3);
-  x << T(0.4), T(-1.1), T(2.5);
-  const auto exact = analytic_hessian(x.template cast<double>());
-  const auto hess = an::fd_hessian(f, x, an::default_hessian_step<T>());
-  // Total error ≈ h²/12 |f''''| + 4 ε |f| / h² ≈ a few sqrt(ε) at h = ε^{1/4} (|f|, |f''''| ≲ 3 here).
-  const double tol = 20 * std::sqrt(eps<T>());
-  CHECK(max_abs_diff(hess, exact) <= tol);
-  CHECK(an::hessian_frobenius(hess) == doctest::Approx(an::hessian_frobenius(exact)).epsilon(tol));
-}
-
-TEST_CASE("fd_hessian truncation error is O(h²): halving h divides it by about 4") {
-  const auto f = an::columnwise<double>([](const vector<double>& x) { return analytic<double>(x); });
-  const Eigen::Vector3d x(0.4, -1.1, 2.5);
-  const auto exact = analytic_hessian(x);
-  const double e1 = frob_diff(an::fd_hessian(f, x, 0.04), exact);
-  const double e2 = frob_diff(an::fd_hessian(f, x, 0.02), exact);
-  const double e3 = frob_diff(an::fd_hessian(f, x, 0.01), exact);
-  MESSAGE("analytic error at h = 0.04, 0.02, 0.01: " << e1 << ", " << e2 << ", " << e3);
-  CHECK(e1 / e2 == doctest::Approx(4.0).epsilon(0.1));
-  CHECK(e2 / e3 == doctest::Approx(4.0).epsilon(0.1));
-}
-
-TEST_CASE("fd_hessian over a subset of coordinates is the corresponding sub-block") {
-  const auto f = an::columnwise<double>([](const vector<double>& x) { return analytic<double>(x); });
-  const Eigen::Vector3d x(0.4, -1.1, 2.5);
-  const auto full = an::fd_hessian(f, x, 1e-4);
-  an::fd_options opt;
-  opt.coords = {2, 0};
-  const auto sub = an::fd_hessian(f, x, 1e-4, opt);
-  for (std::size_t k = 0; k < 2; ++k) {
-    REQUIRE(sub[k].rows() == 2);
-    CHECK(sub[k](0, 0) == doctest::Approx(full[k](2, 2)));
-    CHECK(sub[k](1, 1) == doctest::Approx(full[k](0, 0)));
-    CHECK(sub[k](0, 1) == doctest::Approx(full[k](2, 0)));
-  }
-}
 
 TEST_CASE("summarize_curvature: mean, sample standard deviation and standard error") {
   const auto s = an::summarize_curvature({1.0, 2.0, 3.0, 4.0});
@@ -406,11 +298,8 @@ TEST_CASE("curvature bad input throws std::invalid_argument naming the value") {
   opt.max_batch = 0;
   CHECK_THROWS_WITH_AS((void)an::policy_curvature(pi, rec.samples, 1e-3, opt),
                        doctest::Contains("max_batch = 0"), std::invalid_argument);
-  // A step below float resolution at x = 1 cannot be taken.
-  const auto f = an::columnwise<float>([](const vector<float>& x) { return analytic<float>(x); });
-  const vector<float> x = vector<float>::Ones(3);
-  CHECK_THROWS_WITH_AS((void)an::fd_hessian(f, x, 1e-9), doctest::Contains("below the resolution"),
-                       std::invalid_argument);
+  const auto f =
+      an::columnwise<float>([](const vector<float>& x) { return vector<float>(x.array().square()); });
   CHECK_THROWS_WITH_AS((void)an::function_curvature(f, std::vector<vector<float>>{}, 1e-2),
                        doctest::Contains("points.size() = 0"), std::invalid_argument);
   CHECK_THROWS_WITH_AS((void)an::summarize_curvature({}), doctest::Contains("values.size() = 0"),

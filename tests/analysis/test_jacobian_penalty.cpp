@@ -520,6 +520,17 @@ TEST_CASE("Prop. 2 measurement bad input throws std::invalid_argument naming the
   CHECK_THROWS_WITH_AS((void)an::jacobian_penalty_at(f, o3, g, r), doctest::Contains("o.size() = 3"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS((void)g.covariance(o3), doctest::Contains("o.size() = 3"), std::invalid_argument);
+  // A user's noise whose stated covariance has the wrong size.
+  struct bad_cov {
+    void operator()(const vector<double>& in, vector<double>& out, lans::rng&) const { out = in; }
+    [[nodiscard]] Eigen::MatrixXd covariance(const vector<double>& in) const {
+      return Eigen::MatrixXd::Zero(in.size(), in.size() + 1);
+    }
+  };
+  static_assert(an::PerturbationWithCovariance<bad_cov, double>);
+  CHECK_THROWS_WITH_AS((void)an::jacobian_penalty_at(f, o, bad_cov{}, r),
+                       doctest::Contains("covariance(o) is 4 x 5, must be 4 x 4 (o.size() x o.size())"),
+                       std::invalid_argument);
   an::penalty_options opt;
   opt.samples = 1;
   CHECK_THROWS_WITH_AS((void)an::jacobian_penalty_at(f, o, g, r, opt), doctest::Contains("samples = 1"),

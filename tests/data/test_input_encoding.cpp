@@ -120,14 +120,15 @@ TEST_CASE("input_encoding: bad sizes and scales are errors naming them") {
   mat<double> hist(1, 6), out(6, 6), wrong(7, 6), short_hist(1, 5);
   hist.setZero();
   CHECK_NOTHROW(enc.encode(b, hist, out));
-  CHECK_THROWS_WITH_AS(enc.encode(b, hist, wrong), doctest::Contains("out.rows() = 7 must be dim = 6"),
+  CHECK_THROWS_WITH_AS(enc.encode(b, hist, wrong), doctest::Contains("out is 7 x 6, must be 6 x 6"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(enc.encode(b, short_hist, out), doctest::Contains("history.cols() = 5"),
+  CHECK_THROWS_WITH_AS(enc.encode(b, short_hist, out), doctest::Contains("history is 1 x 5, must be 1 x 6"),
                        std::invalid_argument);
   lans::async_observation<double, 3, 2, 1, 1> o;
   o.imputed.setZero();
   o.delta.setZero();
   o.actions.setZero();
   mat<double> x(4, 1);
-  CHECK_THROWS_WITH_AS(enc.encode(o, x), doctest::Contains("out.rows() = 4"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(enc.encode(o, x), doctest::Contains("out is 4 x 1, must be 6 x 1 (dim x 1)"),
+                       std::invalid_argument);
 }

@@ -1,2 +1,3 @@
 lans_add_test(test_env_point_mass SOURCES test_point_mass.cpp)
 lans_add_test(test_env_environment_concepts SOURCES test_environment_concepts.cpp)
+lans_add_test(test_env_step_result SOURCES test_step_result.cpp)

@@ -83,6 +83,20 @@ TEST_CASE("actor log-std is clamped to its bounds") {
   CHECK_THROWS_AS(actor<float>(3, 0), std::invalid_argument);
 }
 
+TEST_CASE("actor rejects noise and gradients of the wrong shape, giving both dimensions") {
+  actor<float, tiny_actor_spec> pi(3, 2, 1);
+  const matrix<float> obs = matrix<float>::Random(3, 8);
+  CHECK_THROWS_WITH_AS(pi.forward_with_noise(obs, 2, matrix<float>::Zero(3, 8)),
+                       doctest::Contains("eps is 3 x 8, must be 2 x 8 (act_dim x obs.cols())"),
+                       std::invalid_argument);
+  pi.forward_with_noise(obs, 2, matrix<float>::Zero(2, 8));
+  CHECK_THROWS_WITH_AS(pi.backward(matrix<float>::Zero(2, 7), row_vector<float>::Zero(8)),
+                       doctest::Contains("d_action is 2 x 7, must be 2 x 8"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(pi.backward(matrix<float>::Zero(2, 8), row_vector<float>::Zero(6)),
+                       doctest::Contains("d_log_prob is 1 x 6, must be 1 x 8"), std::invalid_argument);
+  CHECK_NOTHROW(pi.backward(matrix<float>::Zero(2, 8), row_vector<float>::Zero(8)));
+}
+
 TEST_CASE("actor gradients through the sample, log-prob, tanh and mean action match finite differences") {
   const Eigen::Index O = 3, A = 2, L = 4, B = 3;
   // Tight log-std bounds so that some entries sit in the clamp (zero gradient) and some do not.

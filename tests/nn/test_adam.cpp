@@ -73,4 +73,7 @@ TEST_CASE("adam rejects bad hyperparameters and sizes, naming the value") {
   adam<float> opt(3);
   vector<float> p(4), g(4);
   CHECK_THROWS_WITH_AS(opt.step(p, g), doctest::Contains("params.size() = 4"), std::invalid_argument);
+  vector<float> p3(3);
+  CHECK_THROWS_WITH_AS(opt.step(p3, g), doctest::Contains("grads.size() = 4 must equal the optimiser size 3"),
+                       std::invalid_argument);
 }

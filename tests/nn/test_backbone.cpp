@@ -145,6 +145,12 @@ TEST_CASE("backbone rejects inputs of the wrong width") {
   matrix<float> x(4, 6);
   CHECK_THROWS_WITH_AS(net.forward(x, 2), doctest::Contains("x.rows() = 4"), std::invalid_argument);
   CHECK_THROWS_AS(net.make_step_state(0), std::invalid_argument);
+  const matrix<float> good = matrix<float>::Random(3, 6);
+  static_cast<void>(net.forward(good, 2));
+  CHECK_THROWS_WITH_AS(net.backward(matrix<float>::Zero(1, 6)),
+                       doctest::Contains("dy is 1 x 6, must be 2 x 6 (the last forward's output)"),
+                       std::invalid_argument);
+  CHECK_NOTHROW(net.backward(matrix<float>::Zero(2, 6)));
 }
 
 #ifdef _OPENMP

@@ -28,8 +28,14 @@ TEST_CASE("critic is the backbone on [obs; action] with one output") {
   const row_vector<float> v = q.forward(obs, act, 2);
   const matrix<float> ref = q.net().forward(x, 2);
   CHECK(v == ref.row(0));
-  CHECK_THROWS_WITH_AS(q.forward(obs, matrix<float>(5, 8), 2), doctest::Contains("act.cols() = 8"),
+  CHECK_THROWS_WITH_AS(q.forward(obs, matrix<float>(5, 8), 2),
+                       doctest::Contains("act is 5 x 8, must be 6 x 8 (act_dim x obs.cols())"),
                        std::invalid_argument);
+  // A wrong observation height is reported as such, not as a mismatch of the actions.
+  CHECK_THROWS_WITH_AS(q.forward(matrix<float>(39, 8), act, 2),
+                       doctest::Contains("obs is 39 x 8, must be 40 x 8"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(q.forward(obs, matrix<float>(6, 7), 2),
+                       doctest::Contains("act is 6 x 7, must be 6 x 8"), std::invalid_argument);
   CHECK_THROWS_AS(critic<float>(0, 6), std::invalid_argument);
 }
 
@@ -218,18 +224,21 @@ TEST_CASE("critic branch rejects calls out of order and inputs of the wrong shap
   CHECK_THROWS_WITH_AS(static_cast<void>(q.net().memory_states()),
                        doctest::Contains("forward_memory calls = 0"), std::invalid_argument);
   q.forward_memory(obs, act, 2);
-  CHECK_THROWS_WITH_AS(q.backward_branch(row_vector<float>::Zero(8)), doctest::Contains("dy.cols() = 8"),
+  CHECK_THROWS_WITH_AS(q.backward_branch(row_vector<float>::Zero(8)),
+                       doctest::Contains("forward_branch calls since the last forward_memory = 0"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(q.forward_branch(matrix<float>::Random(3, 6), matrix<float>::Random(2, 6)),
                        doctest::Contains("x.cols() = 6"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(q.forward_branch(obs, matrix<float>::Random(2, 6)),
-                       doctest::Contains("act.cols() = 6"), std::invalid_argument);
+                       doctest::Contains("act is 2 x 6, must be 2 x 8"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(q.forward_memory(obs, act, 3), doctest::Contains("x.cols() = 8"),
                        std::invalid_argument);
   q.forward_memory(obs, act, 2);
   q.forward_branch(obs, act);
-  CHECK_THROWS_WITH_AS(q.backward_branch(row_vector<float>::Zero(6)), doctest::Contains("dy.cols() = 6"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(
+      q.backward_branch(row_vector<float>::Zero(6)),
+      doctest::Contains("dy is 1 x 6, must be 1 x 8 (the output of the last forward_branch())"),
+      std::invalid_argument);
 }
 
 #ifdef _OPENMP

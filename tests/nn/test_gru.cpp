@@ -100,6 +100,13 @@ TEST_CASE("gru rejects bad shapes, naming the value") {
   row_mask<float> m(7);
   CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, &m, nullptr, tp, out),
                        doctest::Contains("mask.size() = 7"), std::invalid_argument);
+  const matrix<float> h0(4, 3);
+  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, nullptr, &h0, tp, out),
+                       doctest::Contains("h0 is 4 x 3, must be 4 x 5 (hidden x batch)"),
+                       std::invalid_argument);
+  matrix<float> short_out(4, 9);
+  CHECK_THROWS_WITH_AS(cell.forward(p.data(), x, 5, nullptr, nullptr, tp, short_out),
+                       doctest::Contains("out is 4 x 9, must be 4 x 10"), std::invalid_argument);
   CHECK_THROWS_AS(gru<float>(0, 4), std::invalid_argument);
 }
 

@@ -1,6 +1,8 @@
 lans_add_test(test_sac_sac_spec SOURCES test_sac_spec.cpp)
 lans_add_test(test_sac_replay SOURCES test_replay.cpp)
 lans_add_test(test_sac_agent SOURCES test_agent.cpp)
+lans_add_test(test_sac_critic_memory SOURCES test_critic_memory.cpp)
+lans_add_test(test_sac_presets SOURCES test_presets.cpp)
 lans_add_test(test_sac_checkpoint SOURCES test_checkpoint.cpp)
 lans_add_test(test_sac_checkpoint_faults SOURCES test_checkpoint_faults.cpp)
 lans_add_test(test_sac_trainer SOURCES test_trainer.cpp LABELS slow TIMEOUT 900)

@@ -58,9 +58,7 @@ fd_stencil make_stencil(const Eigen::MatrixBase<Derived>& x, double h, const std
                         const char* where) {
   using T = typename Derived::Scalar;
   require_positive(where, "h", h);
-  if (x.cols() != 1 || x.rows() == 0) {
-    throw_invalid(where, "x.rows()", x.rows(), "must be a non-empty column");
-  }
+  require_column(where, "x", x);
   fd_stencil s;
   if (coords.empty()) {
     for (index i = 0; i < x.rows(); ++i) s.coords.push_back(i);

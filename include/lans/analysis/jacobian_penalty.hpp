@@ -317,8 +317,7 @@ template <class F, class Derived, class Noise>
   detail::check_max_batch(where, opt.max_batch);
   const double hj = opt.jacobian_step.value_or(default_jacobian_step<T>());
   require_positive(where, "jacobian_step", hj);
-  if (o.cols() != 1 || o.rows() == 0)
-    throw_invalid(where, "o.rows()", o.rows(), "must be a non-empty column");
+  require_column(where, "o", o);
   const nn::vector<T> o0 = o;
   const index d = o0.size(), n = opt.samples;
 
@@ -350,9 +349,7 @@ template <class F, class Derived, class Noise>
   e.trace_sampled = (w.colwise() - wbar).squaredNorm() / (nd - 1.0);
   if constexpr (PerturbationWithCovariance<G, T>) {
     const Eigen::MatrixXd sigma = noise.covariance(o0);
-    if (sigma.rows() != d || sigma.cols() != d) {
-      throw_invalid(where, "covariance(o).rows()", sigma.rows(), "must be o.size() x o.size()");
-    }
+    require_shape(where, "covariance(o)", sigma, d, d, "o.size() x o.size()");
     e.trace_model = (jac * sigma).cwiseProduct(jac).sum();
   }
   return e;

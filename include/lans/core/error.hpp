@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,40 @@ template <class V>
   std::string msg;
   msg.append(where).append(": ").append(name).append(" = ").append(detail::format_value(value));
   msg.append(" ").append(requirement);
+  throw std::invalid_argument(msg);
+}
+
+/// @brief Checks that `name`, of shape got_rows x got_cols, is rows x cols, else throws
+/// `"<where>: <name> is R x C, must be rows x cols (<meaning>)"`, e.g. meaning "obs_dim x N".
+///
+/// Both dimensions are in the message, so a wrong row count is never reported as a column count.
+inline void require_dims(std::string_view where, std::string_view name, std::ptrdiff_t got_rows,
+                         std::ptrdiff_t got_cols, std::ptrdiff_t rows, std::ptrdiff_t cols,
+                         std::string_view meaning) {
+  if (got_rows == rows && got_cols == cols) return;
+  std::string msg;
+  msg.append(where).append(": ").append(name).append(" is ");
+  msg.append(std::to_string(got_rows)).append(" x ").append(std::to_string(got_cols));
+  msg.append(", must be ").append(std::to_string(rows)).append(" x ").append(std::to_string(cols));
+  if (!meaning.empty()) msg.append(" (").append(meaning).append(")");
+  throw std::invalid_argument(msg);
+}
+
+/// @brief require_dims() for a matrix argument m (anything with rows() and cols()).
+template <class M>
+void require_shape(std::string_view where, std::string_view name, const M& m, std::ptrdiff_t rows,
+                   std::ptrdiff_t cols, std::string_view meaning) {
+  require_dims(where, name, m.rows(), m.cols(), rows, cols, meaning);
+}
+
+/// @brief Checks that m is one column of at least one row, else throws
+/// `"<where>: <name> is R x C, must be a non-empty column (d x 1)"`.
+template <class M>
+void require_column(std::string_view where, std::string_view name, const M& m) {
+  if (m.cols() == 1 && m.rows() > 0) return;
+  std::string msg;
+  msg.append(where).append(": ").append(name).append(" is ").append(std::to_string(m.rows()));
+  msg.append(" x ").append(std::to_string(m.cols())).append(", must be a non-empty column (d x 1)");
   throw std::invalid_argument(msg);
 }
 

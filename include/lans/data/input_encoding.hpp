@@ -84,7 +84,7 @@ class input_encoding {
   template <class S, class Derived>
   void encode(const observation_type<S>& o, const Eigen::MatrixBase<Derived>& out_) const {
     auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);  // Eigen's idiom for writable blocks
-    check_rows("encode", out.rows(), out.cols(), 1);
+    require_shape("lans::input_encoding::encode", "out", out, dim, 1, "dim x 1");
     using T = typename Derived::Scalar;
     // Element loops: GCC 12 warns about Eigen's (never taken) packet path on small fixed vectors.
     for (int j = 0; j < state_dim; ++j) out(j, 0) = static_cast<T>(o.imputed[j]);
@@ -96,10 +96,7 @@ class input_encoding {
   template <class S, class Derived>
   void encode_history(const observation_type<S>& o, const Eigen::MatrixBase<Derived>& out_) const {
     auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
-    if (out.rows() != history_dim || out.cols() != 1) {
-      throw_invalid("lans::input_encoding::encode_history", "out.rows()", out.rows(),
-                    "must be history_dim = " + std::to_string(history_dim) + " with one column");
-    }
+    require_shape("lans::input_encoding::encode_history", "out", out, history_dim, 1, "history_dim x 1");
     write_history(o, out, 0);
   }
 
@@ -127,13 +124,9 @@ class input_encoding {
               const Eigen::MatrixBase<Derived>& out_) const {
     auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
     const Eigen::Index cols = batch.imputed.cols();
-    if (history.rows() != history_dim || history.cols() != cols) {
-      throw_invalid("lans::input_encoding::encode", "history.cols()", history.cols(),
-                    "must equal the batch's B·L = " + std::to_string(cols) +
-                        " with history_dim = " + std::to_string(history_dim) +
-                        " rows (history.rows() = " + std::to_string(history.rows()) + ")");
-    }
-    check_rows("encode", out.rows(), out.cols(), cols);
+    require_shape("lans::input_encoding::encode", "history", history, history_dim, cols,
+                  "history_dim x the batch's B·L");
+    require_shape("lans::input_encoding::encode", "out", out, dim, cols, "dim x the batch's B·L");
     using T = typename Derived::Scalar;
     out.topRows(state_dim) = batch.imputed.template cast<T>();
     out.middleRows(delta_row, n_channels) =
@@ -165,14 +158,6 @@ class input_encoding {
     using T = typename Out::Scalar;
     for (int c = 0; c < history; ++c)
       for (int a = 0; a < action_dim; ++a) out(row + c * action_dim + a, 0) = static_cast<T>(o.actions(a, c));
-  }
-
-  static void check_rows(const char* fn, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_cols) {
-    if (rows != dim || cols != want_cols) {
-      throw_invalid(std::string("lans::input_encoding::") + fn, "out.rows()", rows,
-                    "must be dim = " + std::to_string(dim) + " with " + std::to_string(want_cols) +
-                        " column(s) (out.cols() = " + std::to_string(cols) + ")");
-    }
   }
 
   double scale_;

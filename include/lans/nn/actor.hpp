@@ -131,10 +131,8 @@ class actor {
   void forward_with_noise(const Eigen::Ref<const matrix<T>>& obs, index batch,
                           const Eigen::Ref<const matrix<T>>& eps, const row_mask<T>* mask = nullptr,
                           const matrix<T>* h0 = nullptr) {
-    if (eps.rows() != act_ || eps.cols() != obs.cols()) {
-      throw_invalid("lans::nn::actor::forward_with_noise", "eps.cols()", eps.cols(),
-                    "must be act_dim x obs.cols()");
-    }
+    require_shape("lans::nn::actor::forward_with_noise", "eps", eps, act_, obs.cols(),
+                  "act_dim x obs.cols()");
     eps_ = eps;
     run(obs, batch, mask, h0);
   }
@@ -231,10 +229,9 @@ class actor {
                      const Eigen::Ref<const row_vector<T>>& d_log_prob,
                      const Eigen::Ref<const matrix<T>>* d_mean, grad_mode mode) {
     const index n = a_.cols();
-    if (d_action.rows() != act_ || d_action.cols() != n || d_log_prob.cols() != n) {
-      throw_invalid("lans::nn::actor::backward", "d_action.cols()", d_action.cols(),
-                    "must match the last forward (act_dim x L*B and 1 x L*B)");
-    }
+    require_shape("lans::nn::actor::backward", "d_action", d_action, act_, n,
+                  "act_dim x L*B of the last forward");
+    require_shape("lans::nn::actor::backward", "d_log_prob", d_log_prob, 1, n, "1 x L*B of the last forward");
     dy_.resize(2 * act_, n);
     auto du = dy_.topRows(act_);
     // d a/du = 1 - a^2; d logp/du = 2 tanh(u) (the correction term); u = mu + sigma eps.

@@ -47,9 +47,13 @@ class adam {
 
   /// @brief One update of params from grads (clipped first when max_grad_norm > 0; grads is then modified).
   void step(Eigen::Ref<vector<T>> params, Eigen::Ref<vector<T>> grads) {
-    if (params.size() != m_.size() || grads.size() != m_.size()) {
+    if (params.size() != m_.size()) {
       throw_invalid("lans::nn::adam::step", "params.size()", params.size(),
-                    "and grads.size() must equal the optimiser size " + std::to_string(m_.size()));
+                    "must equal the optimiser size " + std::to_string(m_.size()));
+    }
+    if (grads.size() != m_.size()) {
+      throw_invalid("lans::nn::adam::step", "grads.size()", grads.size(),
+                    "must equal the optimiser size " + std::to_string(m_.size()));
     }
     if (cfg_.max_grad_norm > 0) clip_grad_norm<T>(grads, static_cast<T>(cfg_.max_grad_norm));
     ++t_;

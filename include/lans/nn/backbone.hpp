@@ -154,10 +154,8 @@ class backbone {
   /// With grad_mode::params (or both) parameter gradients are added to grads(); with input (or both)
   /// input_grad() holds dL/dx afterwards.
   void backward(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::params) {
-    if (dy.rows() != out_dim() || dy.cols() != y_.cols()) {
-      throw_invalid("lans::nn::backbone::backward", "dy.cols()", dy.cols(),
-                    "must match the last forward's output");
-    }
+    require_shape("lans::nn::backbone::backward", "dy", dy, out_dim(), y_.cols(),
+                  "the last forward's output");
     const index n = y_.cols();
     if (wants_input(mode)) dx_.resize(in_dim(), n);
     dh0_.resize(hidden, batch_);
@@ -281,10 +279,12 @@ class backbone {
   /// gradient of the branch outputs is added to grads(): the branch step, and BPTT through the memory
   /// pass for the dependence of h_{t-1} on the parameters.
   void backward_branch(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::input) {
-    if (!branch_ready_ || dy.rows() != out_dim() || dy.cols() != yb_.cols()) {
-      throw_invalid("lans::nn::backbone::backward_branch", "dy.cols()", dy.cols(),
-                    "must match the output of the last forward_branch()");
+    if (!branch_ready_) {
+      throw_invalid("lans::nn::backbone::backward_branch",
+                    "forward_branch calls since the last forward_memory", 0, "must be at least one");
     }
+    require_shape("lans::nn::backbone::backward_branch", "dy", dy, out_dim(), yb_.cols(),
+                  "the output of the last forward_branch()");
     if (wants_input(mode)) dxb_.resize(in_dim(), dy.cols());
     if (mem_shards_ == 1) {
       branch_backward_shard(mem_[0], dy, mode, wants_params(mode) ? grads_.data() : nullptr);

@@ -126,10 +126,8 @@ class critic {
 
   void stack(const char* where, const Eigen::Ref<const matrix<T>>& obs,
              const Eigen::Ref<const matrix<T>>& act, matrix<T>& x) const {
-    if (obs.rows() != obs_ || act.rows() != act_ || act.cols() != obs.cols()) {
-      throw_invalid(where, "act.cols()", act.cols(),
-                    "must equal obs.cols() with obs_dim x N observations and act_dim x N actions");
-    }
+    require_shape(where, "obs", obs, obs_, obs.cols(), "obs_dim x N");
+    require_shape(where, "act", act, act_, obs.cols(), "act_dim x obs.cols()");
     x.resize(obs_ + act_, obs.cols());
     x.topRows(obs_) = obs;
     x.bottomRows(act_) = act;

@@ -432,8 +432,7 @@ class gru {
                     const matrix<T>* h0, index out_rows, index out_cols) const {
     constexpr const char* where = "lans::nn::gru::forward";
     detail::check_sequence_batch<T>(where, x, in_, h_, batch, mask, h0);
-    if (out_rows != h_ || out_cols != x.cols())
-      throw_invalid(where, "out.rows()", out_rows, "must be hidden x x.cols()");
+    require_dims(where, "out", out_rows, out_cols, h_, x.cols(), "hidden x x.cols()");
   }
 
   index in_ = 0;

@@ -27,9 +27,7 @@ void check_sequence_batch(const char* where, const Eigen::Ref<const matrix<T>>& 
   if (mask != nullptr && mask->size() != x.cols()) {
     throw_invalid(where, "mask.size()", mask->size(), "must equal x.cols() " + std::to_string(x.cols()));
   }
-  if (h0 != nullptr && (h0->rows() != hidden || h0->cols() != batch)) {
-    throw_invalid(where, "h0.rows()", h0->rows(), "and h0.cols() must be hidden x batch");
-  }
+  if (h0 != nullptr) require_shape(where, "h0", *h0, hidden, batch, "hidden x batch");
 }
 
 }  // namespace lans::nn::detail
