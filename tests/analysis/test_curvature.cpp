@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include "analysis_fixtures.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/actor.hpp"
 
@@ -17,18 +18,10 @@ namespace an = lans::analysis;
 
 namespace {
 
-// Small enough that every Hessian is cheap, large enough for GRU and MLP nonlinearity to matter.
-struct small_spec : lans::nn::backbone_spec {
-  static constexpr int embed = 6, gru_hidden = 5, mlp_hidden = 8, mlp_layers = 2;
-};
-
+using small_spec = lans_test::analysis_spec;
 template <class T>
-using small_actor = lans::nn::actor<T, small_spec>;
-
-template <class T>
-double eps() {
-  return static_cast<double>(std::numeric_limits<T>::epsilon());
-}
+using small_actor = lans_test::analysis_actor<T>;
+using lans_test::eps;
 
 double frob_diff(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
   double s = 0;

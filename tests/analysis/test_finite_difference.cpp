@@ -10,6 +10,7 @@
 
 #include <doctest/doctest.h>
 
+#include "analysis_fixtures.hpp"
 #include "lans/analysis/policy_eval.hpp"
 
 using lans::nn::matrix;
@@ -18,10 +19,7 @@ namespace an = lans::analysis;
 
 namespace {
 
-template <class T>
-double eps() {
-  return static_cast<double>(std::numeric_limits<T>::epsilon());
-}
+using lans_test::eps;
 
 double max_abs_diff(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
   double m = 0;

@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include "analysis_fixtures.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/actor.hpp"
 #include "lans/nn/critic.hpp"
@@ -18,11 +19,9 @@ namespace an = lans::analysis;
 
 namespace {
 
-struct small_spec : lans::nn::backbone_spec {
-  static constexpr int embed = 6, gru_hidden = 5, mlp_hidden = 8, mlp_layers = 2;
-};
+using small_spec = lans_test::analysis_spec;
 template <class T>
-using small_actor = lans::nn::actor<T, small_spec>;
+using small_actor = lans_test::analysis_actor<T>;
 
 // Inputs with uniform entries in [-1, 1], one per column.
 template <class T>
