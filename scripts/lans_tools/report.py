@@ -24,7 +24,8 @@ Rules:
   evaluation after the untrained one).
 * Against the paper's ordering (agreement.csv, in table1.md): per task, the final return's LANS − GRU+SAC
   beside the paper's Table 1 difference: the same or the opposite sign (or a tie in the paper), and
-  whether our seeds decide the sign (at least two a side and a 95% interval without 0).
+  whether our seeds decide the sign (at least two a side and a 95% interval without 0); the verdict notes
+  a method that never left the untrained return on the task (below).
 * A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
   metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
@@ -55,7 +56,8 @@ COMPARISON_COLUMNS = ["task", "measure", "lans_seeds", "gru_sac_seeds", "lans_me
                       "difference", "difference_ci95_low", "difference_ci95_high", "p_improvement",
                       "p_improvement_ci95_low", "p_improvement_ci95_high"]
 AGREEMENT_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "paper_lans", "paper_gru_sac", "paper_difference",
-                     "difference", "difference_ci95_low", "difference_ci95_high", "sign", "decided", "verdict"]
+                     "difference", "difference_ci95_low", "difference_ci95_high", "sign", "decided", "not_learned",
+                     "verdict"]
 # Below this many seeds on either side the bootstrap interval of a difference is no evidence: with one
 # seed a side it is a single point, whatever the methods' spread.
 MIN_SEEDS_TO_DECIDE = 2
@@ -181,11 +183,15 @@ def sign(x: float) -> int:
     return (x > 0) - (x < 0)
 
 
-def agreement_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
+def agreement_rows(comparison: list[dict], ref: dict | None = None,
+                   stuck: dict[str, list[str]] | None = None) -> list[dict]:
     """Per task, the final return's LANS − GRU+SAC against the paper's Table 1: whether the signs agree
     and whether our seeds decide the sign (at least MIN_SEEDS_TO_DECIDE a side and a 95% interval that
-    leaves out 0)."""
+    leaves out 0). `stuck` (stuck_methods) names, per task, the methods none of whose runs left the
+    untrained return; the verdict then says so, since the difference is then not between two policies
+    that learned the task, whatever its sign."""
     ref = paper.table1() if ref is None else ref
+    stuck = {} if stuck is None else stuck
     rows = []
     for r in comparison:
         if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
@@ -208,10 +214,16 @@ def agreement_rows(comparison: list[dict], ref: dict | None = None) -> list[dict
                        ("opposite", False): "the opposite sign, not decided by our seeds"}[(agreement, decided)]
         if not enough:
             verdict += f" (fewer than {MIN_SEEDS_TO_DECIDE} seeds a side)"
+        not_learned = [m for m in ("lans", "gru_sac") if m in stuck.get(r["task"], [])]
+        if len(not_learned) == 2:
+            verdict += "; neither method left the untrained return"
+        elif not_learned:
+            verdict += f"; {paper.method_label(not_learned[0])} never left the untrained return"
         rows.append({"task": r["task"], "lans_seeds": r["lans_seeds"], "gru_sac_seeds": r["gru_sac_seeds"],
                      "paper_lans": pl, "paper_gru_sac": pg, "paper_difference": pl - pg,
                      "difference": r["difference"], "difference_ci95_low": lo, "difference_ci95_high": hi,
-                     "sign": agreement, "decided": decided, "verdict": verdict})
+                     "sign": agreement, "decided": decided, "not_learned": " ".join(not_learned),
+                     "verdict": verdict})
     return rows
 
 
@@ -239,8 +251,10 @@ def comparison_markdown(rows: list[dict]) -> list[str]:
     return lines
 
 
-def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None) -> str:
-    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv; returns the markdown."""
+def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None,
+                stuck: dict[str, list[str]] | None = None) -> str:
+    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv and agreement.csv;
+    returns the markdown. `stuck`: stuck_methods, for the agreement verdicts."""
     write_csv(out / "table1.csv", TABLE_COLUMNS, rows)
     planned = any(r["seeds_planned"] != "" for r in rows)
     lines = ["| task | method | setting | seeds | final return, mean (std) | 95% CI of the mean | IQM | per seed "
@@ -272,7 +286,7 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                   "the same bootstrap's interval. With three seeds a side there are nine pairs: P = 1 means every "
                   "LANS seed beat every GRU+SAC seed, which three seeds can show; an interval that reaches 0.5 "
                   "means they cannot tell the methods apart. [comparison.csv](comparison.csv)\n")
-        agreement = agreement_rows(comparison)
+        agreement = agreement_rows(comparison, stuck=stuck)
         if agreement:
             write_csv(out / "agreement.csv", AGREEMENT_COLUMNS, agreement)
             notes += ("\n## Against the paper's ordering\n\n" + "\n".join(agreement_markdown(agreement)) +
@@ -280,7 +294,10 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "frames; ours at the learning frames of the table above). Our seeds decide the sign when each "
                       f"method has at least {MIN_SEEDS_TO_DECIDE} of them and the difference's 95% interval "
                       "leaves out 0. Below the paper's budget, agreeing in sign is the most this table can show, "
-                      "not agreeing in size. [agreement.csv](agreement.csv)\n")
+                      "not agreeing in size. Where a method never left the untrained return (none of its runs' best "
+                      "evaluations beat the untrained one by twice that evaluation's spread), the verdict says so: "
+                      "the difference there is not between two policies that learned the task. "
+                      "[agreement.csv](agreement.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
 
@@ -465,7 +482,7 @@ def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planne
     if c.groups:
         md += ["## Seeds and budgets", ""] + budget_lines(c) + [""]
         md += ["## Table 1", "", "[table1.md](table1.md), [table1.csv](table1.csv)", "",
-               write_table(table_rows(c), out, comparison_rows(c))]
+               write_table(table_rows(c), out, comparison_rows(c), stuck_methods(c))]
         md += ["## Fig. 2: learning curves", ""]
         for task in c.tasks():
             name = f"fig2-{task}.png"

@@ -218,6 +218,7 @@ class SyntheticReport(unittest.TestCase):
             self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side: the interval decides
             same = (float(ours["difference"]) > 0) == (theirs > 0)
             self.assertEqual(row["sign"], "same" if same else "opposite")
+            self.assertEqual(row["not_learned"], "")  # every synthetic run rises above its first evaluation
         text = (self.out / "table1.md").read_text()
         self.assertIn("## Against the paper's ordering", text)
         self.assertIn("| Async-Hopper | 5 / 5 | 1,400.0, 2,100.0 | -700.0 |", text)
@@ -248,6 +249,17 @@ class SyntheticReport(unittest.TestCase):
             self.assertEqual(got["paper_difference"], ref[(given["task"], "lans")][0] - ref[(given["task"], "gru_sac")][0])
         # A task the paper's table does not have gets no row.
         self.assertEqual(report.agreement_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
+        # A method that never left the untrained return is named; the sign and the decision stay.
+        decided = row("a", 3, -4.0, -7.0, -1.0)
+        for stuck, not_learned, suffix in (({"a": ["gru_sac"]}, "gru_sac", "; GRU+SAC never left the untrained return"),
+                                           ({"a": ["lans"]}, "lans", "; LANS never left the untrained return"),
+                                           ({"a": ["gru_sac", "lans"]}, "lans gru_sac",
+                                            "; neither method left the untrained return"),
+                                           ({"t": ["lans"]}, "", ""), ({}, "", "")):
+            (got,) = report.agreement_rows([decided], ref, stuck)
+            self.assertEqual(got["not_learned"], not_learned, stuck)
+            self.assertEqual(got["verdict"], "disagrees, and our seeds decide it" + suffix, stuck)
+            self.assertEqual((got["sign"], got["decided"]), ("opposite", True))
 
     def test_overview_normalised_per_task(self):
         rows = synth.read_csv(self.out / "overview.csv")
@@ -300,6 +312,11 @@ class SyntheticReport(unittest.TestCase):
         self.assertIn("Flagged (†)", md)
         self.assertIn("Async-Ant (GRU+SAC)", md)
         self.assertNotIn("Flagged (†)", self.md)  # the synthetic runs all rise above their first evaluation
+        # The ordering against the paper's says so too.
+        (row,) = synth.read_csv(out / "agreement.csv")
+        self.assertEqual(row["not_learned"], "gru_sac")
+        self.assertTrue(row["verdict"].endswith("; GRU+SAC never left the untrained return"), row["verdict"])
+        self.assertIn("GRU+SAC never left the untrained return |", (out / "table1.md").read_text())
 
     def test_several_roots_and_a_study(self):
         tmp = pathlib.Path(self.tmp.name)
