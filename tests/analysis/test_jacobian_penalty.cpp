@@ -515,6 +515,9 @@ TEST_CASE("Prop. 2 measurement bad input throws std::invalid_argument naming the
   CHECK_THROWS_WITH_AS((void)an::jacobian_penalty_at(f, o3, g, r), doctest::Contains("o.size() = 3"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS((void)g.covariance(o3), doctest::Contains("o.size() = 3"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)an::jacobian_penalty_at(f, matrix<double>::Zero(4, 2), g, r),
+                       "lans::analysis::jacobian_penalty_at: o is 4 x 2, must be a non-empty column (d x 1)",
+                       std::invalid_argument);
   // A user's noise whose stated covariance has the wrong size.
   struct bad_cov {
     void operator()(const vector<double>& in, vector<double>& out, lans::rng&) const { out = in; }
