@@ -54,13 +54,16 @@ TABLE_COLUMNS = ["task", "method", "setting", "seeds", "seeds_planned", "seed_li
                  "paper_spread"]
 COMPARISON_COLUMNS = ["task", "measure", "lans_seeds", "gru_sac_seeds", "lans_mean", "gru_sac_mean",
                       "difference", "difference_ci95_low", "difference_ci95_high", "p_improvement",
-                      "p_improvement_ci95_low", "p_improvement_ci95_high"]
+                      "p_improvement_ci95_low", "p_improvement_ci95_high", "permutation_p", "permutation_p_floor"]
 AGREEMENT_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "paper_lans", "paper_gru_sac", "paper_difference",
-                     "difference", "difference_ci95_low", "difference_ci95_high", "sign", "decided", "not_learned",
-                     "verdict"]
-# Below this many seeds on either side the bootstrap interval of a difference is no evidence: with one
-# seed a side it is a single point, whatever the methods' spread.
-MIN_SEEDS_TO_DECIDE = 2
+                     "difference", "difference_ci95_low", "difference_ci95_high", "permutation_p",
+                     "permutation_p_floor", "sign", "decided", "not_learned", "verdict"]
+# Below this many seeds on either side the bootstrap interval of a difference is no evidence. With one
+# seed a side it is a single point; with two, each side has three resampled means and the 95% interval
+# is the range of the four seeds' differences, so "decided" would only mean that both LANS seeds beat
+# both GRU+SAC seeds, which exchangeable seeds do one time in six (permutation_p_floor(2, 2) = 1/3
+# two-sided). Three a side is what the grid runs.
+MIN_SEEDS_TO_DECIDE = 3
 # The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
 METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
@@ -160,7 +163,8 @@ def write_csv(path: pathlib.Path, columns: list[str], rows: list[dict]) -> None:
 
 def comparison_rows(c: Collected) -> list[dict]:
     """Per task with finished LANS and GRU+SAC runs, for the final and the best return: the difference
-    of means with its stratified bootstrap interval and P(LANS > GRU+SAC) with its interval."""
+    of means with its stratified bootstrap interval, P(LANS > GRU+SAC) with its interval, and the exact
+    permutation test's p with the smallest p that many seeds allow."""
     rows = []
     for task in c.tasks():
         lans, base = c.groups.get((task, "lans")), c.groups.get((task, "gru_sac"))
@@ -174,7 +178,9 @@ def comparison_rows(c: Collected) -> list[dict]:
                          "lans_mean": stats.mean(x), "gru_sac_mean": stats.mean(y), "difference": diff,
                          "difference_ci95_low": lo, "difference_ci95_high": hi,
                          "p_improvement": stats.probability_of_improvement(x, y),
-                         "p_improvement_ci95_low": plo, "p_improvement_ci95_high": phi})
+                         "p_improvement_ci95_low": plo, "p_improvement_ci95_high": phi,
+                         "permutation_p": stats.permutation_p(x, y),
+                         "permutation_p_floor": stats.permutation_p_floor(len(x), len(y))})
     return rows
 
 
@@ -222,6 +228,7 @@ def agreement_rows(comparison: list[dict], ref: dict | None = None,
         rows.append({"task": r["task"], "lans_seeds": r["lans_seeds"], "gru_sac_seeds": r["gru_sac_seeds"],
                      "paper_lans": pl, "paper_gru_sac": pg, "paper_difference": pl - pg,
                      "difference": r["difference"], "difference_ci95_low": lo, "difference_ci95_high": hi,
+                     "permutation_p": r.get("permutation_p", ""), "permutation_p_floor": r.get("permutation_p_floor", ""),
                      "sign": agreement, "decided": decided, "not_learned": " ".join(not_learned),
                      "verdict": verdict})
     return rows
@@ -230,24 +237,32 @@ def agreement_rows(comparison: list[dict], ref: dict | None = None,
 def agreement_markdown(rows: list[dict]) -> list[str]:
     """The table of our LANS − GRU+SAC against the paper's."""
     lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC at 400M frames | paper: LANS − GRU+SAC "
-             "| ours: LANS − GRU+SAC [95% CI] | against the paper |", "|---|---|---|---|---|---|"]
+             "| ours: LANS − GRU+SAC [95% CI] | exact test p (smallest possible) | against the paper |",
+             "|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {paper.task_label(r['task'])} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
                      f"| {fmt(r['paper_lans'], 1)}, {fmt(r['paper_gru_sac'], 1)} | {fmt(r['paper_difference'], 1)} "
                      f"| {fmt(r['difference'], 1)} [{fmt(r['difference_ci95_low'], 1)}, "
-                     f"{fmt(r['difference_ci95_high'], 1)}] | {r['verdict']} |")
+                     f"{fmt(r['difference_ci95_high'], 1)}] | {exact_p(r)} | {r['verdict']} |")
     return lines
+
+
+def exact_p(r: dict) -> str:
+    """The permutation test's p and, in parentheses, the smallest p its seed counts allow."""
+    if r.get("permutation_p", "") == "":
+        return "–"
+    return f"{fmt(r['permutation_p'], 3)} ({fmt(r['permutation_p_floor'], 3)})"
 
 
 def comparison_markdown(rows: list[dict]) -> list[str]:
     """The LANS vs GRU+SAC table."""
-    lines = ["| task | return | seeds (LANS / GRU+SAC) | LANS − GRU+SAC | 95% CI | P(LANS > GRU+SAC) | 95% CI |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| task | return | seeds (LANS / GRU+SAC) | LANS − GRU+SAC | 95% CI | P(LANS > GRU+SAC) | 95% CI "
+             "| exact test p (smallest possible) |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {paper.task_label(r['task'])} | {r['measure']} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
                      f"| {fmt(r['difference'], 1)} | [{fmt(r['difference_ci95_low'], 1)}, "
                      f"{fmt(r['difference_ci95_high'], 1)}] | {fmt(r['p_improvement'])} | "
-                     f"[{fmt(r['p_improvement_ci95_low'])}, {fmt(r['p_improvement_ci95_high'])}] |")
+                     f"[{fmt(r['p_improvement_ci95_low'])}, {fmt(r['p_improvement_ci95_high'])}] | {exact_p(r)} |")
     return lines
 
 
@@ -285,7 +300,13 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                   "which LANS scores higher, ties counting one half (rliable's probability of improvement), with "
                   "the same bootstrap's interval. With three seeds a side there are nine pairs: P = 1 means every "
                   "LANS seed beat every GRU+SAC seed, which three seeds can show; an interval that reaches 0.5 "
-                  "means they cannot tell the methods apart. [comparison.csv](comparison.csv)\n")
+                  "means they cannot tell the methods apart. Exact test p: the two-sided permutation test of the "
+                  "difference of means, over every way to split the pooled seeds into groups of the two methods' "
+                  "sizes; in parentheses the smallest p those sizes allow whatever the returns (0.333 for two seeds "
+                  "a side, 0.1 for three, 0.008 for the paper's five). Three seeds a side cannot reach p < 0.05 "
+                  "however far apart the methods are, and the bootstrap interval at that size is narrower than the "
+                  "seeds' spread warrants: read an interval without 0 as the sign these seeds point to, not as a "
+                  "significant result. [comparison.csv](comparison.csv)\n")
         agreement = agreement_rows(comparison, stuck=stuck)
         if agreement:
             write_csv(out / "agreement.csv", AGREEMENT_COLUMNS, agreement)
@@ -293,7 +314,8 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "\n\nThe final return's LANS − GRU+SAC beside the paper's (Table 1, five runs at 400M "
                       "frames; ours at the learning frames of the table above). Our seeds decide the sign when each "
                       f"method has at least {MIN_SEEDS_TO_DECIDE} of them and the difference's 95% interval "
-                      "leaves out 0. Below the paper's budget, agreeing in sign is the most this table can show, "
+                      "leaves out 0 (an exact test could not call it significant at 5% with three seeds a side; "
+                      "its p is beside it). Below the paper's budget, agreeing in sign is the most this table can show, "
                       "not agreeing in size. Where a method never left the untrained return (none of its runs' best "
                       "evaluations beat the untrained one by twice that evaluation's spread), the verdict says so: "
                       "the difference there is not between two policies that learned the task. "

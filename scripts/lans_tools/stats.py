@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -73,3 +74,35 @@ def probability_of_improvement_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMP
     pois = (greater + 0.5 * ties) / (len(xs) * len(ys))
     lo, hi = np.quantile(pois, [(1 - level) / 2, (1 + level) / 2])
     return float(lo), float(hi)
+
+
+def permutation_p(xs, ys) -> float:
+    """Exact two-sided permutation test of mean(xs) - mean(ys): the fraction of the ways to split the
+    pooled values into groups of len(xs) and len(ys) whose difference of means is at least as far from
+    0 as the observed one. Every split is enumerated (C(n + m, n) of them: 20 for three seeds a side),
+    so the same values give the same p."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    n, m = len(xs), len(ys)
+    if n == 0 or m == 0:
+        raise ValueError(f"permutation_p: both groups need a value (got {n} and {m})")
+    pooled = np.concatenate([xs, ys])
+    total = pooled.sum()
+    observed = abs(xs.mean() - ys.mean())
+    # Splits that tie the observed difference count as extreme; the tolerance absorbs the rounding of
+    # the sums, not any real difference (values here are returns of order 1 to 10^4).
+    tol = 1e-9 * max(1.0, float(np.abs(pooled).max()))
+    extreme = splits = 0
+    for idx in itertools.combinations(range(n + m), n):
+        a = pooled[list(idx)].sum()
+        splits += 1
+        extreme += abs(a / n - (total - a) / m) >= observed - tol
+    return extreme / splits
+
+
+def permutation_p_floor(n: int, m: int) -> float:
+    """The smallest p permutation_p can give with n and m values, whatever they are: a complete separation
+    of the groups is one split in C(n + m, n), and with n = m its mirror is as extreme. It is 1/3 for two
+    seeds a side, 0.1 for three and 0.008 for the paper's five."""
+    if n < 1 or m < 1:
+        raise ValueError(f"permutation_p_floor: both groups need a value (got {n} and {m})")
+    return (2 if n == m else 1) / math.comb(n + m, n)

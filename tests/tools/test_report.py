@@ -39,6 +39,24 @@ def pairs_probability(xs, ys):
     return wins / (len(xs) * len(ys))
 
 
+def mask_permutation_p(xs, ys):
+    """The exact two-sided permutation p by walking every bit mask of the pooled values with len(xs) bits
+    set (another enumeration than the tool's, with fractions instead of floats)."""
+    from fractions import Fraction
+    pooled = [Fraction(v) for v in list(xs) + list(ys)]
+    n, m = len(xs), len(ys)
+    observed = abs(sum(pooled[:n]) / n - sum(pooled[n:]) / m)
+    extreme = total = 0
+    for mask in range(1 << (n + m)):
+        if bin(mask).count("1") != n:
+            continue
+        a = [v for i, v in enumerate(pooled) if mask >> i & 1]
+        b = [v for i, v in enumerate(pooled) if not mask >> i & 1]
+        total += 1
+        extreme += abs(sum(a) / n - sum(b) / m) >= observed
+    return extreme / total
+
+
 def best_after_untrained(run_dir):
     return max(float(r["eval_return_mean"]) for r in synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:])
 
@@ -197,6 +215,8 @@ class SyntheticReport(unittest.TestCase):
             self.assertLessEqual(plo, float(row["p_improvement"]))
             self.assertLessEqual(float(row["p_improvement"]), phi)
             self.assertTrue(0 <= plo <= phi <= 1)
+            self.assertAlmostEqual(float(row["permutation_p"]), mask_permutation_p(x, y), delta=1e-12)
+            self.assertAlmostEqual(float(row["permutation_p_floor"]), 2 / math.comb(10, 5), delta=1e-15)
         text = (self.out / "table1.md").read_text()
         self.assertIn("## LANS vs GRU+SAC", text)
         self.assertIn("| Async-Hopper | best | 5 / 5 |", text)
@@ -214,6 +234,8 @@ class SyntheticReport(unittest.TestCase):
             self.assertAlmostEqual(float(row["paper_difference"]), theirs, delta=1e-9)
             ours = comparison[task]
             self.assertEqual(row["difference"], ours["difference"])
+            self.assertEqual((row["permutation_p"], row["permutation_p_floor"]),
+                             (ours["permutation_p"], ours["permutation_p_floor"]))
             lo, hi = float(ours["difference_ci95_low"]), float(ours["difference_ci95_high"])
             self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side: the interval decides
             same = (float(ours["difference"]) > 0) == (theirs > 0)
@@ -240,7 +262,13 @@ class SyntheticReport(unittest.TestCase):
                  (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, "the opposite sign, not decided by our seeds"),
                  # One seed a side: the bootstrap interval is the point itself, which decides nothing.
                  (row("a", 1, -4.0, -4.0, -4.0), "opposite", False,
-                  "the opposite sign, not decided by our seeds (fewer than 2 seeds a side)"),
+                  "the opposite sign, not decided by our seeds (fewer than 3 seeds a side)"),
+                 # Two a side: the interval is the range of the seeds' differences; it leaves out 0
+                 # whenever both seeds of one method beat both of the other's, which is no evidence.
+                 (row("a", 2, 4.0, 1.0, 7.0), "same", False,
+                  "the same sign, not decided by our seeds (fewer than 3 seeds a side)"),
+                 (dict(row("a", 3, 4.0, 1.0, 7.0), gru_sac_seeds=2), "same", False,
+                  "the same sign, not decided by our seeds (fewer than 3 seeds a side)"),
                  (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True, "the paper has a tie; ours decides for LANS"),
                  (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, "the paper has a tie; ours does not decide")]
         for given, sign, decided, verdict in cases:
@@ -260,6 +288,42 @@ class SyntheticReport(unittest.TestCase):
             self.assertEqual(got["not_learned"], not_learned, stuck)
             self.assertEqual(got["verdict"], "disagrees, and our seeds decide it" + suffix, stuck)
             self.assertEqual((got["sign"], got["decided"]), ("opposite", True))
+
+    def test_exact_permutation_test(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import stats
+
+        # Complete separation of three a side: 2 of the 20 splits (it and its mirror) are as extreme.
+        self.assertAlmostEqual(stats.permutation_p([1, 2, 3], [4, 5, 6]), 0.1, delta=1e-15)
+        self.assertAlmostEqual(stats.permutation_p([6, 5, 4], [3, 2, 1]), 0.1, delta=1e-15)
+        # Means 3 and 4: a split is less extreme only if its first group sums to 10 or 11, which six
+        # of the twenty triples of 1..6 do, so p = 14/20.
+        self.assertAlmostEqual(stats.permutation_p([1, 5, 3], [2, 4, 6]), 0.7, delta=1e-15)
+        # Equal groups: every split is as extreme as the observed one.
+        self.assertEqual(stats.permutation_p([2.5, 2.5], [2.5, 2.5]), 1.0)
+        # Unequal sizes have no mirror split: one extreme split in three.
+        self.assertAlmostEqual(stats.permutation_p([10.0], [0.0, 0.0]), 1 / 3, delta=1e-15)
+        # Returns of the grid's size, including a tie that rounding must not break.
+        rng = random.Random(7)
+        for n, m in ((3, 3), (2, 3), (4, 2), (5, 5)):
+            for _ in range(5):
+                xs = [round(rng.uniform(-300, 1000), 1) for _ in range(n)]
+                ys = [round(rng.uniform(-300, 1000), 1) for _ in range(m)]
+                self.assertAlmostEqual(stats.permutation_p(xs, ys), mask_permutation_p(xs, ys), delta=1e-12, msg=(xs, ys))
+        self.assertAlmostEqual(stats.permutation_p([0.1, 0.2], [0.3, 0.0]), mask_permutation_p([0.1, 0.2], [0.3, 0.0]),
+                               delta=1e-12)
+        # The floor is the p of a complete separation of values with no symmetry (evenly spaced values
+        # would make a mirror split as extreme for unequal sizes too).
+        for n, m in ((1, 1), (2, 2), (3, 3), (5, 5), (2, 3), (1, 4)):
+            separated = stats.permutation_p([100.0 + i * i for i in range(n)], [0.5 * i for i in range(m)])
+            self.assertAlmostEqual(stats.permutation_p_floor(n, m), separated, delta=1e-15, msg=(n, m))
+        self.assertAlmostEqual(stats.permutation_p_floor(3, 3), 0.1, delta=1e-15)
+        self.assertAlmostEqual(stats.permutation_p_floor(5, 5), 2 / 252, delta=1e-15)
+        for bad in (([], [1.0]), ([1.0], [])):
+            with self.assertRaisesRegex(ValueError, r"both groups need a value \(got \d and \d\)"):
+                stats.permutation_p(*bad)
+        with self.assertRaisesRegex(ValueError, r"got 0 and 3"):
+            stats.permutation_p_floor(0, 3)
 
     def test_overview_normalised_per_task(self):
         rows = synth.read_csv(self.out / "overview.csv")
