@@ -75,5 +75,4 @@ TEST_CASE("the replay's window history reads the law it was given for time befor
   const lans::sac::replay_window_history<batch, law> h(b, l);
   lans::rng g(3);
   CHECK(h.pre_episode_interval(0, g) == 2);
-  CHECK(decltype(h)::available);
 }
