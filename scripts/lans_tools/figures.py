@@ -125,12 +125,13 @@ def robustness(task: str, groups: dict, path) -> None:
 
 def overview(rows: list[dict], path) -> None:
     """Every task's final returns by method in one panel, normalised per task as
-    (R - R_untrained) / (R_best - R_untrained); points are seeds, bars the means over seeds."""
+    (R - R_untrained) / (R_ref - R_untrained) (report.overview_rows); points are seeds, bars the means."""
     df = pd.DataFrame(rows)
     df = df[np.isfinite(df["normalised"])]
     tasks = sorted(df["task"].unique())
+    sources = set(df["reference_from"])
     methods = sorted(df["method"].unique(), key=method_sort_key)
-    fig, ax = plt.subplots(figsize=(max(7, 1.9 * len(tasks) + 2), 4.8))
+    fig, ax = plt.subplots(figsize=(max(8, 1.9 * len(tasks) + 2), 4.8))
     width = 0.8 / max(len(methods), 1)
     x = np.arange(len(tasks))
     for j, method in enumerate(methods):
@@ -143,12 +144,18 @@ def overview(rows: list[dict], path) -> None:
             ax.plot(np.full(len(pts), p), pts, "o", color=color, ms=4)
     ax.axhline(0.0, color="gray", lw=0.8)
     ax.axhline(1.0, color="gray", lw=0.8, ls="--")
-    ax.set_xticks(x, [task_label(t) for t in tasks])
+    mixed = len(sources) > 1
+    source_of = dict(zip(df["task"], df["reference_from"]))
+    ax.set_xticks(x, [task_label(t) + ("\n(1 = best here)" if mixed and source_of[t] == "best_here" else "")
+                      for t in tasks])
     if not tasks:
-        ax.text(0.5, 0.5, "no task yet where a method's mean final return\nis above the untrained policy's",
+        ax.text(0.5, 0.5, "no task whose reference return\nis above the untrained policy's",
                 ha="center", va="center", transform=ax.transAxes)
-    ax.set_ylabel("(R − R_untrained) / (R_best − R_untrained)")
-    ax.set_title("Final return per task, normalised: 0 = untrained policy, 1 = best method's mean\n"
+    ax.set_ylabel("(R − R_untrained) / (R_ref − R_untrained)")
+    one = {frozenset({"paper"}): "the paper's LANS (400M frames)",
+           frozenset({"best_here"}): "best method's mean here"}.get(frozenset(sources),
+                                                                    "the paper's LANS (400M frames) or best here")
+    ax.set_title(f"Final return, normalised per task: 0 = untrained policy, 1 = {one}\n"
                  "(bars: mean over seeds; points: seeds)", fontsize=10)
     ax.grid(axis="y", alpha=0.3)
     if methods:

@@ -24,7 +24,8 @@ Rules:
   evaluation after the untrained one).
 * Against the paper's ordering (agreement.csv, in table1.md): per task, the final return's LANS − GRU+SAC
   beside the paper's Table 1 difference: the same or the opposite sign (or a tie in the paper), and
-  whether our seeds decide the sign (at least two a side and a 95% interval without 0); the verdict notes
+  whether our seeds decide the sign (at least three a side and a 95% interval without 0; beside it the exact
+  permutation test's p and the smallest p the seed counts allow); the verdict notes
   a method that never left the untrained return on the task (below).
 * A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
   metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
@@ -32,9 +33,14 @@ Rules:
 * Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
   error bars the std over seeds) by the GRU+SAC mean of the same task.
 * overview.png: every task's final returns by method in one panel, each normalised as
-  (R − R_untrained) / (R_best − R_untrained): R_untrained is the mean untrained return of the task's
-  runs, R_best the best method's mean final return on the task (so the best method is at 1 and the
-  untrained policy at 0); points are seeds, bars the means.
+  (R − R_untrained) / (R_ref − R_untrained): R_untrained is the mean untrained return of the task's
+  runs; R_ref is the paper's LANS return at 400M frames (Table 1) where the paper has the task, else the
+  best method's mean final return here. So 0 is the untrained policy and 1 what the paper's LANS
+  reached: every paper task is drawn, even one where no method has yet beaten the untrained policy (at
+  6% of the budget, Ant and HalfCheetah), and the height says how far the budget got. Not the paper's
+  best method: its Reacher entries for DAE (0.0) and GAUSSNOISE (1.1) are at or above the largest return
+  Reacher allows (its reward, minus distance and control cost, is never positive). A task whose R_ref is not above R_untrained is
+  left out, and the caption names it. Points are seeds, bars the means.
 """
 
 from __future__ import annotations
@@ -463,21 +469,55 @@ def stuck_methods(c: Collected) -> dict[str, list[str]]:
     return out
 
 
-def overview_rows(c: Collected) -> list[dict]:
-    """Per task and method: each seed's final return normalised by the task's untrained and best mean."""
+OVERVIEW_REFERENCE_METHOD = "lans"  # the paper's return that sits at 1 in overview.png
+
+
+def overview_rows(c: Collected, ref: dict | None = None) -> list[dict]:
+    """Per task and method: each seed's final return normalised by the task's untrained mean and its
+    reference R_ref (the paper's LANS return where `ref`, paper.table1(), has the task, else the best
+    method's mean here); `reference_from` says which ("paper" or "best_here")."""
+    ref = paper.table1() if ref is None else ref
     rows = []
     for task in c.tasks():
         groups = {m: runs for (t, m), runs in c.groups.items() if t == task}
         untrained = stats.mean([r.metrics[0]["eval_return_mean"] for runs in groups.values() for r in runs])
         best = max(stats.mean(finals(runs)) for runs in groups.values())
-        span = best - untrained
+        if (task, OVERVIEW_REFERENCE_METHOD) in ref:
+            reference, source = ref[(task, OVERVIEW_REFERENCE_METHOD)][0], "paper"
+        else:
+            reference, source = best, "best_here"
+        span = reference - untrained
         for method, runs in groups.items():
             for r in runs:
                 final = r.last["eval_return_mean"]
                 rows.append({"task": task, "method": method, "seed": int(r.config["seed"]), "final_return": final,
-                             "untrained": untrained, "best_mean": best,
+                             "untrained": untrained, "best_mean": best, "reference": reference,
+                             "reference_from": source,
                              "normalised": (final - untrained) / span if span > 0 else math.nan})
     return rows
+
+
+def overview_caption(rows: list[dict]) -> str:
+    """What overview.png's axis means for the references its rows used, and which tasks it leaves out."""
+    sources = {r["reference_from"] for r in rows}
+    if sources == {"paper"}:
+        ref = "the paper's LANS return at 400M learning frames (Table 1)"
+    elif sources == {"best_here"}:
+        ref = "the best method's mean final return here"
+    else:
+        ref = ("the paper's LANS return at 400M learning frames (Table 1) on the paper's tasks and the best "
+               "method's mean final return here on the others (marked \"1 = best here\" under the task)")
+    text = ("Each point is a seed's final return normalised per task as (R − R_untrained) / (R_ref − R_untrained): "
+            f"R_untrained is the mean untrained return of the task's runs, R_ref {ref}; bars are the means over "
+            "seeds. 0 is the untrained policy, below 0 a final policy worse than it.")
+    if "paper" in sources:
+        text += (" At 1 a method would have reached the paper's LANS with a fraction of its frames; the height is "
+                 "how far this budget got, not an ordering of methods (the tables above give that).")
+    left_out = sorted({r["task"] for r in rows if math.isnan(r["normalised"])})
+    if left_out:
+        text += (" Left out, as R_ref is not above R_untrained there: "
+                 + ", ".join(paper.task_label(t) for t in left_out) + ".")
+    return text
 
 
 def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planned: dict | None = None) -> int:
@@ -519,10 +559,7 @@ def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planne
         figures.overview(ov, out / "overview.png")
         write_csv(out / "overview.csv", list(ov[0]), ov)
         md += ["## Overview: every task's final returns", "", "![overview](overview.png) ([overview.csv](overview.csv))",
-               "", "Each point is a seed's final return normalised per task as (R − R_untrained) / (R_best − "
-               "R_untrained): R_untrained is the mean untrained return of the task's runs, R_best the best method's "
-               "mean final return there; bars are the means over seeds. A task where no method beat the untrained "
-               "policy is left out (its normalised values are not defined).", ""]
+               "", overview_caption(ov), ""]
 
     diag_problems = ensure_diagnostics(c, lans_train, log)
     curv = curvature_rows(c)

@@ -326,29 +326,84 @@ class SyntheticReport(unittest.TestCase):
             stats.permutation_p_floor(0, 3)
 
     def test_overview_normalised_per_task(self):
+        with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
+            paper_lans = {r["task"]: float(r["mean"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))
+                          if r["method"] == "lans"}
         rows = synth.read_csv(self.out / "overview.csv")
         self.assertEqual(len(rows), len(TASKS) * len(METHODS) * len(SEEDS))
-        defined = 0
+        defined, left_out = 0, []
         for task in TASKS:
             mine = [r for r in rows if r["task"] == task]
             untrained = statistics.fmean(float(synth.read_csv(self.root / task / m / f"seed-{s}/metrics.csv")[0]
                                                ["eval_return_mean"]) for m in METHODS for s in SEEDS)
-            best = max(statistics.fmean(synth.final_return(self.root / task / m / f"seed-{s}") for s in SEEDS)
-                       for m in METHODS)
-            if best <= untrained:  # no method beat the untrained policy: not defined, left out of the figure
+            # Both synthetic tasks are the paper's: 1 is the paper's LANS return, whatever ours did.
+            self.assertTrue(all(r["reference_from"] == "paper" for r in mine), task)
+            self.assertTrue(all(float(r["reference"]) == paper_lans[task] for r in mine), task)
+            span = paper_lans[task] - untrained
+            if span <= 0:  # the reference is not above the untrained policy: not defined, left out
                 self.assertTrue(all(math.isnan(float(r["normalised"])) for r in mine), task)
+                left_out.append(task.replace("async-", "Async-").title())
                 continue
             defined += 1
             for r in mine:
-                want = (synth.final_return(self.root / task / r["method"] / f"seed-{r['seed']}") - untrained) / (best - untrained)
+                want = (synth.final_return(self.root / task / r["method"] / f"seed-{r['seed']}") - untrained) / span
                 self.assertAlmostEqual(float(r["normalised"]), want, delta=1e-9)
-            means = [statistics.fmean(float(r["normalised"]) for r in mine if r["method"] == m) for m in METHODS]
-            self.assertAlmostEqual(max(means), 1.0, delta=1e-9)  # the best method sits at 1
         self.assertGreaterEqual(defined, 1)  # the synthetic data must exercise the normalisation
         h, w, colours, flat = synth.png_stats(self.out / "overview.png")
         self.assertGreater(colours, 50)
         self.assertGreater(synth.fraction_near(flat, (31, 119, 180), 20), 1e-4)
         self.assertIn("(overview.png)", self.md)
+        self.assertIn("R_ref the paper's LANS return at 400M learning frames (Table 1);", self.md)
+        if left_out:  # the caption names exactly the tasks the figure leaves out
+            self.assertIn("Left out, as R_ref is not above R_untrained there: " + ", ".join(left_out) + ".\n", self.md)
+        else:
+            self.assertNotIn("Left out", self.md)
+
+    def test_overview_references(self):
+        """A paper task no method has learned yet is still drawn against the paper's LANS; a task the paper
+        does not have falls back to the best method here; a reference below the untrained return is named
+        as left out."""
+        tmp = pathlib.Path(self.tmp.name)
+        root = tmp / "overview"
+
+        def run_with(task, method, seed, untrained, final):
+            d = root / task / method / f"seed-{seed}"
+            synth.write_run(d, env=task, method=method, seed=seed, rng_seed=seed)
+            lines = (d / "metrics.csv").read_text().splitlines()
+            for i, ret in ((1, untrained), (len(lines) - 1, final)):
+                cells = lines[i].split(",")
+                cells[4] = repr(ret)
+                lines[i] = ",".join(cells)
+            (d / "metrics.csv").write_text("\n".join(lines) + "\n")
+
+        # Hopper: both methods end below the untrained 100 (the paper's LANS has 1,400).
+        for method, finals in (("lans", (50.0, 40.0)), ("gru_sac", (20.0, 30.0))):
+            for seed, final in zip((1, 2), finals):
+                run_with("async-hopper", method, seed, 100.0, final)
+        # Reacher with an untrained return above the paper's -6.7: no reference to normalise by.
+        run_with("async-reacher", "lans", 1, 10.0, 5.0)
+        # A task of our own: the best method's mean is 1.
+        for method, finals in (("lans", (-10.0, -20.0)), ("gru_sac", (-50.0, -40.0))):
+            for seed, final in zip((1, 2), finals):
+                run_with("point-mass", method, seed, -100.0, final)
+        out = tmp / "overview-out"
+        r = synth.run([synth.REPORT, str(root), "--out", str(out)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        got = {(row["task"], row["method"], row["seed"]): row for row in synth.read_csv(out / "overview.csv")}
+        for (method, seed), final in {("lans", "1"): 50.0, ("gru_sac", "2"): 30.0}.items():
+            row = got[("async-hopper", method, seed)]
+            self.assertEqual((row["reference_from"], float(row["reference"])), ("paper", 1400.0))
+            self.assertAlmostEqual(float(row["normalised"]), (final - 100.0) / 1300.0, delta=1e-12)
+        self.assertTrue(math.isnan(float(got[("async-reacher", "lans", "1")]["normalised"])))
+        pm = [row for (t, _, _), row in got.items() if t == "point-mass"]
+        self.assertTrue(all(row["reference_from"] == "best_here" and float(row["reference"]) == -15.0 for row in pm))
+        self.assertAlmostEqual(float(got[("point-mass", "gru_sac", "1")]["normalised"]), (-50.0 + 100.0) / 85.0,
+                               delta=1e-12)
+        self.assertAlmostEqual(statistics.fmean(float(row["normalised"]) for row in pm if row["method"] == "lans"),
+                               1.0, delta=1e-12)
+        md = (out / "report.md").read_text()
+        self.assertIn("on the paper's tasks and the best method's mean final return here on the others", md)
+        self.assertIn("Left out, as R_ref is not above R_untrained there: Async-Reacher.", md)
 
     def test_per_seed_and_setting_columns(self):
         for row in self.table:
