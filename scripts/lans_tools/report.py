@@ -20,8 +20,13 @@ Rules:
 * LANS vs GRU+SAC (comparison.csv, in table1.md): per task with both, the difference of the mean final
   returns with a 95% stratified bootstrap interval (each method's seeds resampled on their own), and the
   probability of improvement P(LANS > GRU+SAC) over all seed pairs, ties counting one half (rliable's
-  definition), with its bootstrap interval; the same for the best return a run reached (the largest
-  evaluation after the untrained one).
+  definition), with its bootstrap interval; the exact two-sided permutation test's p beside the smallest p
+  the seed counts allow; the ratio of the standard deviations over seeds with its F interval; the same
+  for the best return a run reached (the largest evaluation after the untrained one).
+* Spread against the paper's (spread.csv, in table1.md): per task of the paper's Table 1, whether the
+  method with the smaller standard deviation of the final return over seeds is the one with the smaller
+  parenthesised spread in the paper (its caption's "controlled variance"), decided like the ordering
+  below but with an F interval of the ratio that leaves out 1 (docs/paper-readings.md §19).
 * Against the paper's ordering (agreement.csv, in table1.md): per task, the final return's LANS − GRU+SAC
   beside the paper's Table 1 difference: the same or the opposite sign (or a tie in the paper), and
   whether our seeds decide the sign (at least three a side and a 95% interval without 0; beside it the exact
@@ -60,7 +65,8 @@ TABLE_COLUMNS = ["task", "method", "setting", "seeds", "seeds_planned", "seed_li
                  "paper_spread"]
 COMPARISON_COLUMNS = ["task", "measure", "lans_seeds", "gru_sac_seeds", "lans_mean", "gru_sac_mean",
                       "difference", "difference_ci95_low", "difference_ci95_high", "p_improvement",
-                      "p_improvement_ci95_low", "p_improvement_ci95_high", "permutation_p", "permutation_p_floor"]
+                      "p_improvement_ci95_low", "p_improvement_ci95_high", "permutation_p", "permutation_p_floor",
+                      "lans_std", "gru_sac_std", "std_ratio", "std_ratio_ci95_low", "std_ratio_ci95_high"]
 AGREEMENT_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "paper_lans", "paper_gru_sac", "paper_difference",
                      "difference", "difference_ci95_low", "difference_ci95_high", "permutation_p",
                      "permutation_p_floor", "sign", "decided", "not_learned", "verdict"]
@@ -70,6 +76,9 @@ AGREEMENT_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "paper_lans", "paper
 # both GRU+SAC seeds, which exchangeable seeds do one time in six (permutation_p_floor(2, 2) = 1/3
 # two-sided). Three a side is what the grid runs.
 MIN_SEEDS_TO_DECIDE = 3
+SPREAD_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "lans_std", "gru_sac_std", "std_ratio", "std_ratio_ci95_low",
+                  "std_ratio_ci95_high", "paper_lans_spread", "paper_gru_sac_spread", "paper_smaller", "ours_smaller",
+                  "decided", "verdict"]
 # The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
 METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
@@ -169,8 +178,9 @@ def write_csv(path: pathlib.Path, columns: list[str], rows: list[dict]) -> None:
 
 def comparison_rows(c: Collected) -> list[dict]:
     """Per task with finished LANS and GRU+SAC runs, for the final and the best return: the difference
-    of means with its stratified bootstrap interval, P(LANS > GRU+SAC) with its interval, and the exact
-    permutation test's p with the smallest p that many seeds allow."""
+    of means with its stratified bootstrap interval, P(LANS > GRU+SAC) with its interval, the exact
+    permutation test's p with the smallest p that many seeds allow, and the ratio of the standard
+    deviations over seeds with its F interval."""
     rows = []
     for task in c.tasks():
         lans, base = c.groups.get((task, "lans")), c.groups.get((task, "gru_sac"))
@@ -180,13 +190,16 @@ def comparison_rows(c: Collected) -> list[dict]:
             x, y = get(lans), get(base)
             diff, lo, hi = stats.difference_ci(x, y)
             plo, phi = stats.probability_of_improvement_ci(x, y)
+            ratio, rlo, rhi = stats.std_ratio_ci(x, y)
             rows.append({"task": task, "measure": measure, "lans_seeds": len(x), "gru_sac_seeds": len(y),
                          "lans_mean": stats.mean(x), "gru_sac_mean": stats.mean(y), "difference": diff,
                          "difference_ci95_low": lo, "difference_ci95_high": hi,
                          "p_improvement": stats.probability_of_improvement(x, y),
                          "p_improvement_ci95_low": plo, "p_improvement_ci95_high": phi,
                          "permutation_p": stats.permutation_p(x, y),
-                         "permutation_p_floor": stats.permutation_p_floor(len(x), len(y))})
+                         "permutation_p_floor": stats.permutation_p_floor(len(x), len(y)),
+                         "lans_std": stats.std(x), "gru_sac_std": stats.std(y), "std_ratio": ratio,
+                         "std_ratio_ci95_low": rlo, "std_ratio_ci95_high": rhi})
     return rows
 
 
@@ -240,6 +253,60 @@ def agreement_rows(comparison: list[dict], ref: dict | None = None,
     return rows
 
 
+def spread_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
+    """Per task of the paper's Table 1, the final return's spread over seeds: LANS's standard deviation
+    over GRU+SAC's with its F interval, against which of the two the paper's parenthesised spread is
+    smaller ("controlled variance", its caption's claim for LANS). Decided when each method has at least
+    MIN_SEEDS_TO_DECIDE seeds and the interval leaves out 1. The paper's caption calls its figures
+    variances while they share the means' units; either reading orders the two methods the same way, so
+    only the direction is compared."""
+    ref = paper.table1() if ref is None else ref
+    rows = []
+    for r in comparison:
+        if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
+            continue
+        sl, sg = ref[(r["task"], "lans")][1], ref[(r["task"], "gru_sac")][1]
+        paper_smaller = "lans" if sl < sg else "gru_sac" if sg < sl else "tie"
+        ratio, lo, hi = r["std_ratio"], r["std_ratio_ci95_low"], r["std_ratio_ci95_high"]
+        enough = min(r["lans_seeds"], r["gru_sac_seeds"]) >= MIN_SEEDS_TO_DECIDE
+        if math.isnan(ratio):
+            ours_smaller, decided = "", False
+            verdict = "a spread needs two seeds a side (and GRU+SAC's not 0)"
+        else:
+            ours_smaller = "lans" if ratio < 1 else "gru_sac" if ratio > 1 else "tie"
+            decided = enough and (lo > 1 or hi < 1)
+            if paper_smaller == "tie":
+                verdict = ("the paper has a tie; ours decides for the smaller spread of "
+                           + paper.method_label(ours_smaller) if decided else "the paper has a tie; ours does not decide")
+            else:
+                same = ours_smaller == paper_smaller
+                verdict = {(True, True): "agrees, and our seeds decide it",
+                           (False, True): "disagrees, and our seeds decide it",
+                           (True, False): "the same direction, not decided by our seeds",
+                           (False, False): "the opposite direction, not decided by our seeds"}[(same, decided)]
+            if not enough:
+                verdict += f" (fewer than {MIN_SEEDS_TO_DECIDE} seeds a side)"
+        rows.append({"task": r["task"], "lans_seeds": r["lans_seeds"], "gru_sac_seeds": r["gru_sac_seeds"],
+                     "lans_std": r["lans_std"], "gru_sac_std": r["gru_sac_std"], "std_ratio": ratio,
+                     "std_ratio_ci95_low": lo, "std_ratio_ci95_high": hi, "paper_lans_spread": sl,
+                     "paper_gru_sac_spread": sg, "paper_smaller": paper_smaller, "ours_smaller": ours_smaller,
+                     "decided": decided, "verdict": verdict})
+    return rows
+
+
+def spread_markdown(rows: list[dict]) -> list[str]:
+    """The table of our spreads over seeds against the paper's."""
+    lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC spread | ours: LANS, GRU+SAC std "
+             "| LANS / GRU+SAC std [95% CI] | against the paper |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {paper.task_label(r['task'])} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
+                     f"| {fmt(r['paper_lans_spread'], 1)}, {fmt(r['paper_gru_sac_spread'], 1)} "
+                     f"| {fmt(r['lans_std'], 1)}, {fmt(r['gru_sac_std'], 1)} "
+                     f"| {fmt(r['std_ratio'])} [{fmt(r['std_ratio_ci95_low'])}, {fmt(r['std_ratio_ci95_high'])}] "
+                     f"| {r['verdict']} |")
+    return lines
+
+
 def agreement_markdown(rows: list[dict]) -> list[str]:
     """The table of our LANS − GRU+SAC against the paper's."""
     lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC at 400M frames | paper: LANS − GRU+SAC "
@@ -274,7 +341,7 @@ def comparison_markdown(rows: list[dict]) -> list[str]:
 
 def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None,
                 stuck: dict[str, list[str]] | None = None) -> str:
-    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv and agreement.csv;
+    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv, agreement.csv and spread.csv;
     returns the markdown. `stuck`: stuck_methods, for the agreement verdicts."""
     write_csv(out / "table1.csv", TABLE_COLUMNS, rows)
     planned = any(r["seeds_planned"] != "" for r in rows)
@@ -326,6 +393,19 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "evaluations beat the untrained one by twice that evaluation's spread), the verdict says so: "
                       "the difference there is not between two policies that learned the task. "
                       "[agreement.csv](agreement.csv)\n")
+        spread = spread_rows(comparison)
+        if spread:
+            write_csv(out / "spread.csv", SPREAD_COLUMNS, spread)
+            notes += ("\n## Spread over seeds, against the paper's\n\n" + "\n".join(spread_markdown(spread)) +
+                      "\n\nThe paper's caption claims LANS \"controlled variance\" where it does not have the best "
+                      "return. std: the sample standard deviation of the final return over seeds. Its ratio's 95% "
+                      "CI comes from the F distribution of a ratio of sample variances, which assumes normally "
+                      "distributed returns across seeds; with three seeds a side it is [ratio / 6.24, ratio × 6.24], "
+                      "so three seeds decide only a ratio below 0.16 or above 6.24. The paper's parenthesised "
+                      "figures (five runs) are compared only in direction: its caption calls them variances while "
+                      "they share the means' units, and either reading orders the two methods the same way. "
+                      f"Decided as above: at least {MIN_SEEDS_TO_DECIDE} seeds a side and an interval without 1. "
+                      "[spread.csv](spread.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
 

@@ -1,4 +1,5 @@
-"""Statistics over seeds: mean, standard deviation, a seeded bootstrap interval, the interquartile mean."""
+"""Statistics over seeds: mean, standard deviation, a seeded bootstrap interval, the interquartile mean,
+an exact permutation test and an interval for a ratio of standard deviations."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import itertools
 import math
 
 import numpy as np
+from scipy import stats as scipy_stats
 
 BOOTSTRAP_SEED = 20240917  # fixed: the same runs give the same interval
 BOOTSTRAP_RESAMPLES = 10000
@@ -106,3 +108,20 @@ def permutation_p_floor(n: int, m: int) -> float:
     if n < 1 or m < 1:
         raise ValueError(f"permutation_p_floor: both groups need a value (got {n} and {m})")
     return (2 if n == m else 1) / math.comb(n + m, n)
+
+
+def std_ratio_ci(xs, ys, level=0.95) -> tuple[float, float, float]:
+    """std(xs) / std(ys) (sample standard deviations) and its interval from the F distribution: for
+    normally distributed values, (s_x² / s_y²) / (σ_x² / σ_y²) ~ F(n - 1, m - 1), so σ_x / σ_y lies in
+    [r / sqrt(F_hi), r / sqrt(F_lo)] with F_lo, F_hi its (1 - level)/2 and (1 + level)/2 quantiles.
+    NaN for fewer than two values on a side or a zero std(ys). With three values a side F(2, 2)'s
+    quantiles are 1/39 and 39, so the interval is [r / 6.24, 6.24 r]."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    if len(xs) < 2 or len(ys) < 2:
+        return math.nan, math.nan, math.nan
+    sx, sy = float(np.std(xs, ddof=1)), float(np.std(ys, ddof=1))
+    if sy == 0.0:
+        return math.nan, math.nan, math.nan
+    r = sx / sy
+    lo_q, hi_q = scipy_stats.f.ppf([(1 - level) / 2, (1 + level) / 2], len(xs) - 1, len(ys) - 1)
+    return r, r / math.sqrt(hi_q), r / math.sqrt(lo_q)

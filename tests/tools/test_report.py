@@ -325,6 +325,82 @@ class SyntheticReport(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"got 0 and 3"):
             stats.permutation_p_floor(0, 3)
 
+    def test_std_ratio_interval(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import stats
+
+        # F(2, 2) has the CDF x / (1 + x): its 2.5% and 97.5% quantiles are 1/39 and 39.
+        r, lo, hi = stats.std_ratio_ci([1.0, 2.0, 3.0], [1.0, 3.0, 5.0])
+        self.assertAlmostEqual(r, 0.5, delta=1e-12)
+        self.assertAlmostEqual(lo, 0.5 / math.sqrt(39.0), delta=1e-9)
+        self.assertAlmostEqual(hi, 0.5 * math.sqrt(39.0), delta=1e-9)
+        # Printed tables: F_0.975(4, 4) = 9.6045, F_0.975(2, 4) = 10.649, F_0.975(4, 2) = 39.248.
+        xs, ys = [0.0, 1.0, 3.0, 4.0, 7.0], [2.0, 2.5, 1.0, 4.0, 3.0]
+        r, lo, hi = stats.std_ratio_ci(xs, ys)
+        self.assertAlmostEqual(r, statistics.stdev(xs) / statistics.stdev(ys), delta=1e-12)
+        self.assertAlmostEqual(lo, r / math.sqrt(9.6045), delta=1e-4 * r)
+        self.assertAlmostEqual(hi, r * math.sqrt(9.6045), delta=1e-4 * r)
+        r, lo, hi = stats.std_ratio_ci([1.0, 2.0, 4.0], ys)
+        self.assertAlmostEqual(r, statistics.stdev([1.0, 2.0, 4.0]) / statistics.stdev(ys), delta=1e-12)
+        self.assertAlmostEqual(lo, r / math.sqrt(10.649), delta=1e-4 * r)
+        self.assertAlmostEqual(hi, r * math.sqrt(39.248), delta=1e-4 * r)
+        # Not defined: one value a side, or nothing to divide by.
+        for bad in (([1.0], [1.0, 2.0]), ([1.0, 2.0], [3.0]), ([1.0, 2.0], [3.0, 3.0])):
+            self.assertTrue(all(math.isnan(v) for v in stats.std_ratio_ci(*bad)), bad)
+        # Coverage for normal returns, three seeds a side, true ratio 2: 95% of 4,000 intervals, within
+        # four binomial standard errors (0.0034 each).
+        rng = random.Random(11)
+        trials, covered = 4000, 0
+        for _ in range(trials):
+            x = [rng.gauss(0.0, 2.0) for _ in range(3)]
+            y = [rng.gauss(5.0, 1.0) for _ in range(3)]
+            _, lo, hi = stats.std_ratio_ci(x, y)
+            covered += lo <= 2.0 <= hi
+        self.assertAlmostEqual(covered / trials, 0.95, delta=4 * math.sqrt(0.95 * 0.05 / trials))
+
+    def test_spread_against_the_paper(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import report
+
+        # The synthetic report: five seeds a side, every paper task.
+        comparison = {r["task"]: r for r in synth.read_csv(self.out / "comparison.csv") if r["measure"] == "final"}
+        rows = synth.read_csv(self.out / "spread.csv")
+        self.assertEqual([r["task"] for r in rows], sorted(TASKS))
+        for row in rows:
+            x = [synth.final_return(self.root / row["task"] / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [synth.final_return(self.root / row["task"] / "gru_sac" / f"seed-{s}") for s in SEEDS]
+            ratio = statistics.stdev(x) / statistics.stdev(y)
+            self.assertAlmostEqual(float(row["std_ratio"]), ratio, delta=1e-9 * ratio)
+            self.assertAlmostEqual(float(row["std_ratio_ci95_low"]), ratio / math.sqrt(9.6045), delta=1e-4 * ratio)
+            self.assertAlmostEqual(float(row["std_ratio_ci95_high"]), ratio * math.sqrt(9.6045), delta=1e-4 * ratio)
+            self.assertEqual(row["std_ratio"], comparison[row["task"]]["std_ratio"])
+            self.assertEqual(row["ours_smaller"], "lans" if ratio < 1 else "gru_sac")
+        self.assertIn("## Spread over seeds, against the paper's", (self.out / "table1.md").read_text())
+
+        ref = {("a", "lans"): (10.0, 1.0), ("a", "gru_sac"): (5.0, 2.0),
+               ("t", "lans"): (3.0, 1.0), ("t", "gru_sac"): (3.0, 1.0)}
+
+        def row(task, n, ratio, lo, hi, m=None):
+            return {"task": task, "measure": "final", "lans_seeds": n, "gru_sac_seeds": n if m is None else m,
+                    "lans_std": ratio, "gru_sac_std": 1.0, "std_ratio": ratio, "std_ratio_ci95_low": lo,
+                    "std_ratio_ci95_high": hi}
+
+        nan = math.nan
+        cases = [(row("a", 3, 0.1, 0.02, 0.6), "lans", True, "agrees, and our seeds decide it"),
+                 (row("a", 3, 8.0, 1.3, 50.0), "gru_sac", True, "disagrees, and our seeds decide it"),
+                 (row("a", 3, 0.5, 0.08, 3.1), "lans", False, "the same direction, not decided by our seeds"),
+                 (row("a", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the opposite direction, not decided by our seeds"),
+                 (row("a", 2, 0.01, 0.0, 0.2), "lans", False,
+                  "the same direction, not decided by our seeds (fewer than 3 seeds a side)"),
+                 (row("a", 3, nan, nan, nan, m=1), "", False, "a spread needs two seeds a side (and GRU+SAC's not 0)"),
+                 (row("t", 3, 0.1, 0.02, 0.6), "lans", True, "the paper has a tie; ours decides for the smaller spread of LANS"),
+                 (row("t", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the paper has a tie; ours does not decide")]
+        for given, ours, decided, verdict in cases:
+            (got,) = report.spread_rows([given, dict(given, measure="best")], ref)
+            self.assertEqual((got["ours_smaller"], got["decided"], got["verdict"]), (ours, decided, verdict), given)
+            self.assertEqual(got["paper_smaller"], "lans" if given["task"] == "a" else "tie")
+        self.assertEqual(report.spread_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
+
     def test_overview_normalised_per_task(self):
         with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
             paper_lans = {r["task"]: float(r["mean"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))
