@@ -78,11 +78,18 @@ def probability_of_improvement_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMP
     return float(lo), float(hi)
 
 
-def permutation_p(xs, ys) -> float:
-    """Exact two-sided permutation test of mean(xs) - mean(ys): the fraction of the ways to split the
-    pooled values into groups of len(xs) and len(ys) whose difference of means is at least as far from
-    0 as the observed one. Every split is enumerated (C(n + m, n) of them: 20 for three seeds a side),
-    so the same values give the same p."""
+PERMUTATION_EXACT_LIMIT = 200_000  # splits enumerated at most (10 seeds a side: 184,756)
+PERMUTATION_RESAMPLES = 100_000     # random splits beyond it
+
+
+def permutation_p(xs, ys, exact_limit=PERMUTATION_EXACT_LIMIT, resamples=PERMUTATION_RESAMPLES,
+                  seed=BOOTSTRAP_SEED) -> float:
+    """Two-sided permutation test of mean(xs) - mean(ys): the fraction of the ways to split the pooled
+    values into groups of len(xs) and len(ys) whose difference of means is at least as far from 0 as the
+    observed one. Every split is enumerated while there are at most `exact_limit` of them (C(n + m, n):
+    20 for three seeds a side); beyond that, `resamples` random splits (numpy's default_rng(seed)) give
+    (1 + extreme) / (1 + resamples), the usual Monte-Carlo p that never reaches 0. Either way the same
+    values give the same p."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
     n, m = len(xs), len(ys)
     if n == 0 or m == 0:
@@ -91,8 +98,13 @@ def permutation_p(xs, ys) -> float:
     total = pooled.sum()
     observed = abs(xs.mean() - ys.mean())
     # Splits that tie the observed difference count as extreme; the tolerance absorbs the rounding of
-    # the sums, not any real difference (values here are returns of order 1 to 10^4).
+    # the sums, not any real difference (it scales with the largest value).
     tol = 1e-9 * max(1.0, float(np.abs(pooled).max()))
+    if math.comb(n + m, n) > exact_limit:
+        rng = np.random.default_rng(seed)
+        a = np.array([pooled[rng.permutation(n + m)[:n]].sum() for _ in range(resamples)])
+        extreme = int(np.sum(np.abs(a / n - (total - a) / m) >= observed - tol))
+        return (1 + extreme) / (1 + resamples)
     extreme = splits = 0
     for idx in itertools.combinations(range(n + m), n):
         a = pooled[list(idx)].sum()

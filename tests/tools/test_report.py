@@ -312,6 +312,16 @@ class SyntheticReport(unittest.TestCase):
                 self.assertAlmostEqual(stats.permutation_p(xs, ys), mask_permutation_p(xs, ys), delta=1e-12, msg=(xs, ys))
         self.assertAlmostEqual(stats.permutation_p([0.1, 0.2], [0.3, 0.0]), mask_permutation_p([0.1, 0.2], [0.3, 0.0]),
                                delta=1e-12)
+        # Past the enumeration limit, random splits: within four binomial standard errors of the exact p,
+        # the same p for the same seed, and never 0.
+        xs, ys = [1.0, 5.0, 3.0, 8.0], [2.0, 4.0, 6.0, 7.5]
+        exact = stats.permutation_p(xs, ys)
+        sampled = stats.permutation_p(xs, ys, exact_limit=10, resamples=4000)
+        self.assertAlmostEqual(sampled, exact, delta=4 * math.sqrt(exact * (1 - exact) / 4000) + 1 / 4001)
+        self.assertEqual(sampled, stats.permutation_p(xs, ys, exact_limit=10, resamples=4000))
+        self.assertNotEqual(sampled, stats.permutation_p(xs, ys, exact_limit=10, resamples=4000, seed=5))
+        far = stats.permutation_p([100.0 + i for i in range(12)], [float(i) for i in range(12)], resamples=2000)
+        self.assertAlmostEqual(far, 1 / 2001, delta=1e-15)  # 2.7M splits: sampled, and no split is as extreme
         # The floor is the p of a complete separation of values with no symmetry (evenly spaced values
         # would make a mirror split as extreme for unequal sizes too).
         for n, m in ((1, 1), (2, 2), (3, 3), (5, 5), (2, 3), (1, 4)):
