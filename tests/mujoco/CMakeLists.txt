@@ -2,8 +2,11 @@
 if(LANS_BUILD_MUJOCO)
   include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco.cmake)
   include(${PROJECT_SOURCE_DIR}/cmake/lans_header_check.cmake)
-  lans_add_header_check(lans_mujoco_headers_self_contained ROOT ${PROJECT_SOURCE_DIR}/examples/mujoco/include
-                        GLOB "lans_mujoco/*.hpp" LIBS lans_mujoco)
+  # Not in the sanitized build, for the reason tests/headers gives.
+  if(NOT LANS_SANITIZE)
+    lans_add_header_check(lans_mujoco_headers_self_contained ROOT ${PROJECT_SOURCE_DIR}/examples/mujoco/include
+                          GLOB "lans_mujoco/*.hpp" LIBS lans_mujoco)
+  endif()
   lans_add_test(test_mujoco_tasks SOURCES test_mujoco_tasks.cpp LIBS lans_mujoco)
   lans_add_test(test_mujoco_registry SOURCES test_mujoco_registry.cpp LIBS lans_mujoco)
   lans_add_test(test_mujoco_custom_task SOURCES test_mujoco_custom_task.cpp LIBS lans_mujoco)
