@@ -294,30 +294,33 @@ def spread_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
     return rows
 
 
+def markdown_table(header: list[str], rows: list[dict], cells) -> list[str]:
+    """A markdown table: the header, its rule, and a line of cells(row) per row."""
+    return (["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            + ["| " + " | ".join(cells(r)) + " |" for r in rows])
+
+
 def spread_markdown(rows: list[dict]) -> list[str]:
     """The table of our spreads over seeds against the paper's."""
-    lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC spread | ours: LANS, GRU+SAC std "
-             "| LANS / GRU+SAC std [95% CI] | against the paper |", "|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {paper.task_label(r['task'])} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
-                     f"| {fmt(r['paper_lans_spread'], 1)}, {fmt(r['paper_gru_sac_spread'], 1)} "
-                     f"| {fmt(r['lans_std'], 1)}, {fmt(r['gru_sac_std'], 1)} "
-                     f"| {fmt(r['std_ratio'])} [{fmt(r['std_ratio_ci95_low'])}, {fmt(r['std_ratio_ci95_high'])}] "
-                     f"| {r['verdict']} |")
-    return lines
+    return markdown_table(
+        ["task", "seeds (LANS / GRU+SAC)", "paper: LANS, GRU+SAC spread", "ours: LANS, GRU+SAC std",
+         "LANS / GRU+SAC std [95% CI]", "against the paper"], rows,
+        lambda r: [paper.task_label(r["task"]), f"{r['lans_seeds']} / {r['gru_sac_seeds']}",
+                   f"{fmt(r['paper_lans_spread'], 1)}, {fmt(r['paper_gru_sac_spread'], 1)}",
+                   f"{fmt(r['lans_std'], 1)}, {fmt(r['gru_sac_std'], 1)}",
+                   f"{fmt(r['std_ratio'])} [{fmt(r['std_ratio_ci95_low'])}, {fmt(r['std_ratio_ci95_high'])}]",
+                   r["verdict"]])
 
 
 def agreement_markdown(rows: list[dict]) -> list[str]:
     """The table of our LANS − GRU+SAC against the paper's."""
-    lines = ["| task | seeds (LANS / GRU+SAC) | paper: LANS, GRU+SAC at 400M frames | paper: LANS − GRU+SAC "
-             "| ours: LANS − GRU+SAC [95% CI] | exact test p (smallest possible) | against the paper |",
-             "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {paper.task_label(r['task'])} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
-                     f"| {fmt(r['paper_lans'], 1)}, {fmt(r['paper_gru_sac'], 1)} | {fmt(r['paper_difference'], 1)} "
-                     f"| {fmt(r['difference'], 1)} [{fmt(r['difference_ci95_low'], 1)}, "
-                     f"{fmt(r['difference_ci95_high'], 1)}] | {exact_p(r)} | {r['verdict']} |")
-    return lines
+    return markdown_table(
+        ["task", "seeds (LANS / GRU+SAC)", "paper: LANS, GRU+SAC at 400M frames", "paper: LANS − GRU+SAC",
+         "ours: LANS − GRU+SAC [95% CI]", "exact test p (smallest possible)", "against the paper"], rows,
+        lambda r: [paper.task_label(r["task"]), f"{r['lans_seeds']} / {r['gru_sac_seeds']}",
+                   f"{fmt(r['paper_lans'], 1)}, {fmt(r['paper_gru_sac'], 1)}", fmt(r["paper_difference"], 1),
+                   f"{fmt(r['difference'], 1)} [{fmt(r['difference_ci95_low'], 1)}, "
+                   f"{fmt(r['difference_ci95_high'], 1)}]", exact_p(r), r["verdict"]])
 
 
 def exact_p(r: dict) -> str:
@@ -329,14 +332,13 @@ def exact_p(r: dict) -> str:
 
 def comparison_markdown(rows: list[dict]) -> list[str]:
     """The LANS vs GRU+SAC table."""
-    lines = ["| task | return | seeds (LANS / GRU+SAC) | LANS − GRU+SAC | 95% CI | P(LANS > GRU+SAC) | 95% CI "
-             "| exact test p (smallest possible) |", "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {paper.task_label(r['task'])} | {r['measure']} | {r['lans_seeds']} / {r['gru_sac_seeds']} "
-                     f"| {fmt(r['difference'], 1)} | [{fmt(r['difference_ci95_low'], 1)}, "
-                     f"{fmt(r['difference_ci95_high'], 1)}] | {fmt(r['p_improvement'])} | "
-                     f"[{fmt(r['p_improvement_ci95_low'])}, {fmt(r['p_improvement_ci95_high'])}] | {exact_p(r)} |")
-    return lines
+    return markdown_table(
+        ["task", "return", "seeds (LANS / GRU+SAC)", "LANS − GRU+SAC", "95% CI", "P(LANS > GRU+SAC)", "95% CI",
+         "exact test p (smallest possible)"], rows,
+        lambda r: [paper.task_label(r["task"]), r["measure"], f"{r['lans_seeds']} / {r['gru_sac_seeds']}",
+                   fmt(r["difference"], 1), f"[{fmt(r['difference_ci95_low'], 1)}, {fmt(r['difference_ci95_high'], 1)}]",
+                   fmt(r["p_improvement"]), f"[{fmt(r['p_improvement_ci95_low'])}, {fmt(r['p_improvement_ci95_high'])}]",
+                   exact_p(r)])
 
 
 def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None,
