@@ -29,9 +29,9 @@ Rules:
   below but with an F interval of the ratio that leaves out 1 (docs/paper-readings.md §19).
 * Against the paper's ordering (agreement.csv, in table1.md): per task, the final return's LANS − GRU+SAC
   beside the paper's Table 1 difference: the same or the opposite sign (or a tie in the paper), and
-  whether our seeds decide the sign (at least three a side and a 95% interval without 0; beside it the exact
-  permutation test's p and the smallest p the seed counts allow); the verdict notes
-  a method that never left the untrained return on the task (below).
+  whether our 95% interval leaves out 0 (read only with at least three seeds a side: "decided" in the
+  csv; beside it the exact permutation test's p and the smallest p the seed counts allow); the verdict
+  notes a method that never left the untrained return on the task (below).
 * A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
   metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
@@ -44,8 +44,8 @@ Rules:
   reached: every paper task is drawn, even one where no method has yet beaten the untrained policy (at
   6% of the budget, Ant and HalfCheetah), and the height says how far the budget got. Not the paper's
   best method: its Reacher entries for DAE (0.0) and GAUSSNOISE (1.1) are at or above the largest return
-  Reacher allows (its reward, minus distance and control cost, is never positive). A task whose R_ref is not above R_untrained is
-  left out, and the caption names it. Points are seeds, bars the means.
+  Reacher allows (its reward, minus distance and control cost, is never positive). A task whose R_ref
+  is not above R_untrained is left out, and the caption names it. Points are seeds, bars the means.
 """
 
 from __future__ import annotations
@@ -208,6 +208,30 @@ def sign(x: float) -> int:
     return (x > 0) - (x < 0)
 
 
+def paper_pairs(comparison: list[dict], ref: dict):
+    """The final-return comparison rows of tasks in the paper's Table 1, each as (row, the paper's LANS
+    (mean, spread), its GRU+SAC (mean, spread), whether each method has MIN_SEEDS_TO_DECIDE seeds)."""
+    for r in comparison:
+        if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
+            continue
+        enough = min(r["lans_seeds"], r["gru_sac_seeds"]) >= MIN_SEEDS_TO_DECIDE
+        yield r, ref[(r["task"], "lans")], ref[(r["task"], "gru_sac")], enough
+
+
+def verdict_text(same: bool | None, decided: bool, enough: bool, kind: str, null: str, tie_side: str = "") -> str:
+    """The plain verdict of our seeds against the paper's `kind` ("sign" or "direction"): whether they
+    point the same way (`same` None: the paper has a tie), and whether the interval leaves out `null` (0
+    for a difference, 1 for a ratio); where the paper has a tie, `tie_side` says which way ours leans.
+    With fewer than MIN_SEEDS_TO_DECIDE seeds a side the interval is not read, whatever it spans: at two a
+    side it is only the range of the four seeds' pairings."""
+    head = ("the paper has a tie" if same is None else f"agrees on the {kind}" if same else f"the opposite {kind}")
+    if not enough:
+        return f"{head}; too few seeds to tell (fewer than {MIN_SEEDS_TO_DECIDE} a side)"
+    if not decided:
+        return f"{head}; our interval includes {null}"
+    return f"{head}; our interval leaves out {null}" + (f", {tie_side}" if same is None else "")
+
+
 def agreement_rows(comparison: list[dict], ref: dict | None = None,
                    stuck: dict[str, list[str]] | None = None) -> list[dict]:
     """Per task, the final return's LANS − GRU+SAC against the paper's Table 1: whether the signs agree
@@ -218,27 +242,14 @@ def agreement_rows(comparison: list[dict], ref: dict | None = None,
     ref = paper.table1() if ref is None else ref
     stuck = {} if stuck is None else stuck
     rows = []
-    for r in comparison:
-        if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
-            continue
-        pl, pg = ref[(r["task"], "lans")][0], ref[(r["task"], "gru_sac")][0]
+    for r, (pl, _), (pg, _), enough in paper_pairs(comparison, ref):
         theirs = sign(pl - pg)
         lo, hi = r["difference_ci95_low"], r["difference_ci95_high"]
-        enough = min(r["lans_seeds"], r["gru_sac_seeds"]) >= MIN_SEEDS_TO_DECIDE
         decided = enough and (lo > 0 or hi < 0)
         ours = sign(r["difference"])
-        if theirs == 0:
-            agreement = "paper_tie"
-            verdict = ("the paper has a tie; ours decides for " + ("LANS" if ours > 0 else "GRU+SAC")
-                       if decided else "the paper has a tie; ours does not decide")
-        else:
-            agreement = "same" if ours == theirs else "opposite"
-            verdict = {("same", True): "agrees, and our seeds decide it",
-                       ("opposite", True): "disagrees, and our seeds decide it",
-                       ("same", False): "the same sign, not decided by our seeds",
-                       ("opposite", False): "the opposite sign, not decided by our seeds"}[(agreement, decided)]
-        if not enough:
-            verdict += f" (fewer than {MIN_SEEDS_TO_DECIDE} seeds a side)"
+        agreement = "paper_tie" if theirs == 0 else "same" if ours == theirs else "opposite"
+        verdict = verdict_text(None if theirs == 0 else ours == theirs, decided, enough, "sign", "0",
+                               "favouring LANS" if ours > 0 else "favouring GRU+SAC")
         not_learned = [m for m in ("lans", "gru_sac") if m in stuck.get(r["task"], [])]
         if len(not_learned) == 2:
             verdict += "; neither method left the untrained return"
@@ -262,30 +273,17 @@ def spread_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
     only the direction is compared."""
     ref = paper.table1() if ref is None else ref
     rows = []
-    for r in comparison:
-        if r["measure"] != "final" or (r["task"], "lans") not in ref or (r["task"], "gru_sac") not in ref:
-            continue
-        sl, sg = ref[(r["task"], "lans")][1], ref[(r["task"], "gru_sac")][1]
+    for r, (_, sl), (_, sg), enough in paper_pairs(comparison, ref):
         paper_smaller = "lans" if sl < sg else "gru_sac" if sg < sl else "tie"
         ratio, lo, hi = r["std_ratio"], r["std_ratio_ci95_low"], r["std_ratio_ci95_high"]
-        enough = min(r["lans_seeds"], r["gru_sac_seeds"]) >= MIN_SEEDS_TO_DECIDE
         if math.isnan(ratio):
             ours_smaller, decided = "", False
             verdict = "a spread needs two seeds a side (and GRU+SAC's not 0)"
         else:
             ours_smaller = "lans" if ratio < 1 else "gru_sac" if ratio > 1 else "tie"
             decided = enough and (lo > 1 or hi < 1)
-            if paper_smaller == "tie":
-                verdict = ("the paper has a tie; ours decides for the smaller spread of "
-                           + paper.method_label(ours_smaller) if decided else "the paper has a tie; ours does not decide")
-            else:
-                same = ours_smaller == paper_smaller
-                verdict = {(True, True): "agrees, and our seeds decide it",
-                           (False, True): "disagrees, and our seeds decide it",
-                           (True, False): "the same direction, not decided by our seeds",
-                           (False, False): "the opposite direction, not decided by our seeds"}[(same, decided)]
-            if not enough:
-                verdict += f" (fewer than {MIN_SEEDS_TO_DECIDE} seeds a side)"
+            verdict = verdict_text(None if paper_smaller == "tie" else ours_smaller == paper_smaller, decided,
+                                   enough, "direction", "1", f"{paper.method_label(ours_smaller)} spreading less")
         rows.append({"task": r["task"], "lans_seeds": r["lans_seeds"], "gru_sac_seeds": r["gru_sac_seeds"],
                      "lans_std": r["lans_std"], "gru_sac_std": r["gru_sac_std"], "std_ratio": ratio,
                      "std_ratio_ci95_low": lo, "std_ratio_ci95_high": hi, "paper_lans_spread": sl,
@@ -387,10 +385,10 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
             write_csv(out / "agreement.csv", AGREEMENT_COLUMNS, agreement)
             notes += ("\n## Against the paper's ordering\n\n" + "\n".join(agreement_markdown(agreement)) +
                       "\n\nThe final return's LANS − GRU+SAC beside the paper's (Table 1, five runs at 400M "
-                      "frames; ours at the learning frames of the table above). Our seeds decide the sign when each "
-                      f"method has at least {MIN_SEEDS_TO_DECIDE} of them and the difference's 95% interval "
-                      "leaves out 0 (an exact test could not call it significant at 5% with three seeds a side; "
-                      "its p is beside it). Below the paper's budget, agreeing in sign is the most this table can show, "
+                      "frames; ours at the learning frames of the table above). The verdict reads our interval only "
+                      f"where each method has at least {MIN_SEEDS_TO_DECIDE} seeds, and says whether it leaves "
+                      "out 0: the direction our seeds point to, not significance (an exact test could not call "
+                      "it significant at 5% with three seeds a side; its p is beside it). Below the paper's budget, agreeing in sign is the most this table can show, "
                       "not agreeing in size. Where a method never left the untrained return (none of its runs' best "
                       "evaluations beat the untrained one by twice that evaluation's spread), the verdict says so: "
                       "the difference there is not between two policies that learned the task. "
@@ -406,7 +404,7 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "so three seeds decide only a ratio below 0.16 or above 6.24. The paper's parenthesised "
                       "figures (five runs) are compared only in direction: its caption calls them variances while "
                       "they share the means' units, and either reading orders the two methods the same way. "
-                      f"Decided as above: at least {MIN_SEEDS_TO_DECIDE} seeds a side and an interval without 1. "
+                      f"Read as above: at least {MIN_SEEDS_TO_DECIDE} seeds a side, and whether the interval leaves out 1. "
                       "[spread.csv](spread.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes

@@ -256,21 +256,26 @@ class SyntheticReport(unittest.TestCase):
             return {"task": task, "measure": measure, "lans_seeds": n, "gru_sac_seeds": n, "difference": diff,
                     "difference_ci95_low": lo, "difference_ci95_high": hi}
 
-        cases = [(row("a", 3, 4.0, 1.0, 7.0), "same", True, "agrees, and our seeds decide it"),
-                 (row("a", 3, -4.0, -7.0, -1.0), "opposite", True, "disagrees, and our seeds decide it"),
-                 (row("a", 3, 2.0, -1.0, 5.0), "same", False, "the same sign, not decided by our seeds"),
-                 (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, "the opposite sign, not decided by our seeds"),
+        cases = [(row("a", 3, 4.0, 1.0, 7.0), "same", True, "agrees on the sign; our interval leaves out 0"),
+                 (row("a", 3, -4.0, -7.0, -1.0), "opposite", True, "the opposite sign; our interval leaves out 0"),
+                 (row("a", 3, 2.0, -1.0, 5.0), "same", False, "agrees on the sign; our interval includes 0"),
+                 (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, "the opposite sign; our interval includes 0"),
                  # One seed a side: the bootstrap interval is the point itself, which decides nothing.
                  (row("a", 1, -4.0, -4.0, -4.0), "opposite", False,
-                  "the opposite sign, not decided by our seeds (fewer than 3 seeds a side)"),
+                  "the opposite sign; too few seeds to tell (fewer than 3 a side)"),
                  # Two a side: the interval is the range of the seeds' differences; it leaves out 0
                  # whenever both seeds of one method beat both of the other's, which is no evidence.
                  (row("a", 2, 4.0, 1.0, 7.0), "same", False,
-                  "the same sign, not decided by our seeds (fewer than 3 seeds a side)"),
+                  "agrees on the sign; too few seeds to tell (fewer than 3 a side)"),
                  (dict(row("a", 3, 4.0, 1.0, 7.0), gru_sac_seeds=2), "same", False,
-                  "the same sign, not decided by our seeds (fewer than 3 seeds a side)"),
-                 (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True, "the paper has a tie; ours decides for LANS"),
-                 (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, "the paper has a tie; ours does not decide")]
+                  "agrees on the sign; too few seeds to tell (fewer than 3 a side)"),
+                 (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True,
+                  "the paper has a tie; our interval leaves out 0, favouring LANS"),
+                 (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, "the paper has a tie; our interval includes 0"),
+                 (row("t", 3, -4.0, -7.0, -1.0), "paper_tie", True,
+                  "the paper has a tie; our interval leaves out 0, favouring GRU+SAC"),
+                 (row("t", 2, 4.0, 1.0, 7.0), "paper_tie", False,
+                  "the paper has a tie; too few seeds to tell (fewer than 3 a side)")]
         for given, sign, decided, verdict in cases:
             (got,) = report.agreement_rows([given, dict(given, measure="best")], ref)
             self.assertEqual((got["sign"], got["decided"], got["verdict"]), (sign, decided, verdict), given)
@@ -286,7 +291,7 @@ class SyntheticReport(unittest.TestCase):
                                            ({"t": ["lans"]}, "", ""), ({}, "", "")):
             (got,) = report.agreement_rows([decided], ref, stuck)
             self.assertEqual(got["not_learned"], not_learned, stuck)
-            self.assertEqual(got["verdict"], "disagrees, and our seeds decide it" + suffix, stuck)
+            self.assertEqual(got["verdict"], "the opposite sign; our interval leaves out 0" + suffix, stuck)
             self.assertEqual((got["sign"], got["decided"]), ("opposite", True))
 
     def test_exact_permutation_test(self):
@@ -396,15 +401,20 @@ class SyntheticReport(unittest.TestCase):
                     "std_ratio_ci95_high": hi}
 
         nan = math.nan
-        cases = [(row("a", 3, 0.1, 0.02, 0.6), "lans", True, "agrees, and our seeds decide it"),
-                 (row("a", 3, 8.0, 1.3, 50.0), "gru_sac", True, "disagrees, and our seeds decide it"),
-                 (row("a", 3, 0.5, 0.08, 3.1), "lans", False, "the same direction, not decided by our seeds"),
-                 (row("a", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the opposite direction, not decided by our seeds"),
+        cases = [(row("a", 3, 0.1, 0.02, 0.6), "lans", True, "agrees on the direction; our interval leaves out 1"),
+                 (row("a", 3, 8.0, 1.3, 50.0), "gru_sac", True, "the opposite direction; our interval leaves out 1"),
+                 (row("a", 3, 0.5, 0.08, 3.1), "lans", False, "agrees on the direction; our interval includes 1"),
+                 (row("a", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the opposite direction; our interval includes 1"),
                  (row("a", 2, 0.01, 0.0, 0.2), "lans", False,
-                  "the same direction, not decided by our seeds (fewer than 3 seeds a side)"),
+                  "agrees on the direction; too few seeds to tell (fewer than 3 a side)"),
                  (row("a", 3, nan, nan, nan, m=1), "", False, "a spread needs two seeds a side (and GRU+SAC's not 0)"),
-                 (row("t", 3, 0.1, 0.02, 0.6), "lans", True, "the paper has a tie; ours decides for the smaller spread of LANS"),
-                 (row("t", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the paper has a tie; ours does not decide")]
+                 (row("t", 3, 0.1, 0.02, 0.6), "lans", True,
+                  "the paper has a tie; our interval leaves out 1, LANS spreading less"),
+                 (row("t", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the paper has a tie; our interval includes 1"),
+                 (row("t", 3, 8.0, 1.3, 50.0), "gru_sac", True,
+                  "the paper has a tie; our interval leaves out 1, GRU+SAC spreading less"),
+                 (row("t", 2, 8.0, 1.3, 50.0), "gru_sac", False,
+                  "the paper has a tie; too few seeds to tell (fewer than 3 a side)")]
         for given, ours, decided, verdict in cases:
             (got,) = report.spread_rows([given, dict(given, measure="best")], ref)
             self.assertEqual((got["ours_smaller"], got["decided"], got["verdict"]), (ours, decided, verdict), given)
