@@ -650,6 +650,10 @@ int main(int argc, char** argv) {
   // (the results do not depend on the thread count).
   lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
   lans::nn::keep_freed_memory();
+  // Eigen splits a product's depth into blocks sized from the L1 data cache it reads off the CPU, and the
+  // split changes the order of the sums: without this the same binary gives different numbers on a 48 KiB
+  // L1 (Zen 5) than on a 32 KiB one (Zen 2). 32 KiB, 512 KiB, 16 MiB: the machine the grid started on.
+  Eigen::setCpuCacheSizes(32 * 1024, 512 * 1024, 16 * 1024 * 1024);
   CLI::App app{"lans-train: LANS and its baselines (Algorithm 1) on asynchronous environments"};
   options o;
   app.add_option("--env", o.env,
