@@ -253,6 +253,7 @@ BENCHMARK(BM_actor_weights_read)->Arg(1)->Arg(2)->UseRealTime();
 // reading the actor's weights once.
 int main(int argc, char** argv) {
   if (std::getenv("LANS_BENCH_DEFAULT_MALLOC") == nullptr) lans::nn::keep_freed_memory();
+  lans::nn::pin_product_blocking();  // the blocking lans-train trains with
   const bool timing = !lans_bench::times_nothing(argc, argv);
   if (timing) {
     lans_bench::process_peak() = lans_bench::measure_peak();

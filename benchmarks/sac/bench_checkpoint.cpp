@@ -132,6 +132,7 @@ BENCHMARK(memory_copy)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   lans::nn::use_network_level_threading();
   lans::nn::keep_freed_memory();
+  lans::nn::pin_product_blocking();  // the blocking lans-train trains with
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   lans_bench::ratio_reporter reporter;

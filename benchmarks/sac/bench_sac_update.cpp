@@ -172,6 +172,7 @@ BENCHMARK(data_path)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   lans::nn::use_network_level_threading();
   lans::nn::keep_freed_memory();
+  lans::nn::pin_product_blocking();  // the blocking lans-train trains with
   const bool timing = !lans_bench::times_nothing(argc, argv);
   if (timing) {
     lans_bench::process_peak() = lans_bench::measure_peak();

@@ -824,6 +824,7 @@ int run_lans_train_run(const options& o, const run_info& run) {
 
 int main(int argc, char** argv) {
   lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
+  lans::nn::pin_product_blocking();  // the numbers lans-train's evaluation gives, on any machine
   CLI::App app{"lans deploy example: sensor threads, a log, fitted laws, a policy run live"};
   options o;
   app.add_option("--measure", o.measure_s, "seconds of sensor log to fit the laws from");

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   // (the results do not depend on the thread count).
   lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
   lans::nn::keep_freed_memory();
+  // Same seed, same numbers on any machine: Eigen's product blocking otherwise follows the CPU's L1.
+  lans::nn::pin_product_blocking();
   CLI::App app{"lans-train: LANS and its baselines (Algorithm 1) on asynchronous environments"};
   lans_train::options o;
   app.add_option("--env", o.env, "environment: " + std::string(lans_train::run_settings::envs));

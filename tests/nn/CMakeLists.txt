@@ -18,6 +18,7 @@ lans_add_test(test_nn_grad_mode SOURCES test_grad_mode.cpp)
 lans_add_test(test_nn_types SOURCES test_types.cpp)
 lans_add_test(test_nn_umbrella SOURCES test_nn.cpp)
 lans_add_test(test_nn_malloc_tuning SOURCES test_malloc_tuning.cpp)
+lans_add_test(test_nn_product_blocking SOURCES test_product_blocking.cpp)
 lans_add_test(test_nn_detail_gemm SOURCES detail/test_gemm.cpp)
 
 # A spec with a non-positive size must fail with the backbone's own message.
@@ -27,7 +28,8 @@ lans_add_compile_test(test_nn_spec_ok compile_ok_spec.cpp OK)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's SIMD packet code.
   foreach(t IN ITEMS dense relu concat sequential gru backbone actor critic adam grad_clip polyak parallel
-                 serialize layer_concepts network_concepts grad_mode types umbrella malloc_tuning detail_gemm)
+                 serialize layer_concepts network_concepts grad_mode types umbrella malloc_tuning product_blocking
+                 detail_gemm)
     target_compile_options(test_nn_${t} PRIVATE -Wno-maybe-uninitialized)
   endforeach()
   # test_actor replaces the global operator new/delete (allocation counting), which GCC 12 flags as

@@ -33,7 +33,8 @@
 /// serially with the same results. Call use_network_level_threading() once at start-up:
 /// it turns Eigen's own GEMM threading off (it collapses when another process shares the cores);
 /// OMP_WAIT_POLICY=passive helps on a shared machine. Call keep_freed_memory() once at start-up to keep
-/// Eigen's GEMM buffers off mmap.
+/// Eigen's GEMM buffers off mmap, and pin_product_blocking() so that the results do not depend on the
+/// machine's L1 cache.
 #pragma once
 
 #include "lans/nn/actor.hpp"
@@ -50,6 +51,7 @@
 #include "lans/nn/network_concepts.hpp"
 #include "lans/nn/parallel.hpp"
 #include "lans/nn/polyak.hpp"
+#include "lans/nn/product_blocking.hpp"
 #include "lans/nn/relu.hpp"
 #include "lans/nn/sequential.hpp"
 #include "lans/nn/serialize.hpp"
