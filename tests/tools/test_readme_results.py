@@ -11,6 +11,9 @@ import unittest
 
 import synth
 
+sys.path.insert(0, str(synth.SOURCE / "scripts"))
+from lans_tools import paper  # noqa: E402  (the scripts' package, found through the path above)
+
 README = synth.SOURCE / "README.md"
 HC = synth.SOURCE / "results" / "halfcheetah" / "runs" / "async-halfcheetah"
 HC_SAMPLED = synth.SOURCE / "results" / "halfcheetah-sampled" / "runs" / "async-halfcheetah"
@@ -43,7 +46,8 @@ def section(title: str) -> str:
 def table_after(text: str, header_start: str) -> list[list[str]]:
     """The rows (cells) of the markdown table whose header line starts with `header_start`."""
     lines = text.splitlines()
-    i = next(k for k, l in enumerate(lines) if l.startswith(header_start))
+    i = next((k for k, l in enumerate(lines) if l.startswith(header_start)), None)
+    assert i is not None, f"no table headed {header_start!r}"
     rows = []
     for line in lines[i + 2:]:
         if not line.startswith("|"):
@@ -150,13 +154,112 @@ class Table1Section(unittest.TestCase):
         est = re.search(r"in all: (\d+) cells, ([\d.]+) cell-hours; phase 1 \([^)]*\): \d+ cells, ([\d.]+) "
                         r"cell-hours", status)
         self.assertIsNotNone(est, "status.md must estimate the time left")
-        said = re.search(r"the (\d+) remaining cells need about ([\d.]+) hours of the machine, phase 1 \([^)]*\) "
-                         r"about ([\d.]+) of them", text)
+        phase1_left = int(re.search(r"phase 1 \([^)]*\): (\d+) cells", status).group(1))
+        said = re.search(r"the (\d+) remaining cells need about ([\d.]+) hours of the machine(, phase 1 \([^)]*\) "
+                         r"about ([\d.]+) of them)?", text)
         self.assertIsNotNone(said, "the section must say how many hours are left")
         self.assertEqual(int(said.group(1)), int(est.group(1)))
         # The README rounds (to whole hours, or to a half below ten).
         self.assertAlmostEqual(float(said.group(2)), float(est.group(2)) / parallel, delta=0.5)
-        self.assertAlmostEqual(float(said.group(3)), float(est.group(3)) / parallel, delta=0.5)
+        # Phase 1's share is given while it has cells left, and then the section says it is complete.
+        self.assertEqual(said.group(3) is not None, phase1_left > 0, said.group(0))
+        if phase1_left:
+            self.assertAlmostEqual(float(said.group(4)), float(est.group(3)) / parallel, delta=0.5)
+        else:
+            self.assertIn("phase 1 is complete", text.lower())
+
+
+def table1_finals(task: str, method: str) -> list[float]:
+    """The final returns of a task's and method's finished cells in results/table1/runs, by seed."""
+    runs = sorted(p for p in (TABLE1 / "runs" / task / method).glob("seed-*")
+                  if all((p / f).exists() for f in ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")))
+    return [float(metrics(p)[-1]["eval_return_mean"]) for p in runs]
+
+
+class Table1Phase1(unittest.TestCase):
+    """The tables of LANS against GRU+SAC the section prints once phase 1 is complete: the means and spreads
+    recomputed from the cells' metrics.csv, the intervals, exact p and verdicts read from the report's csv
+    files (whose computation test_report covers), which must themselves be those of the committed cells."""
+
+    text = section("## Table 1 at 6% of the paper's budget")
+
+    @staticmethod
+    def task_of(label: str) -> str:
+        return next(t for t in paper.TASK_LABELS if paper.task_label(t) == label)
+
+    def rows_with_csv(self, header_start: str, csv_name: str):
+        """(README row, its task, the csv's row of that task) for the table whose header starts so; the
+        table must have every task of the csv, once."""
+        rows = table_after(self.text, header_start)
+        report = {r["task"]: r for r in synth.read_csv(TABLE1 / csv_name)}
+        self.assertEqual(sorted(self.task_of(r[0]) for r in rows), sorted(report))
+        return [(r, self.task_of(r[0]), report[self.task_of(r[0])]) for r in rows]
+
+    def test_returns_and_ordering(self):
+        ref = paper.table1()
+        for r, task, a in self.rows_with_csv("| task | LANS, mean (std) | GRU+SAC, mean (std) |", "agreement.csv"):
+            lans, gru = table1_finals(task, "lans"), table1_finals(task, "gru_sac")
+            self.assertEqual((len(lans), len(gru)), (3, 3), task)  # phase 1 is complete
+            for cell, got in ((r[1], lans), (r[2], gru)):
+                mean, std = pair(cell)
+                self.assertTrue(close(mean, statistics.fmean(got), 1) and close(std, statistics.stdev(got), 1), r)
+            diff = statistics.fmean(lans) - statistics.fmean(gru)
+            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)  # the csv is the committed cells'
+            m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[3])
+            self.assertIsNotNone(m, r[3])
+            self.assertTrue(close(number(m.group(1)), diff, 1), r)
+            self.assertTrue(close(number(m.group(2)), float(a["difference_ci95_low"]), 1), r)
+            self.assertTrue(close(number(m.group(3)), float(a["difference_ci95_high"]), 1), r)
+            self.assertTrue(close(number(r[4]), float(a["permutation_p"]), 2), r)
+            self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, "gru_sac")][0], 1), r)
+            self.assertEqual(r[6], a["verdict"])
+
+    def test_spread(self):
+        ref = paper.table1()
+        for r, task, s in self.rows_with_csv("| task | LANS / GRU+SAC std [95% CI] |", "spread.csv"):
+            ratio = statistics.stdev(table1_finals(task, "lans")) / statistics.stdev(table1_finals(task, "gru_sac"))
+            self.assertAlmostEqual(float(s["std_ratio"]), ratio, delta=1e-9 * ratio)
+            m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[1])
+            self.assertIsNotNone(m, r[1])
+            self.assertTrue(close(number(m.group(1)), ratio, 2), r)
+            self.assertTrue(close(number(m.group(2)), float(s["std_ratio_ci95_low"]), 2), r)
+            self.assertTrue(close(number(m.group(3)), float(s["std_ratio_ci95_high"]), 2), r)
+            self.assertEqual([number(x) for x in r[2].split(", ")], [ref[(task, "lans")][1], ref[(task, "gru_sac")][1]])
+            self.assertEqual(r[3], s["verdict"])
+
+    def test_how_far_the_budget_got(self):
+        # "… between −0.70 (Ant, GRU+SAC) and 0.11 (Hopper, LANS) …; on Reacher LANS is at 0.74 and GRU+SAC at 0.49"
+        rows = synth.read_csv(TABLE1 / "overview.csv")
+        means = {}
+        for task, method in {(r["task"], r["method"]) for r in rows if r["method"] in ("lans", "gru_sac")}:
+            means[(task, method)] = statistics.fmean(float(r["normalised"]) for r in rows
+                                                     if (r["task"], r["method"]) == (task, method))
+        text = " ".join(self.text.split())
+        m = re.search(r"between (\S+) \((\S+), (\S+)\) and (\S+) \((\S+), (\S+)\) of the way from the untrained "
+                      r"policy to the paper's LANS", text)
+        self.assertIsNotNone(m, "the section must say how far the locomotion tasks got")
+        locomotion = {k: v for k, v in means.items() if k[0] != "async-reacher"}
+        for value, task, method, pick in ((m.group(1), m.group(2), m.group(3), min),
+                                          (m.group(4), m.group(5), m.group(6), max)):
+            key = pick(locomotion, key=locomotion.get)
+            self.assertEqual((f"async-{task.lower()}", {"LANS": "lans", "GRU+SAC": "gru_sac"}[method]), key)
+            self.assertTrue(close(number(value), locomotion[key], 2), (value, locomotion[key]))
+        m = re.search(r"on Reacher LANS is at (\S+) and GRU\+SAC at (\S+)", text)
+        self.assertIsNotNone(m, "the section must say how far Reacher got")
+        self.assertTrue(close(number(m.group(1)), means[("async-reacher", "lans")], 2), m.group(0))
+        self.assertTrue(close(number(m.group(2).rstrip(".,;")), means[("async-reacher", "gru_sac")], 2), m.group(0))
+
+    def test_curvature_sentence(self):
+        # "LANS's mean over GRU+SAC's is 0.43 on Ant, 0.52 on Hopper, …"
+        text = " ".join(self.text.split())
+        m = re.search(r"LANS's mean over GRU\+SAC's is ([^.]+(?:\.\d+[^.]*)*)\.", text)
+        self.assertIsNotNone(m, "the section must give the curvature ratios")
+        said = {f"async-{t.lower()}": number(v) for v, t in re.findall(r"(\d+\.\d+) on (\w+)", m.group(1))}
+        fig3 = {r["task"]: float(r["normalised_mean"]) for r in synth.read_csv(TABLE1 / "fig3.csv")
+                if r["method"] == "lans"}
+        self.assertEqual(sorted(said), sorted(fig3))
+        for task, value in said.items():
+            self.assertTrue(close(value, fig3[task], 2), (task, value, fig3[task]))
 
 
 class QuickStartSection(unittest.TestCase):
