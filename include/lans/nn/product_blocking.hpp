@@ -1,6 +1,6 @@
 /// @file product_blocking.hpp
-/// @brief Process-wide pin of the cache sizes Eigen blocks its products by, so that the same binary gives
-/// the same numbers on every machine.
+/// @brief Process-wide pin of the cache sizes Eigen blocks its products by, so that a binary's numbers do not
+/// depend on the caches of the machine it runs on.
 #pragma once
 
 #include <cstddef>
