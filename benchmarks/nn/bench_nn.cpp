@@ -13,6 +13,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -52,17 +53,25 @@ constexpr std::array<const char*, 6> phase_names = {"actor forward",          "t
                                                     "critic updates (+Adam)", "frozen critics dX",
                                                     "actor backward + Adam",  "temperature, Polyak"};
 
-void BM_sac_step(benchmark::State& st) {
-  set_threads(static_cast<int>(st.range(0)));
-  lans_bench::sac_step_work w(kObs, kAct, kB, kL);
-  w.parallel = st.range(0) > 1;
+// The cache sizes Eigen read off this CPU, before main() pinned them (product_blocking.hpp).
+std::array<std::ptrdiff_t, 3> detected_caches{};
+
+// One recurrent SAC step per iteration on `threads` threads; the time of each phase in w.phase_s.
+void time_sac_steps(benchmark::State& st, lans_bench::sac_step_work& w, int threads) {
+  set_threads(threads);
+  w.parallel = threads > 1;
   for (int i = 0; i < 2; ++i) w.step();
   w.phase_s = {};
   for (auto _ : st) {
     w.step();
     benchmark::ClobberMemory();
   }
+}
+
+void BM_sac_step(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
+  lans_bench::sac_step_work w(kObs, kAct, kB, kL);
+  time_sac_steps(st, w, threads);
   const double flops = lans_bench::step_flops(kObs, kAct, kN);
   const auto pf = lans_bench::phase_flops(kObs, kAct, kN);
   const char* names[] = {"ms_actor_fwd",  "ms_targets",   "ms_critic_upd",
@@ -106,6 +115,19 @@ void print_sac_step_table() {
   }
 }
 BENCHMARK(BM_sac_step)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// BM_sac_step/1 with the cache sizes this CPU reports in place of the pinned ones: what
+// pin_product_blocking() costs or saves here (the ratio BM_sac_step/1 over this one).
+void BM_sac_step_detected_caches(benchmark::State& st) {
+  Eigen::setCpuCacheSizes(detected_caches[0], detected_caches[1], detected_caches[2]);
+  lans_bench::sac_step_work w(kObs, kAct, kB, kL);
+  time_sac_steps(st, w, 1);
+  lans::nn::pin_product_blocking();
+  st.counters["l1_KiB"] = static_cast<double>(detected_caches[0]) / 1024;
+  st.counters["GFLOP/s"] = benchmark::Counter(lans_bench::step_flops(kObs, kAct, kN) * 1e-9,
+                                              benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_sac_step_detected_caches)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 void BM_actor_fwd_bwd(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
@@ -250,9 +272,10 @@ BENCHMARK(BM_actor_weights_read)->Arg(1)->Arg(2)->UseRealTime();
 // The malloc setting a training binary would use (see malloc_tuning.hpp); LANS_BENCH_DEFAULT_MALLOC=1 in
 // the environment measures without it. The peak is measured first; the ratios (ratio_main.hpp, ns) set the
 // deterministic acting step against the 5 us target of issue 19, against the sampled step and against
-// reading the actor's weights once.
+// reading the actor's weights once, and the gradient step at the pinned blocking against the CPU's own.
 int main(int argc, char** argv) {
   if (std::getenv("LANS_BENCH_DEFAULT_MALLOC") == nullptr) lans::nn::keep_freed_memory();
+  detected_caches = {Eigen::l1CacheSize(), Eigen::l2CacheSize(), Eigen::l3CacheSize()};
   lans::nn::pin_product_blocking();  // the blocking lans-train trains with
   const bool timing = !lans_bench::times_nothing(argc, argv);
   if (timing) {
@@ -263,7 +286,8 @@ int main(int argc, char** argv) {
                                         {{"BM_actor_inference_deterministic", "@5e-6"},
                                          {"BM_actor_inference_deterministic", "BM_actor_inference"},
                                          {"BM_actor_inference_deterministic", "BM_actor_weights_read/1"},
-                                         {"BM_step_passes/2", "BM_sac_step/2"}});
+                                         {"BM_step_passes/2", "BM_sac_step/2"},
+                                         {"BM_sac_step/1", "BM_sac_step_detected_caches"}});
   if (timing) {
     print_sac_step_table();
     lans_bench::print_pass_table(lans_bench::process_peak());
