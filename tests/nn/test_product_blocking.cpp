@@ -9,10 +9,10 @@
 namespace {
 
 // A weight-gradient shaped product, A (48 x 2048) times B^T (2048 x 40), whose depth every L1 size here
-// cuts into blocks. Filled from a fixed seed, so only the blocking can change the result.
+// cuts into blocks, under whatever cache sizes Eigen holds. Filled from a fixed seed, so only the blocking
+// can change the result.
 template <class T>
-Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> product_at(std::ptrdiff_t l1) {
-  Eigen::setCpuCacheSizes(l1, lans::nn::pinned_cache_sizes::l2, lans::nn::pinned_cache_sizes::l3);
+Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> product() {
   std::mt19937 gen(20261218);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> a(48, 2048), b(40, 2048);
@@ -22,6 +22,12 @@ Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> product_at(std::ptrdiff_t l1) {
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> c(48, 40);
   c.noalias() = a * b.transpose();
   return c;
+}
+
+template <class T>
+Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> product_at(std::ptrdiff_t l1) {
+  Eigen::setCpuCacheSizes(l1, lans::nn::pinned_cache_sizes::l2, lans::nn::pinned_cache_sizes::l3);
+  return product<T>();
 }
 
 template <class T>
@@ -63,12 +69,14 @@ TEST_CASE_TEMPLATE("the L1 size Eigen blocks by changes a long product's sums; t
   const T n = 2048;
   CHECK(at_32k.isApprox(at_48k, 2 * n * Eigen::NumTraits<T>::epsilon() * std::sqrt(n)));
 
-  // Pinned after either detection, the product is the pinned blocking's, bit for bit.
+  // Whatever sizes were detected, the product after the pin is the pinned blocking's, bit for bit; the
+  // product itself leaves Eigen's sizes alone, so this is the pin's doing. Unpinned, the 48 KiB detection
+  // gives the other sums.
   for (const std::ptrdiff_t l1 : {48 * 1024, 64 * 1024, 16 * 1024}) {
     Eigen::setCpuCacheSizes(l1, 2 * 1024 * 1024, 256 * 1024 * 1024);
+    if (l1 == 48 * 1024) CHECK((product<T>().array() != at_32k.array()).any());
     lans::nn::pin_product_blocking();
-    CHECK(kc_at<T>(Eigen::l1CacheSize(), 2048) == kc_at<T>(lans::nn::pinned_cache_sizes::l1, 2048));
-    const auto pinned = product_at<T>(Eigen::l1CacheSize());
+    const auto pinned = product<T>();
     CHECK((pinned.array() == at_32k.array()).all());
   }
 }

@@ -190,10 +190,10 @@ class Table1Phase1(unittest.TestCase):
     def rows_with_csv(self, header_start: str, csv_name: str):
         """(README row, its task, the csv's row of that task) for the table whose header starts so; the
         table must have every task of the csv, once."""
-        rows = table_after(self.text, header_start)
+        labelled = [(r, self.task_of(r[0])) for r in table_after(self.text, header_start)]
         report = {r["task"]: r for r in synth.read_csv(TABLE1 / csv_name)}
-        self.assertEqual(sorted(self.task_of(r[0]) for r in rows), sorted(report))
-        return [(r, self.task_of(r[0]), report[self.task_of(r[0])]) for r in rows]
+        self.assertEqual(sorted(task for _, task in labelled), sorted(report))
+        return [(r, task, report[task]) for r, task in labelled]
 
     def test_returns_and_ordering(self):
         ref = paper.table1()
