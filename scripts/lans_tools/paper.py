@@ -19,6 +19,18 @@ def table1(path=DATA) -> dict[tuple[str, str], tuple[float, float]]:
         return {(r["task"], r["method"]): (float(r["mean"]), float(r["spread"])) for r in rows}
 
 
+# Tasks whose return cannot be positive: Reacher's reward is minus the fingertip's distance to the target
+# minus a control cost. The paper's Reacher entries for DAE (0.0) and GAUSSNOISE (1.1) are therefore no
+# return a run can have (docs/paper-readings.md §16).
+NEVER_POSITIVE = frozenset({"async-reacher"})
+
+
+def matchable(task: str, mean: float) -> bool:
+    """Whether a Table 1 mean of `task` is a return a run could have: not at or above 0 on a task whose
+    return is never positive (0 itself would need the fingertip on the target from the first step)."""
+    return not (task in NEVER_POSITIVE and mean >= 0)
+
+
 def method_label(method: str) -> str:
     """The paper's name of a method (LANS, GRU+SAC, DAE, GaussNoise)."""
     return METHOD_LABELS.get(method, method)

@@ -32,6 +32,13 @@ Rules:
   whether our 95% interval leaves out 0 (read only with at least three seeds a side: "decided" in the
   csv; beside it the exact permutation test's p and the smallest p the seed counts allow); the verdict
   notes a method that never left the untrained return on the task (below).
+* LANS against the other regularisers (regularisers.csv, in table1.md): per task, for DAE and GAUSSNOISE,
+  the final return's LANS − X with its interval, P(LANS > X), the exact test, and how many of X's runs
+  left the untrained return, against the paper's claim that they "fail to learn meaningful policies" and
+  trail LANS on every task (Sec. 5.2, Table 1's caption). The claim's sign is Table 1's LANS − X where
+  both entries are returns a run could have (paper.matchable), else the text's (LANS ahead): on Reacher,
+  whose return is never positive, the table's DAE 0.0 and GAUSSNOISE 1.1 are not (docs §16). Decided as
+  the ordering below.
 * A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
   metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
@@ -79,6 +86,13 @@ MIN_SEEDS_TO_DECIDE = 3
 SPREAD_COLUMNS = ["task", "lans_seeds", "gru_sac_seeds", "lans_std", "gru_sac_std", "std_ratio", "std_ratio_ci95_low",
                   "std_ratio_ci95_high", "paper_lans_spread", "paper_gru_sac_spread", "paper_smaller", "ours_smaller",
                   "decided", "verdict"]
+REGULARISER_COLUMNS = ["task", "method", "lans_seeds", "other_seeds", "lans_mean", "other_mean", "difference",
+                       "difference_ci95_low", "difference_ci95_high", "p_improvement", "permutation_p",
+                       "permutation_p_floor", "paper_lans", "paper_other", "paper_difference", "paper_matchable",
+                       "claim_sign", "other_left_untrained", "gru_sac_left_untrained", "gru_sac_seeds", "decided",
+                       "verdict"]
+# The methods the paper calls the competing regularisers (Sec. 5.2), in its order.
+REGULARISERS = ("dae", "gauss")
 # The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
 METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
@@ -292,6 +306,80 @@ def spread_rows(comparison: list[dict], ref: dict | None = None) -> list[dict]:
     return rows
 
 
+def regulariser_verdict(difference: float, lo: float, hi: float, lans_seeds: int, other_seeds: int,
+                        claim_sign: int, method: str, left: int, gru_sac_left: int | None = None) -> tuple[bool, str]:
+    """(decided, verdict) of LANS − `method` against the paper's claimed sign, read like the ordering
+    against GRU+SAC, and how many of the method's `other_seeds` runs (`left`) left the untrained return:
+    the paper's "fail to learn" is about the method alone, whatever LANS did. `gru_sac_left`: how many of
+    the task's GRU+SAC runs did (None without any); when neither did, the budget is as likely the cause
+    as the regulariser, and the verdict says so."""
+    enough = min(lans_seeds, other_seeds) >= MIN_SEEDS_TO_DECIDE
+    decided = enough and (lo > 0 or hi < 0)
+    ours = sign(difference)
+    verdict = verdict_text(None if claim_sign == 0 else ours == claim_sign, decided, enough, "sign", "0",
+                           "favouring LANS" if ours > 0 else f"favouring {paper.method_label(method)}")
+    label = paper.method_label(method)
+    if left == 0:
+        verdict += f"; {label} never left the untrained return" + (", nor did GRU+SAC" if gru_sac_left == 0 else "")
+    else:
+        verdict += f"; {label} left the untrained return in {left} of {other_seeds} runs"
+    return decided, verdict
+
+
+def regulariser_rows(c: Collected, ref: dict | None = None) -> list[dict]:
+    """Per task with finished LANS runs and, for each of DAE and GAUSSNOISE with finished runs, the final
+    return's LANS − X (stratified bootstrap interval, probability of improvement, exact permutation test)
+    against the paper's claim that X trails LANS, and how many of X's runs left the untrained return."""
+    ref = paper.table1() if ref is None else ref
+    rows = []
+    for task in c.tasks():
+        lans = c.groups.get((task, "lans"))
+        for method in REGULARISERS:
+            other = c.groups.get((task, method))
+            if not lans or not other:
+                continue
+            x, y = finals(lans), finals(other)
+            diff, lo, hi = stats.difference_ci(x, y)
+            pl, po = ref.get((task, "lans")), ref.get((task, method))
+            matchable = (pl is not None and po is not None and paper.matchable(task, pl[0])
+                         and paper.matchable(task, po[0]))
+            # Where the table has no usable pair, the text's claim: the regularisers trail LANS everywhere.
+            claim = sign(pl[0] - po[0]) if matchable else 1
+            left = sum(rundir.left_untrained(r.metrics) for r in other)
+            gru = c.groups.get((task, "gru_sac")) or []
+            gru_left = sum(rundir.left_untrained(r.metrics) for r in gru) if gru else None
+            decided, verdict = regulariser_verdict(diff, lo, hi, len(x), len(y), claim, method, left, gru_left)
+            rows.append({"task": task, "method": method, "lans_seeds": len(x), "other_seeds": len(y),
+                         "lans_mean": stats.mean(x), "other_mean": stats.mean(y), "difference": diff,
+                         "difference_ci95_low": lo, "difference_ci95_high": hi,
+                         "p_improvement": stats.probability_of_improvement(x, y),
+                         "permutation_p": stats.permutation_p(x, y),
+                         "permutation_p_floor": stats.permutation_p_floor(len(x), len(y)),
+                         "paper_lans": pl[0] if pl else "", "paper_other": po[0] if po else "",
+                         "paper_difference": pl[0] - po[0] if matchable else "", "paper_matchable": matchable,
+                         "claim_sign": claim, "other_left_untrained": left,
+                         "gru_sac_left_untrained": "" if gru_left is None else gru_left, "gru_sac_seeds": len(gru),
+                         "decided": decided, "verdict": verdict})
+    return rows
+
+
+def regulariser_markdown(rows: list[dict]) -> list[str]:
+    """The table of LANS against DAE and GAUSSNOISE."""
+    def theirs(r):
+        if r["paper_lans"] == "" or r["paper_other"] == "":
+            return "–"
+        other = fmt(r["paper_other"], 1) + ("" if r["paper_matchable"] else " (no such return, §16)")
+        return f"{fmt(r['paper_lans'], 1)}, {other}"
+
+    return markdown_table(
+        ["task", "X", "seeds (LANS / X)", "paper: LANS, X at 400M frames", "ours: LANS − X [95% CI]", "P(LANS > X)",
+         "exact test p (smallest possible)", "X's runs that left the untrained return", "against the paper"], rows,
+        lambda r: [paper.task_label(r["task"]), paper.method_label(r["method"]),
+                   f"{r['lans_seeds']} / {r['other_seeds']}", theirs(r), f"{fmt(r['difference'], 1)} [{fmt(r['difference_ci95_low'], 1)}, "
+                   f"{fmt(r['difference_ci95_high'], 1)}]", fmt(r["p_improvement"]), exact_p(r),
+                   f"{r['other_left_untrained']} of {r['other_seeds']}", r["verdict"]])
+
+
 def markdown_table(header: list[str], rows: list[dict], cells) -> list[str]:
     """A markdown table: the header, its rule, and a line of cells(row) per row."""
     return (["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -340,9 +428,10 @@ def comparison_markdown(rows: list[dict]) -> list[str]:
 
 
 def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | None = None,
-                stuck: dict[str, list[str]] | None = None) -> str:
-    """Writes table1.csv, table1.md and (with LANS and GRU+SAC) comparison.csv, agreement.csv and spread.csv;
-    returns the markdown. `stuck`: stuck_methods, for the agreement verdicts."""
+                stuck: dict[str, list[str]] | None = None, regularisers: list[dict] | None = None) -> str:
+    """Writes table1.csv, table1.md, (with LANS and GRU+SAC) comparison.csv, agreement.csv and spread.csv, and
+    (with LANS and DAE or GAUSSNOISE) regularisers.csv; returns the markdown. `stuck`: stuck_methods, for the
+    agreement verdicts; `regularisers`: regulariser_rows."""
     write_csv(out / "table1.csv", TABLE_COLUMNS, rows)
     planned = any(r["seeds_planned"] != "" for r in rows)
     lines = ["| task | method | setting | seeds | final return, mean (std) | 95% CI of the mean | IQM | per seed "
@@ -388,9 +477,10 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "frames; ours at the learning frames of the table above). The verdict reads our interval only "
                       f"where each method has at least {MIN_SEEDS_TO_DECIDE} seeds, and says whether it leaves "
                       "out 0: the direction our seeds point to, not significance (an exact test could not call "
-                      "it significant at 5% with three seeds a side; its p is beside it). Below the paper's budget, agreeing in sign is the most this table can show, "
-                      "not agreeing in size. Where a method never left the untrained return (none of its runs' best "
-                      "evaluations beat the untrained one by twice that evaluation's spread), the verdict says so: "
+                      "it significant at 5% with three seeds a side; its p is beside it). Below the paper's "
+                      "budget, agreeing in sign is the most this table can show, not agreeing in size. Where a "
+                      "method never left the untrained return (none of its runs' best evaluations beat the "
+                      "untrained one by twice that evaluation's spread), the verdict says so: "
                       "the difference there is not between two policies that learned the task. "
                       "[agreement.csv](agreement.csv)\n")
         spread = spread_rows(comparison)
@@ -406,6 +496,20 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "they share the means' units, and either reading orders the two methods the same way. "
                       f"Read as above: at least {MIN_SEEDS_TO_DECIDE} seeds a side, and whether the interval leaves out 1. "
                       "[spread.csv](spread.csv)\n")
+    if regularisers:
+        write_csv(out / "regularisers.csv", REGULARISER_COLUMNS, regularisers)
+        notes += ("\n## LANS against the other regularisers\n\n" + "\n".join(regulariser_markdown(regularisers)) +
+                  "\n\nThe paper's Sec. 5.2 says the competing regularisers, DAE and GAUSSNOISE, \"fail to learn "
+                  "meaningful policies\" across all experiments, and its Table 1 puts both below LANS on every "
+                  "locomotion task. LANS − X: the final return's difference of the means over seeds, with the "
+                  "stratified bootstrap interval, probability of improvement and exact test of the LANS vs GRU+SAC "
+                  "table. The verdict reads the sign against the paper's (Table 1's LANS − X; on Reacher, whose "
+                  "return is never positive, the table's DAE and GAUSSNOISE entries are no return a run can have, "
+                  "so the text's claim, LANS ahead, is read) as the ordering above: at least "
+                  f"{MIN_SEEDS_TO_DECIDE} seeds a side and whether the interval leaves out 0. Apart from the sign "
+                  "it counts X's runs that left the untrained return (a best evaluation above the untrained one by "
+                  "twice that evaluation's spread): the paper's \"fail to learn\" is about X alone. "
+                  "[regularisers.csv](regularisers.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
 
@@ -624,7 +728,7 @@ def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planne
     if c.groups:
         md += ["## Seeds and budgets", ""] + budget_lines(c) + [""]
         md += ["## Table 1", "", "[table1.md](table1.md), [table1.csv](table1.csv)", "",
-               write_table(table_rows(c), out, comparison_rows(c), stuck_methods(c))]
+               write_table(table_rows(c), out, comparison_rows(c), stuck_methods(c), regulariser_rows(c))]
         md += ["## Fig. 2: learning curves", ""]
         for task in c.tasks():
             name = f"fig2-{task}.png"

@@ -61,6 +61,13 @@ def best_after_untrained(run_dir):
     return max(float(r["eval_return_mean"]) for r in synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:])
 
 
+def left_untrained(run_dir):
+    """Whether a run's best evaluation after the first beats the first by more than twice its spread."""
+    rows = synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")
+    first = rows[0]
+    return best_after_untrained(run_dir) > float(first["eval_return_mean"]) + 2 * float(first["eval_return_std"])
+
+
 class SyntheticReport(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -244,6 +251,78 @@ class SyntheticReport(unittest.TestCase):
         text = (self.out / "table1.md").read_text()
         self.assertIn("## Against the paper's ordering", text)
         self.assertIn("| Async-Hopper | 5 / 5 | 1,400.0, 2,100.0 | -700.0 |", text)
+
+    def test_lans_against_the_other_regularisers(self):
+        with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
+            paper = {(r["task"], r["method"]): float(r["mean"])
+                     for r in csv.DictReader(line for line in f if not line.startswith("#"))}
+        rows = synth.read_csv(self.out / "regularisers.csv")
+        # DAE is the only regulariser the synthetic tree has; GAUSSNOISE, without runs, gets no row.
+        self.assertEqual([(r["task"], r["method"]) for r in rows], [(t, "dae") for t in sorted(TASKS)])
+        for row in rows:
+            task = row["task"]
+            x = [synth.final_return(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [synth.final_return(self.root / task / "dae" / f"seed-{s}") for s in SEEDS]
+            diff = statistics.fmean(x) - statistics.fmean(y)
+            self.assertAlmostEqual(float(row["difference"]), diff, delta=1e-9)
+            self.assertAlmostEqual(float(row["p_improvement"]), pairs_probability(x, y), delta=1e-12)
+            self.assertAlmostEqual(float(row["permutation_p"]), mask_permutation_p(x, y), delta=1e-12)
+            lo, hi = float(row["difference_ci95_low"]), float(row["difference_ci95_high"])
+            ilo, ihi = independent_difference_ci(x, y)
+            self.assertAlmostEqual(lo, ilo, delta=0.04 * (ihi - ilo))  # as for LANS vs GRU+SAC
+            self.assertAlmostEqual(hi, ihi, delta=0.04 * (ihi - ilo))
+            self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side
+            left = {m: sum(left_untrained(self.root / task / m / f"seed-{s}") for s in SEEDS)
+                    for m in ("dae", "gru_sac")}
+            self.assertEqual((int(row["other_left_untrained"]), int(row["gru_sac_left_untrained"])),
+                             (left["dae"], left["gru_sac"]))
+            self.assertGreater(left["dae"], 0)  # so the suffix below is the count's
+            self.assertTrue(row["verdict"].endswith(f"; DAE left the untrained return in {left['dae']} of 5 runs"), row)
+            self.assertEqual(row["claim_sign"], "1")
+        by_task = {r["task"]: r for r in rows}
+        # Hopper's Table 1 entries are returns, so its LANS − DAE is the claim; Reacher's DAE 0.0 is none
+        # (its return is never positive), so the text's claim, LANS ahead, stands in for it.
+        hopper, reacher = by_task["async-hopper"], by_task["async-reacher"]
+        self.assertEqual(hopper["paper_matchable"], "True")
+        self.assertAlmostEqual(float(hopper["paper_difference"]),
+                               paper[("async-hopper", "lans")] - paper[("async-hopper", "dae")], delta=1e-9)
+        self.assertEqual((reacher["paper_matchable"], reacher["paper_difference"]), ("False", ""))
+        text = (self.out / "table1.md").read_text()
+        self.assertIn("## LANS against the other regularisers", text)
+        self.assertIn("| Async-Reacher | DAE | 5 / 5 | -6.7, 0.0 (no such return, §16) |", text)
+        self.assertIn("| Async-Hopper | DAE | 5 / 5 | 1,400.0, 200.0 |", text)
+
+    def test_regulariser_verdicts(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import paper, report
+
+        self.assertFalse(paper.matchable("async-reacher", 0.0))
+        self.assertFalse(paper.matchable("async-reacher", 1.1))
+        self.assertTrue(paper.matchable("async-reacher", -6.7))
+        self.assertTrue(paper.matchable("async-hopper", 200.0))
+        # (difference, interval, seeds a side, claim, X's runs that left, GRU+SAC's) -> (decided, verdict)
+        cases = [((4.0, 1.0, 7.0, 3, 3, 1, 2, 3), True,
+                  "agrees on the sign; our interval leaves out 0; DAE left the untrained return in 2 of 3 runs"),
+                 ((-4.0, -7.0, -1.0, 3, 3, 1, 3, 3), True,
+                  "the opposite sign; our interval leaves out 0; DAE left the untrained return in 3 of 3 runs"),
+                 ((4.0, -1.0, 7.0, 3, 3, 1, 0, 2), False,
+                  "agrees on the sign; our interval includes 0; DAE never left the untrained return"),
+                 # Neither X nor GRU+SAC left it: at this budget that may be the budget's doing.
+                 ((4.0, 1.0, 7.0, 3, 3, 1, 0, 0), True,
+                  "agrees on the sign; our interval leaves out 0; DAE never left the untrained return, nor did "
+                  "GRU+SAC"),
+                 ((4.0, 1.0, 7.0, 3, 3, 1, 0, None), True,
+                  "agrees on the sign; our interval leaves out 0; DAE never left the untrained return"),
+                 ((4.0, 1.0, 7.0, 3, 2, 1, 1, 3), False,
+                  "agrees on the sign; too few seeds to tell (fewer than 3 a side); DAE left the untrained return "
+                  "in 1 of 2 runs"),
+                 ((-4.0, -7.0, -1.0, 3, 3, 0, 3, 3), True,
+                  "the paper has a tie; our interval leaves out 0, favouring DAE; DAE left the untrained return in "
+                  "3 of 3 runs")]
+        for (diff, lo, hi, n, m, claim, left, gru_left), decided, verdict in cases:
+            got = report.regulariser_verdict(diff, lo, hi, n, m, claim, "dae", left, gru_left)
+            self.assertEqual(got, (decided, verdict), (diff, lo, hi, n, m, claim, left, gru_left))
+        self.assertIn("GaussNoise never left", report.regulariser_verdict(1.0, 0.5, 2.0, 3, 3, 1, "gauss", 0)[1])
 
     def test_agreement_needs_seeds_and_an_interval_without_zero(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
