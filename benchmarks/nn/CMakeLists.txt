@@ -12,3 +12,10 @@ lans_add_benchmark(bench_bf16 SOURCES bench_bf16.cpp)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(bench_bf16 PRIVATE -Wno-maybe-uninitialized)
 endif()
+# bench_nn with bf16 operands in every float product (LANS_GEMM_BF16, nn/detail/gemm_bf16.hpp), where the
+# CPU has AVX512_BF16: the whole step timed in bf16, against bench_nn run alternately with it.
+lans_add_benchmark(bench_nn_bf16 SOURCES bench_nn.cpp)
+target_compile_definitions(bench_nn_bf16 PRIVATE LANS_GEMM_BF16=1)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(bench_nn_bf16 PRIVATE -Wno-maybe-uninitialized)
+endif()

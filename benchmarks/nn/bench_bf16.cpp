@@ -6,8 +6,9 @@
 // bf16 dot-product peak (the same 12 register-resident chains with VDPBF16PS). Then, per App. B shape of
 // the step (C = A B, m x k times k x n, all column-major), one thread:
 //   BM_fp32/<shape>         the production product, lans::nn::detail::gemm / gemm_bt / gemm_at (tiles);
-//   BM_bf16_kernel/<shape>  a bf16 register tile (3 packets x 8 columns, as the fp32 tiles) on operands
-//                           converted and packed beforehand (the ceiling: conversion free);
+//   BM_bf16_kernel/<shape>  the bf16 register tile of nn/detail/gemm_bf16.hpp (3 packets x 8 columns, as
+//                           the fp32 tiles) on operands converted and packed beforehand (the ceiling:
+//                           conversion free);
 //   BM_bf16_convert_b/<shape>  the same with B (the sequence batch: activations or gradients, new at
 //                           every call) converted and packed inside each call; A (a weight matrix) packed
 //                           beforehand, as fp32 master weights converted once per Adam step would be;
@@ -34,6 +35,7 @@
 #include "../peak_flops.hpp"
 #include "../ratio_main.hpp"
 #include "lans/nn/detail/gemm.hpp"
+#include "lans/nn/detail/gemm_bf16.hpp"
 #include "lans/nn/product_blocking.hpp"
 
 namespace {
@@ -63,21 +65,6 @@ constexpr shape shapes[] = {
     {"dx_160x256x2048", 160, 256, 2048, form::tn},       // MLP input layer input gradient
     {"w_hh_384x128x32", 384, 128, 32, form::nn},         // one step of the GRU recurrence
 };
-
-// Round-to-nearest-even fp32 -> bf16 in scalar code (finite inputs), as VCVTNEPS2BF16 rounds: the
-// reference's operands.
-std::uint16_t bf16_bits(float x) {
-  std::uint32_t u;
-  std::memcpy(&u, &x, sizeof u);
-  u += 0x7fffu + ((u >> 16) & 1u);
-  return static_cast<std::uint16_t>(u >> 16);
-}
-float bf16_value(float x) {
-  const std::uint32_t u = static_cast<std::uint32_t>(bf16_bits(x)) << 16;
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
 
 // The operands as the step holds them: A (or its transpose) and B (or its transpose) in fp32.
 struct operands {
@@ -112,197 +99,39 @@ void fp32_product(const shape& s, operands& o) {
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define LANS_BF16_TARGET __attribute__((target("avx512f,avx512bw,avx512vl,avx512bf16")))
+#ifdef LANS_DETAIL_BF16_X86
+#define LANS_BF16_TARGET LANS_DETAIL_BF16_TARGET
 constexpr bool bf16_compiled = true;
+namespace impl = lans::nn::detail::bf16::impl;
 
-// Packed layouts. A: row blocks of 48 (3 packets of 16), in each k-pair p the 48 rows' 32-bit pairs
-// (A[i, 2p] low half, A[i, 2p + 1] high half), so that one row block's pair is three 64-byte loads. B: the
-// pairs (B[2p, j], B[2p + 1, j]), one 32-bit broadcast each, per column in a row ([j][p]) or per pair
-// across the columns ([p][j]), whichever the given operand converts to without a transpose (b_layout).
-// k is padded to even with a zero pair; m must be a multiple of 16 (every shape here is).
-constexpr index mr_rows = 48;
-constexpr index pairs(index k) { return (k + 1) / 2; }
-
+// The operands packed as the library's bf16 products pack them (nn/detail/gemm_bf16.hpp); for the input
+// gradient, A^T is first transposed into a buffer in fp32, as gemm_at does before its product.
 struct packed {
   std::vector<std::uint32_t> a, b;
+  fmat a_transposed;
 };
-
-// (No vector parameters or returns in these helpers, and vector types converted by memcpy, which the
-// compiler turns into register moves: GCC warns that a vector-returning function, std::bit_cast's too,
-// changes the ABI of a build without AVX-512, where this code is compiled by target attribute.)
-// dst[0, 16) = the 16 pairs (bf16(lo[i]) low half, bf16(hi[i]) high half).
-LANS_BF16_TARGET inline void store_interleaved(std::uint32_t* dst, const float* lo, const float* hi) {
-  const __m256bh lb = _mm512_cvtneps_pbh(_mm512_loadu_ps(lo)), hb = _mm512_cvtneps_pbh(_mm512_loadu_ps(hi));
-  __m256i l, h;
-  std::memcpy(&l, &lb, sizeof l);
-  std::memcpy(&h, &hb, sizeof h);
-  _mm512_storeu_si512(
-      dst, _mm512_or_si512(_mm512_cvtepu16_epi32(l), _mm512_slli_epi32(_mm512_cvtepu16_epi32(h), 16)));
-}
-// dst[0, 8) = the 8 pairs of src[0, 16) (consecutive values pair up).
-LANS_BF16_TARGET inline void store_bf16(std::uint32_t* dst, const float* src) {
-  const __m256bh v = _mm512_cvtneps_pbh(_mm512_loadu_ps(src));
-  std::memcpy(dst, &v, sizeof v);
-}
-
-// A from m x k (nn, nt): 16 rows of columns 2p and 2p + 1 at a time, converted and interleaved.
-LANS_BF16_TARGET void pack_a_rows(const fmat& a, std::vector<std::uint32_t>& out) {
-  const index m = a.rows(), k = a.cols(), p_n = pairs(k);
-  out.resize(static_cast<std::size_t>(((m + mr_rows - 1) / mr_rows) * mr_rows * p_n));
-  const float zero[16] = {};
-  // Column pair by column pair, each read once from top to bottom (a row block at a time would walk
-  // every column once per block).
-  for (index p = 0; p < p_n; ++p) {
-    const float* lo = a.data() + 2 * p * a.outerStride();
-    const float* hi = 2 * p + 1 < k ? lo + a.outerStride() : nullptr;
-    for (index i0 = 0; i0 < m; i0 += mr_rows) {
-      const index rows = std::min(mr_rows, m - i0);
-      std::uint32_t* dst = out.data() + i0 * p_n + p * rows;
-      for (index r = 0; r < rows; r += 16) store_interleaved(dst + r, lo + i0 + r, hi ? hi + i0 + r : zero);
-    }
-  }
-}
-
-// A from its k x m transpose (tn): row i of A is column i of the given matrix, its pairs contiguous
-// after conversion; they are scattered into the row block's layout.
-LANS_BF16_TARGET void pack_a_cols(const fmat& at, std::vector<std::uint32_t>& out) {
-  const index k = at.rows(), m = at.cols(), p_n = pairs(k);
-  out.resize(static_cast<std::size_t>(((m + mr_rows - 1) / mr_rows) * mr_rows * p_n));
-  std::vector<std::uint32_t> row(static_cast<std::size_t>(p_n + 8));
-  for (index i = 0; i < m; ++i) {
-    const float* col = at.data() + i * at.outerStride();
-    index kk = 0;
-    for (; kk + 16 <= k; kk += 16) store_bf16(row.data() + kk / 2, col + kk);
-    for (; kk < k; kk += 2) {
-      row[static_cast<std::size_t>(kk / 2)] =
-          bf16_bits(col[kk]) | (kk + 1 < k ? static_cast<std::uint32_t>(bf16_bits(col[kk + 1])) << 16 : 0u);
-    }
-    const index i0 = i / mr_rows * mr_rows, rows = std::min(mr_rows, m - i0);
-    std::uint32_t* blk = out.data() + i0 * p_n + (i - i0);
-    for (index p = 0; p < p_n; ++p) blk[p * rows] = row[static_cast<std::size_t>(p)];
-  }
-}
-
-// B from k x n (nn, tn): column j's values are contiguous, so its pairs are too after conversion.
-LANS_BF16_TARGET void pack_b_cols(const fmat& b, std::vector<std::uint32_t>& out) {
-  const index k = b.rows(), n = b.cols(), p_n = pairs(k);
-  out.resize(static_cast<std::size_t>(n * p_n));
-  for (index j = 0; j < n; ++j) {
-    const float* col = b.data() + j * b.outerStride();
-    std::uint32_t* dst = out.data() + j * p_n;
-    index kk = 0;
-    for (; kk + 16 <= k; kk += 16) store_bf16(dst + kk / 2, col + kk);
-    for (; kk < k; kk += 2) {
-      dst[kk / 2] =
-          bf16_bits(col[kk]) | (kk + 1 < k ? static_cast<std::uint32_t>(bf16_bits(col[kk + 1])) << 16 : 0u);
-    }
-  }
-}
-
-// B from its n x k transpose (nt): 16 columns of B are 16 rows of the given matrix, so columns 2p and
-// 2p + 1 of it interleave into the pairs of 16 columns at once. Stored pair-major ([p][j], `b_pair_major`):
-// the kernel broadcasts a pair from either layout, and this one needs no transpose.
-LANS_BF16_TARGET void pack_b_rows(const fmat& bt, std::vector<std::uint32_t>& out) {
-  const index n = bt.rows(), k = bt.cols(), p_n = pairs(k);
-  out.resize(static_cast<std::size_t>(n * p_n));
-  const float zero[16] = {};
-  for (index p = 0; p < p_n; ++p) {
-    const float* lo = bt.data() + 2 * p * bt.outerStride();
-    const float* hi = 2 * p + 1 < k ? lo + bt.outerStride() : nullptr;
-    std::uint32_t* dst = out.data() + p * n;
-    index j = 0;
-    for (; j + 16 <= n; j += 16) store_interleaved(dst + j, lo + j, hi ? hi + j : zero);
-    for (; j < n; ++j)
-      dst[j] = bf16_bits(lo[j]) | (hi ? static_cast<std::uint32_t>(bf16_bits(hi[j])) << 16 : 0u);
-  }
-}
-
-// Where B's pair (j, p) lives: column-major runs of pairs ([j][p], from k x n) or pair-major ([p][j]).
-struct b_layout {
-  index j_stride, p_stride;
-};
-b_layout b_layout_of(const shape& s) { return s.f == form::nt ? b_layout{1, s.n} : b_layout{pairs(s.k), 1}; }
 
 void pack(const shape& s, const operands& o, packed& pk, bool a_too, bool b_too) {
   if (a_too) {
     if (s.f == form::tn) {
-      pack_a_cols(o.a, pk.a);
+      pk.a_transposed.noalias() = o.a.transpose();
+      impl::pack_a(pk.a_transposed.data(), pk.a_transposed.outerStride(), s.m, s.k, pk.a);
     } else {
-      pack_a_rows(o.a, pk.a);
+      impl::pack_a(o.a.data(), o.a.outerStride(), s.m, s.k, pk.a);
     }
   }
   if (b_too) {
     if (s.f == form::nt) {
-      pack_b_rows(o.b, pk.b);
+      impl::pack_bt(o.b.data(), o.b.outerStride(), s.n, s.k, pk.b);
     } else {
-      pack_b_cols(o.b, pk.b);
+      impl::pack_b(o.b.data(), o.b.outerStride(), s.k, s.n, pk.b);
     }
   }
 }
 
-// C[rows of one block, NR columns] (+)= over pairs [p0, p1): MP packets of 16 rows, NR accumulators each.
-template <int MP, int NR>
-LANS_BF16_TARGET inline void bf16_tile(index p0, index p1, const std::uint32_t* a, index rows,
-                                       const std::uint32_t* b, b_layout bl, float* c, index ldc, bool acc) {
-  __m512 s[MP][NR];
-  for (int j = 0; j < NR; ++j)
-    for (int r = 0; r < MP; ++r) s[r][j] = acc ? _mm512_loadu_ps(c + r * 16 + j * ldc) : _mm512_setzero_ps();
-  for (index p = p0; p < p1; ++p) {
-    __m512bh av[MP];
-    for (int r = 0; r < MP; ++r) std::memcpy(&av[r], a + p * rows + r * 16, sizeof av[r]);
-    for (int j = 0; j < NR; ++j) {
-      const __m512i bi = _mm512_set1_epi32(static_cast<int>(b[j * bl.j_stride + p * bl.p_stride]));
-      __m512bh bv;
-      std::memcpy(&bv, &bi, sizeof bv);
-      for (int r = 0; r < MP; ++r) s[r][j] = _mm512_dpbf16_ps(s[r][j], av[r], bv);
-    }
-  }
-  for (int j = 0; j < NR; ++j)
-    for (int r = 0; r < MP; ++r) _mm512_storeu_ps(c + r * 16 + j * ldc, s[r][j]);
-}
-
-template <int MP, int NR = 8>
-LANS_BF16_TARGET inline void bf16_tile_cols(int nr, index p0, index p1, const std::uint32_t* a, index rows,
-                                            const std::uint32_t* b, b_layout bl, float* c, index ldc,
-                                            bool acc) {
-  if constexpr (NR >= 1) {
-    if (nr == NR) {
-      bf16_tile<MP, NR>(p0, p1, a, rows, b, bl, c, ldc, acc);
-      return;
-    }
-    bf16_tile_cols<MP, NR - 1>(nr, p0, p1, a, rows, b, bl, c, ldc, acc);
-  }
-}
-
-// C = A B from packed operands, blocked like the fp32 tiles: 256 pairs (512 steps) of the contraction
-// and 256 columns per block, so that B's block stays in L2 while A's row blocks pass over it.
-LANS_BF16_TARGET void bf16_gemm(const shape& s, const packed& pk, fmat& c) {
-  const index p_n = pairs(s.k);
-  const b_layout bl = b_layout_of(s);
-  constexpr index depth_block = 256, column_block = 256, nr = 8;
-  for (index p0 = 0; p0 < p_n; p0 += depth_block) {
-    const index p1 = std::min(p_n, p0 + depth_block);
-    for (index j0 = 0; j0 < s.n; j0 += column_block) {
-      const index j1 = std::min(s.n, j0 + column_block);
-      for (index i0 = 0; i0 < s.m; i0 += mr_rows) {
-        const index rows = std::min(mr_rows, s.m - i0);
-        const std::uint32_t* a = pk.a.data() + i0 * p_n;
-        for (index j = j0; j < j1; j += nr) {
-          const int cols = static_cast<int>(std::min(nr, j1 - j));
-          float* cij = c.data() + i0 + j * c.outerStride();
-          const std::uint32_t* bj = pk.b.data() + j * bl.j_stride;
-          if (rows == 48) {
-            bf16_tile_cols<3>(cols, p0, p1, a, rows, bj, bl, cij, c.outerStride(), p0 > 0);
-          } else if (rows == 32) {
-            bf16_tile_cols<2>(cols, p0, p1, a, rows, bj, bl, cij, c.outerStride(), p0 > 0);
-          } else {
-            bf16_tile_cols<1>(cols, p0, p1, a, rows, bj, bl, cij, c.outerStride(), p0 > 0);
-          }
-        }
-      }
-    }
-  }
+void bf16_gemm(const shape& s, const packed& pk, fmat& c) {
+  const impl::b_layout bl = s.f == form::nt ? impl::b_layout{1, s.n} : impl::b_layout{impl::pairs(s.k), 1};
+  impl::gemm_packed(s.m, s.n, s.k, pk.a.data(), pk.b.data(), bl, c.data(), c.outerStride(), false);
 }
 
 // The bf16 peak: 12 chains of VDPBF16PS on registers, 2 x 16 multiply-adds per lane pair each.
@@ -389,7 +218,8 @@ void check_bf16(const shape& s, const operands& o) {
       double rounded = 0, exact = 0, magnitude = 0;
       for (index kk = 0; kk < s.k; ++kk) {
         const float x = o.a_at(s.f, i, kk), y = o.b_at(s.f, kk, j);
-        rounded += static_cast<double>(bf16_value(x)) * bf16_value(y);
+        rounded +=
+            static_cast<double>(lans::nn::detail::bf16::rounded(x)) * lans::nn::detail::bf16::rounded(y);
         exact += static_cast<double>(x) * y;
         magnitude += std::abs(static_cast<double>(x) * y);
       }

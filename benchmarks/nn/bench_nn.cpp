@@ -281,6 +281,11 @@ int main(int argc, char** argv) {
   if (timing) {
     lans_bench::process_peak() = lans_bench::measure_peak();
     lans_bench::print_peak(lans_bench::process_peak());
+#ifdef LANS_GEMM_BF16
+    std::printf("LANS_GEMM_BF16: float products with bf16 operands (nn/detail/gemm_bf16.hpp): %s\n",
+                lans::nn::detail::bf16::available() ? "on, this CPU has AVX512_BF16"
+                                                    : "off, this CPU has no AVX512_BF16 (fp32 products)");
+#endif
   }
   const int rc = lans_bench::ratio_main(argc, argv,
                                         {{"BM_actor_inference_deterministic", "@5e-6"},

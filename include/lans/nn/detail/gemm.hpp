@@ -20,6 +20,12 @@
 
 #include "lans/nn/types.hpp"
 
+#ifdef LANS_GEMM_BF16
+#include <type_traits>
+
+#include "lans/nn/detail/gemm_bf16.hpp"
+#endif
+
 namespace lans::nn::detail {
 
 template <class T>
@@ -157,6 +163,29 @@ T* transpose_scratch(index size) {
   return buf.data();
 }
 
+// Rows [m_main, m) of C (+)= A B, or A B^T when NT, by Eigen's product.
+template <class T, bool NT>
+void eigen_rows_from(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+                     const Eigen::Ref<const matrix<T>>& b, bool accumulate, index m_main) {
+  const index rest = c.rows() - m_main;
+  if (rest == 0) return;
+  auto c_rest = c.bottomRows(rest);
+  const auto a_rest = a.bottomRows(rest);
+  if constexpr (NT) {
+    if (accumulate) {
+      c_rest.noalias() += a_rest * b.transpose();
+    } else {
+      c_rest.noalias() = a_rest * b.transpose();
+    }
+  } else {
+    if (accumulate) {
+      c_rest.noalias() += a_rest * b;
+    } else {
+      c_rest.noalias() = a_rest * b;
+    }
+  }
+}
+
 // Rows [0, m_main) of C by tiles, the rest (and everything when m_main = 0) by Eigen's product:
 // C (+)= A B, or A B^T when NT; `depth` is the length of the contraction.
 template <class T, bool NT>
@@ -178,24 +207,23 @@ void tiles_then_eigen(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>
       tiles.template operator()<false>();
     }
   }
-  const index rest = c.rows() - m_main;
-  if (rest == 0) return;
-  auto c_rest = c.bottomRows(rest);
-  const auto a_rest = a.bottomRows(rest);
-  if constexpr (NT) {
-    if (accumulate) {
-      c_rest.noalias() += a_rest * b.transpose();
-    } else {
-      c_rest.noalias() = a_rest * b.transpose();
-    }
-  } else {
-    if (accumulate) {
-      c_rest.noalias() += a_rest * b;
-    } else {
-      c_rest.noalias() = a_rest * b;
-    }
-  }
+  eigen_rows_from<T, NT>(c, a, b, accumulate, m_main);
 }
+
+#ifdef LANS_GEMM_BF16
+// The measurement switch of gemm_bf16.hpp: a float product's rows that fill 16-row packets with bf16
+// operands, the rest by Eigen's product in fp32; false (nothing done) where the CPU has no AVX512_BF16.
+template <bool NT>
+bool bf16_then_eigen(Eigen::Ref<matrix<float>> c, const Eigen::Ref<const matrix<float>>& a,
+                     const Eigen::Ref<const matrix<float>>& b, bool accumulate, index depth) {
+  const index m16 = c.rows() - c.rows() % 16;
+  if (m16 == 0 || !bf16::gemm(c.data(), c.outerStride(), accumulate, m16, c.cols(), depth, a.data(),
+                              a.outerStride(), b.data(), b.outerStride(), NT))
+    return false;
+  eigen_rows_from<float, NT>(c, a, b, accumulate, m16);
+  return true;
+}
+#endif
 
 /// @brief C = A B (accumulate = false) or C += A B; A is m x k, B k x n, C m x n, columns contiguous.
 ///
@@ -212,6 +240,11 @@ void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const E
   }
   // Fewer columns than a tile (acting on one observation): a product with one accumulator chain per
   // row block would be latency-bound, Eigen's matrix-vector kernel is not.
+#ifdef LANS_GEMM_BF16
+  if constexpr (std::is_same_v<T, float>) {
+    if (n >= gemm_traits<T>::nr && bf16_then_eigen<false>(c, a, b, accumulate, k)) return;
+  }
+#endif
   const index m_main = !Tiles || n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
   tiles_then_eigen<T, false>(c, a, b, accumulate, m_main, k);
 }
@@ -227,6 +260,11 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
     if (!accumulate) c.setZero();
     return;
   }
+#ifdef LANS_GEMM_BF16
+  if constexpr (std::is_same_v<T, float>) {
+    if (bf16_then_eigen<true>(c, a, b, accumulate, n)) return;
+  }
+#endif
   const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
   tiles_then_eigen<T, true>(c, a, b, accumulate, m_main, n);
 }
