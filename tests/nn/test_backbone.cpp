@@ -1,4 +1,5 @@
 #include "lans/nn/backbone.hpp"
+#include "lans/nn/parallel.hpp"
 
 #include <doctest/doctest.h>
 
@@ -161,7 +162,10 @@ TEST_CASE("backbone outputs and gradients do not depend on the number of OpenMP 
     backbone<float> net(in, out, 3);
     const matrix<float> x = matrix<float>::Random(in, L * B), w = matrix<float>::Random(out, L * B);
     auto run = [&](int threads) {
-      omp_set_num_threads(threads);
+      // As every training binary runs (lans-train): OpenMP threads for lans's own split, Eigen's products
+      // on one thread. Eigen's threaded product blocks by other depths, which on a 48 KiB L1 changed the
+      // sums between one and two threads (the Zen 5 machine of 2026-12-18).
+      lans::nn::use_network_level_threading(threads);
       const matrix<float> y = net.forward(x, B);
       net.zero_grad();
       net.backward(w, grad_mode::both);

@@ -1,4 +1,5 @@
 #include "lans/nn/critic.hpp"
+#include "lans/nn/parallel.hpp"
 
 #include <doctest/doctest.h>
 
@@ -249,7 +250,10 @@ TEST_CASE("critic memory pass and branch do not depend on the number of OpenMP t
     const branch_data<float> d(40, 6, L * B);
     const row_vector<float> w = row_vector<float>::Random(L * B);
     auto run = [&](int threads) {
-      omp_set_num_threads(threads);
+      // As every training binary runs (lans-train): OpenMP threads for lans's own split, Eigen's products
+      // on one thread. Eigen's threaded product blocks by other depths, which on a 48 KiB L1 changed the
+      // sums between one and two threads (the Zen 5 machine of 2026-12-18).
+      lans::nn::use_network_level_threading(threads);
       q.forward_memory(d.obs, d.act, B);
       const row_vector<float> v = q.forward_branch(d.obs, d.act_eval);
       q.zero_grad();

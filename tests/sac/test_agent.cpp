@@ -1,3 +1,4 @@
+#include "lans/nn/parallel.hpp"
 #include "lans/sac/agent.hpp"
 
 #include <doctest/doctest.h>
@@ -346,7 +347,10 @@ TEST_CASE("agent: updates do not depend on the number of OpenMP threads, in both
   fixture f;
   for (const auto m : {lans::sac::critic_memory_mode::replayed, lans::sac::critic_memory_mode::sampled}) {
     auto run = [&](int threads) {
-      omp_set_num_threads(threads);
+      // As every training binary runs (lans-train): OpenMP threads for lans's own split, Eigen's products
+      // on one thread. Eigen's threaded product blocks by other depths, which on a 48 KiB L1 changed the
+      // sums between one and two threads (the Zen 5 machine of 2026-12-18).
+      lans::nn::use_network_level_threading(threads);
       lans::sac::agent<tiny> a(lans::input_layout::flat(f.in, f.act), 3, config_with(m));
       lans::rng g(10);
       lans::sac::update_stats s;
