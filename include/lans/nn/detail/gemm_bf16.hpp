@@ -92,6 +92,15 @@ inline std::uint32_t pair(float lo, float hi) {
   return static_cast<std::uint32_t>(round_bits(lo)) | static_cast<std::uint32_t>(round_bits(hi)) << 16;
 }
 
+// dst[0, count) = pairs (bf16(lo[i]), bf16(hi[i])), 16 at a time and the rest one by one; hi null: zero
+// high halves. One contraction pair of a row block of A, or of every column of a transposed B.
+LANS_DETAIL_BF16_TARGET inline void store_interleaved_run(std::uint32_t* dst, const float* lo,
+                                                          const float* hi, index count) {
+  index i = 0;
+  for (; i + 16 <= count; i += 16) store_interleaved(dst + i, lo + i, hi ? hi + i : nullptr);
+  for (; i < count; ++i) dst[i] = pair(lo[i], hi ? hi[i] : 0.f);
+}
+
 // A: m x k column-major (lda), m a multiple of 16. Column pair by column pair, each read once.
 LANS_DETAIL_BF16_TARGET inline void pack_a(const float* a, index lda, index m, index k,
                                            std::vector<std::uint32_t>& out) {
@@ -102,9 +111,7 @@ LANS_DETAIL_BF16_TARGET inline void pack_a(const float* a, index lda, index m, i
     const float* hi = 2 * p + 1 < k ? lo + lda : nullptr;
     for (index i0 = 0; i0 < m; i0 += block_rows) {
       const index rows = std::min(block_rows, m - i0);
-      std::uint32_t* dst = out.data() + i0 * p_n + p * rows;
-      for (index r = 0; r < rows; r += 16)
-        store_interleaved(dst + r, lo + i0 + r, hi ? hi + i0 + r : nullptr);
+      store_interleaved_run(out.data() + i0 * p_n + p * rows, lo + i0, hi ? hi + i0 : nullptr, rows);
     }
   }
 }
@@ -132,10 +139,7 @@ LANS_DETAIL_BF16_TARGET inline void pack_bt(const float* bt, index ldbt, index n
   for (index p = 0; p < p_n; ++p) {
     const float* lo = bt + 2 * p * ldbt;
     const float* hi = 2 * p + 1 < k ? lo + ldbt : nullptr;
-    std::uint32_t* dst = out.data() + p * n;
-    index j = 0;
-    for (; j + 16 <= n; j += 16) store_interleaved(dst + j, lo + j, hi ? hi + j : nullptr);
-    for (; j < n; ++j) dst[j] = pair(lo[j], hi ? hi[j] : 0.f);
+    store_interleaved_run(out.data() + p * n, lo, hi, n);
   }
 }
 
