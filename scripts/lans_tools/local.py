@@ -33,7 +33,7 @@ def status_rows(sweep: Sweep) -> list[dict]:
         kept, why = cellrun.committed_state(sweep, cell)
         if kept == "finished":
             rows.append({"cell": cell.name, "state": COMMITTED, "detail": f"finished in {why}", "steps": [],
-                         "run": rundir.inspect(cell.result_dir)})
+                         "run": rundir.inspect(cell.result_dir), "here": run.state == rundir.DONE})
             continue
         if kept == "conflict":
             rows.append({"cell": cell.name, "state": "conflict", "detail": why, "steps": ["train"], "run": run})
@@ -49,19 +49,26 @@ def status_rows(sweep: Sweep) -> list[dict]:
                 detail = f"{run.state}; " + detail
         elif run.state == rundir.DONE:
             detail = f"to do: {', '.join(steps)}" if steps else "complete"
-        rows.append({"cell": cell.name, "state": state, "detail": detail, "steps": steps, "run": run})
+        rows.append({"cell": cell.name, "state": state, "detail": detail, "steps": steps, "run": run,
+                     "here": run.state == rundir.DONE})
     return rows
 
 
 def remaining_estimate(sweep: Sweep, rows: list[dict]) -> str:
     """A sentence on the training time the unfinished cells still need, at the mean train wall time of the
     finished ones, in all and phase by phase (the file's `phases`); "" while no cell is finished. A
-    started cell counts for the share of its rollouts still to run."""
-    finished = [r for r in rows if r["state"] in (COMMITTED, rundir.DONE)]
-    walls = [r["run"].last["wall_time_s"] for r in finished if r["run"] is not None and r["run"].last]
+    started cell counts for the share of its rollouts still to run. When some finished cells were trained
+    under this root and others elsewhere (committed from another machine), the pace is that of the ones
+    trained here, since the cells left will run here; the mean of all is given beside it."""
+    def wall(r):
+        return r["run"].last["wall_time_s"] if r["run"] is not None and r["run"].last else None
+
+    finished = [r for r in rows if r["state"] in (COMMITTED, rundir.DONE) and wall(r) is not None]
+    walls = [wall(r) for r in finished]
     if not walls:
         return ""
-    per_cell = sum(walls) / len(walls)
+    here = [wall(r) for r in finished if r.get("here")]
+    per_cell = sum(here or walls) / len(here or walls)
     by_cell = {c.name: c for c in sweep.cells}
 
     def left(r) -> float:
@@ -80,9 +87,17 @@ def remaining_estimate(sweep: Sweep, rows: list[dict]) -> str:
     phases = sweep.phases or ()
     parts = [part("in all", {c.method for c in sweep.cells})]
     parts += [part(f"phase {k} ({', '.join(p)})", set(p)) for k, p in enumerate(phases, 1)]
-    whose = f"{len(walls)} finished cell's" if len(walls) == 1 else f"{len(walls)} finished cells'"
-    return (f"Left to train, at the {whose} mean train wall time of "
-            f"{cellrun.format_duration(per_cell)} a cell (a started cell counting for the rollouts it has "
+    def whose(n: int) -> str:
+        return f"{n} finished cell's" if n == 1 else f"{n} finished cells'"
+
+    if here and len(here) < len(walls):
+        pace = (f"at the mean train wall time of the {len(here)} finished "
+                f"{'cell' if len(here) == 1 else 'cells'} trained under this root, "
+                f"{cellrun.format_duration(per_cell)} a cell (this machine's pace; all "
+                f"{whose(len(walls))} mean: {cellrun.format_duration(sum(walls) / len(walls))})")
+    else:
+        pace = f"at the {whose(len(walls))} mean train wall time of {cellrun.format_duration(per_cell)} a cell"
+    return (f"Left to train, {pace} (a started cell counting for the rollouts it has "
             f"left): {'; '.join(parts)}. Cells run side by side share the machine: N at a time take about "
             "1/N of those hours.")
 

@@ -1,7 +1,8 @@
 """lans-sweep without lans-train: sweep-file validation, status of synthetic cells, the Slurm script."""
 
-import pathlib
 import os
+import pathlib
+import shutil
 import subprocess
 import tempfile
 import textwrap
@@ -248,6 +249,39 @@ class SweepFiles(unittest.TestCase):
         self.assertIn("at the 1 finished cell's mean train wall time of 2h00m a cell", status)
         self.assertIn("in all: 7 cells, 12.5 cell-hours; phase 1 (lans): 3 cells, 4.5 cell-hours; "
                       "phase 2 (gru_sac): 4 cells, 8.0 cell-hours.", status)
+
+    def test_status_md_paces_by_the_cells_trained_here(self):
+        # One cell committed from another machine (2 h), one trained under this root and collected (1 h): the
+        # cells left run here, so the estimate takes this root's hour and gives the mean of both beside it.
+        results = self.dir / "results"
+        path = self.sweep_file(GOOD.replace("[evaluate]\nomegas = [0.39, 0.1]\nsync = true\n", "")
+                               .replace('renewal = "gamma"', f'renewal = "gamma"\nresults = "{results}"'))
+
+        def set_wall(d, seconds):
+            lines = (d / "metrics.csv").read_text().splitlines()
+            lines[-1] = lines[-1].rsplit(",", 1)[0] + f",{seconds}"
+            (d / "metrics.csv").write_text("\n".join(lines) + "\n")
+
+        elsewhere = results / "runs/async-hopper/lans/seed-1"
+        synth.write_run(elsewhere, env="async-hopper", seed=1, rollouts=8,
+                        extra={"lans_c": "0.10000000000000001", "grad_steps_per_rollout": 10})
+        set_wall(elsewhere, 7200)
+        here = self.root / "point-mass/lans/seed-1"
+        synth.write_run(here, env="point-mass", seed=1, rollouts=8, extra={"renewal": "bernoulli(0.5)"})
+        set_wall(here, 3600)
+        r = synth.run([synth.SWEEP, "collect", str(path)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue((results / "runs/point-mass/lans/seed-1/metrics.csv").exists(), r.stderr)
+        status = (results / "status.md").read_text()
+        self.assertIn("at the mean train wall time of the 1 finished cell trained under this root, 1h00m a cell "
+                      "(this machine's pace; all 2 finished cells' mean: 1h30m)", status)
+        self.assertIn("in all: 6 cells, 6.0 cell-hours.", status)
+        # Without the run directory the committed cell no longer counts as trained here: the mean of all.
+        shutil.rmtree(here)
+        synth.run([synth.SWEEP, "collect", str(path)])
+        status = (results / "status.md").read_text()
+        self.assertIn("at the 2 finished cells' mean train wall time of 1h30m a cell", status)
+        self.assertIn("in all: 6 cells, 9.0 cell-hours.", status)
 
     def test_root_override_and_help(self):
         path = self.sweep_file(GOOD)
