@@ -87,6 +87,7 @@ def remaining_estimate(sweep: Sweep, rows: list[dict]) -> str:
     phases = sweep.phases or ()
     parts = [part("in all", {c.method for c in sweep.cells})]
     parts += [part(f"phase {k} ({', '.join(p)})", set(p)) for k, p in enumerate(phases, 1)]
+
     def whose(n: int) -> str:
         return f"{n} finished cell's" if n == 1 else f"{n} finished cells'"
 
@@ -97,8 +98,8 @@ def remaining_estimate(sweep: Sweep, rows: list[dict]) -> str:
                 f"{whose(len(walls))} mean: {cellrun.format_duration(sum(walls) / len(walls))})")
     else:
         pace = f"at the {whose(len(walls))} mean train wall time of {cellrun.format_duration(per_cell)} a cell"
-    return (f"Left to train, {pace} (a started cell counting for the rollouts it has "
-            f"left): {'; '.join(parts)}. Cells run side by side share the machine: N at a time take about "
+    return (f"Left to train (a started cell counting for the rollouts it has left), {pace}: "
+            f"{'; '.join(parts)}. Cells run side by side share the machine: N at a time take about "
             "1/N of those hours.")
 
 

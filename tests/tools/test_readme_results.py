@@ -159,6 +159,14 @@ class Table1Section(unittest.TestCase):
                          r"about ([\d.]+) of them)?", text)
         self.assertIsNotNone(said, "the section must say how many hours are left")
         self.assertEqual(int(said.group(1)), int(est.group(1)))
+        # Where status.md paces by the cells trained under its root, the README names that count and pace.
+        here = re.search(r"the (\d+) finished cells trained under this root, (?:(\d+)h)?(\d+)m(\d+)s a cell", status)
+        if here:
+            pace = re.search(r"the (\d+) cells trained on the [^,]+ machine, (\d+) minutes a cell", text)
+            self.assertIsNotNone(pace, "the section must give the pace status.md estimates with")
+            self.assertEqual(int(pace.group(1)), int(here.group(1)))
+            minutes = int(here.group(2) or 0) * 60 + int(here.group(3)) + int(here.group(4)) / 60
+            self.assertAlmostEqual(int(pace.group(2)), minutes, delta=0.5)
         # The README rounds (to whole hours, or to a half below ten).
         self.assertAlmostEqual(float(said.group(2)), float(est.group(2)) / parallel, delta=0.5)
         # Phase 1's share is given while it has cells left, and then the section says it is complete.
