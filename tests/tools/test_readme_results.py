@@ -145,6 +145,29 @@ class Table1Section(unittest.TestCase):
         status = (TABLE1 / "status.md").read_text()
         self.assertEqual(status.count("| done |"), len(done))
 
+    def test_wall_times_are_the_cells(self):
+        # The fastest and slowest cells and the mean train wall time the section gives, from the finished
+        # cells' metrics.csv (the last wall_time_s).
+        text = " ".join(section("## Table 1 at 6% of the paper's budget").split())
+        m = re.search(r"took (\d+) minutes \((\w+), ([\w+]+), seed (\d)[^)]*\) to (\d+) h (\d+) min "
+                      r"\((\w+), ([\w+]+), seed (\d)\) on 2-core machines, (\d+) minutes on average", text)
+        self.assertIsNotNone(m, "the section must give the fastest, slowest and mean cell")
+        walls = {}
+        for p in (TABLE1 / "runs").glob("*/*/seed-*"):
+            if all((p / f).exists() for f in ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")):
+                walls[(p.parent.parent.name, p.parent.name, int(p.name.split("-")[1]))] = \
+                    float(metrics(p)[-1]["wall_time_s"]) / 60
+        fastest, slowest = min(walls, key=walls.get), max(walls, key=walls.get)
+
+        def cell(task, method, seed):
+            return ("async-" + task.lower(), LABELS[method], int(seed))
+
+        self.assertEqual(cell(*m.group(2, 3, 4)), fastest)
+        self.assertAlmostEqual(int(m.group(1)), walls[fastest], delta=0.5)
+        self.assertEqual(cell(*m.group(7, 8, 9)), slowest)
+        self.assertAlmostEqual(int(m.group(5)) * 60 + int(m.group(6)), walls[slowest], delta=0.5)
+        self.assertAlmostEqual(int(m.group(10)), statistics.mean(walls.values()), delta=0.5)
+
     def test_hours_left_are_status_md_s(self):
         # The README's hours are status.md's cell-hours shared by the cells table1.sh runs side by side.
         text = " ".join(section("## Table 1 at 6% of the paper's budget").split())
