@@ -18,7 +18,7 @@ METHOD_ORDER = ["lans", "gru_sac", "dae", "gauss"]
 
 
 def method_sort_key(method: str):
-    """LANS, GRU+SAC, DAE, GaussNoise first, anything else after, by name."""
+    """LANS, GRU+SAC, DAE, GAUSSNOISE first, anything else after, by name."""
     return (METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER), method)
 
 

@@ -6,7 +6,7 @@ import csv
 import pathlib
 
 DATA = pathlib.Path(__file__).with_name("paper_table1.csv")
-METHOD_LABELS = {"lans": "LANS", "gru_sac": "GRU+SAC", "dae": "DAE", "gauss": "GaussNoise"}
+METHOD_LABELS = {"lans": "LANS", "gru_sac": "GRU+SAC", "dae": "DAE", "gauss": "GAUSSNOISE"}
 TASK_LABELS = {"async-halfcheetah": "Async-HalfCheetah", "async-hopper": "Async-Hopper",
                "async-walker2d": "Async-Walker2d", "async-ant": "Async-Ant", "async-reacher": "Async-Reacher",
                "point-mass": "point mass"}
@@ -32,7 +32,7 @@ def matchable(task: str, mean: float) -> bool:
 
 
 def method_label(method: str) -> str:
-    """The paper's name of a method (LANS, GRU+SAC, DAE, GaussNoise)."""
+    """The paper's name of a method (LANS, GRU+SAC, DAE, GAUSSNOISE; the paper sets it in small capitals)."""
     return METHOD_LABELS.get(method, method)
 
 

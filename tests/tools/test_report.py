@@ -322,7 +322,7 @@ class SyntheticReport(unittest.TestCase):
         for (diff, lo, hi, n, m, claim, left, gru_left), decided, verdict in cases:
             got = report.regulariser_verdict(diff, lo, hi, n, m, claim, "dae", left, gru_left)
             self.assertEqual(got, (decided, verdict), (diff, lo, hi, n, m, claim, left, gru_left))
-        self.assertIn("GaussNoise never left", report.regulariser_verdict(1.0, 0.5, 2.0, 3, 3, 1, "gauss", 0)[1])
+        self.assertIn("GAUSSNOISE never left", report.regulariser_verdict(1.0, 0.5, 2.0, 3, 3, 1, "gauss", 0)[1])
 
     def test_agreement_needs_seeds_and_an_interval_without_zero(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
