@@ -39,8 +39,10 @@ Rules:
   both entries are returns a run could have (paper.matchable), else the text's (LANS ahead): on Reacher,
   whose return is never positive, the table's DAE 0.0 and GAUSSNOISE 1.1 are not (docs §16). Decided as
   the ordering below.
-* A run *left the untrained return* when its best evaluation exceeds the untrained one (the first
-  metrics row) by more than twice that evaluation's episode spread. Fig. 3 flags a task where LANS or
+* A run *left the untrained return* when one of its K evaluations after the untrained one (the first
+  metrics row) beats it by more than their episodes can explain: Welch's (m − m₀) / √((s² + s₀²) / n),
+  n the eval_episodes, above Φ⁻¹(1 − 0.05/K), so that a run no better than its untrained policy passes
+  with probability at most 0.05 (rundir.left_untrained; docs/paper-readings.md §21). Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
 * Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
   error bars the std over seeds) by the GRU+SAC mean of the same task.
@@ -103,7 +105,7 @@ class Collected:
     def __init__(self, roots: list[pathlib.Path], planned: dict | None = None):
         self.roots = roots
         self.planned = planned or {}  # (task, method) -> seeds the study plans
-        self.runs = [rundir.inspect(p) for root in roots for p in rundir.find_run_dirs(root)]
+        self.runs = [self.checked(rundir.inspect(p)) for root in roots for p in rundir.find_run_dirs(root)]
         self.incomplete = [r for r in self.runs if r.state in (rundir.PARTIAL, rundir.NOT_STARTED)]
         self.corrupt = [r for r in self.runs if r.state == rundir.CORRUPT]
         self.excluded = []  # (run, differing keys)
@@ -116,6 +118,17 @@ class Collected:
             keep, excluded = rundir.split_by_common_config(runs)
             self.excluded += excluded
             self.groups[key] = sorted(keep, key=lambda r: int(r.config["seed"]))
+
+    @staticmethod
+    def checked(r: rundir.RunDir) -> rundir.RunDir:
+        """A done run whose config.txt cannot say how many episodes an evaluation averages is corrupt here:
+        whether it left its untrained return depends on that."""
+        if r.state == rundir.DONE:
+            try:
+                rundir.eval_episodes(r)
+            except rundir.RunDirError as e:
+                return rundir.RunDir(r.path, rundir.CORRUPT, str(e), r.config, r.metrics)
+        return r
 
     def rel(self, r) -> str:
         """A run's path relative to its root (prefixed by the root with several)."""
@@ -345,9 +358,9 @@ def regulariser_rows(c: Collected, ref: dict | None = None) -> list[dict]:
                          and paper.matchable(task, po[0]))
             # Where the table has no usable pair, the text's claim: the regularisers trail LANS everywhere.
             claim = sign(pl[0] - po[0]) if matchable else 1
-            left = sum(rundir.left_untrained(r.metrics) for r in other)
+            left = sum(rundir.left_untrained(r) for r in other)
             gru = c.groups.get((task, "gru_sac")) or []
-            gru_left = sum(rundir.left_untrained(r.metrics) for r in gru) if gru else None
+            gru_left = sum(rundir.left_untrained(r) for r in gru) if gru else None
             decided, verdict = regulariser_verdict(diff, lo, hi, len(x), len(y), claim, method, left, gru_left)
             rows.append({"task": task, "method": method, "lans_seeds": len(x), "other_seeds": len(y),
                          "lans_mean": stats.mean(x), "other_mean": stats.mean(y), "difference": diff,
@@ -647,7 +660,7 @@ def stuck_methods(c: Collected) -> dict[str, list[str]]:
     out = {}
     for task in c.tasks():
         stuck = [m for m in ("lans", "gru_sac") if c.groups.get((task, m))
-                 and not any(rundir.left_untrained(r.metrics) for r in c.groups[(task, m)])]
+                 and not any(rundir.left_untrained(r) for r in c.groups[(task, m)])]
         if stuck:
             out[task] = stuck
     return out

@@ -15,6 +15,7 @@ import dataclasses
 import math
 import pathlib
 import re
+import statistics
 
 METRICS_COLUMNS = ("env_frames", "learning_frames", "grad_steps", "rollouts", "eval_return_mean",
                    "eval_return_std", "critic_loss", "actor_loss", "alpha", "wall_time_s")
@@ -155,14 +156,38 @@ def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
     return max(rows, key=lambda r: r["eval_return_mean"])
 
 
-def left_untrained(metrics: list[dict[str, float]]) -> bool:
-    """Whether a run's best evaluation after the untrained one exceeds the untrained return by more than
-    twice the untrained evaluation's episode spread (its eval_return_std): the run did something its
-    initial policy does not."""
+def eval_episodes(run: RunDir) -> int:
+    """config.txt's eval_episodes, the episodes each evaluation averages; RunDirError unless a positive
+    integer."""
+    value = (run.config or {}).get("eval_episodes")
+    try:
+        episodes = int(value)
+    except (TypeError, ValueError):
+        episodes = 0
+    if episodes < 1:
+        raise RunDirError(f"{run.path / 'config.txt'}: eval_episodes = {value!r} is not a positive integer "
+                          "(the episodes each evaluation averages)")
+    return episodes
+
+
+def left_untrained(run: RunDir, alpha: float = 0.05) -> bool:
+    """Whether one of a run's K evaluations after the untrained one beats the untrained return by more than
+    their episodes can explain: Welch's statistic (m − m₀) / √((s² + s₀²) / n), with n the run's
+    eval_episodes and s, s₀ the evaluations' episode spreads (eval_return_std), above Φ⁻¹(1 − α/K). So a
+    run whose policy is no better than its untrained one passes with probability at most α (Bonferroni
+    over the K evaluations; normal approximation): the run did something its initial policy does not."""
+    metrics = run.metrics or []
     if len(metrics) < 2:
         return False
-    first = metrics[0]
-    return best_row(metrics)["eval_return_mean"] > first["eval_return_mean"] + 2 * first["eval_return_std"]
+    episodes = eval_episodes(run)
+    first, later = metrics[0], metrics[1:]
+    z = statistics.NormalDist().inv_cdf(1 - alpha / len(later))
+    for r in later:
+        gap = r["eval_return_mean"] - first["eval_return_mean"]
+        noise = math.sqrt((r["eval_return_std"] ** 2 + first["eval_return_std"] ** 2) / episodes)
+        if math.isfinite(gap) and math.isfinite(noise) and gap > z * noise:
+            return True
+    return False
 
 
 def find_run_dirs(root) -> list[pathlib.Path]:

@@ -41,6 +41,7 @@ def write_run(d, env="async-hopper", method="lans", seed=1, rollouts=8, evals_ev
     rng = random.Random(rng_seed)
     cfg = {"env": env, "method": method, "seed": seed, "renewal": "gamma", "gamma": "0.98999999999999999",
            "rollouts": rollouts, "grad_steps_per_rollout": grad_steps, "eval_every": grad_steps * evals_every,
+           "eval_episodes": 16,
            "lans_c": "0.5"}
     cfg.update(extra or {})
     (d / "config.txt").write_text("".join(f"{k} = {v}\n" for k, v in cfg.items()))

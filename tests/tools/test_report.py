@@ -62,10 +62,15 @@ def best_after_untrained(run_dir):
 
 
 def left_untrained(run_dir):
-    """Whether a run's best evaluation after the first beats the first by more than twice its spread."""
+    """Whether any evaluation after the first beats the first by more than Φ⁻¹(1 − 0.05/K) standard errors
+    of the difference of the two means (K such evaluations, each over config.txt's eval_episodes)."""
     rows = synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")
-    first = rows[0]
-    return best_after_untrained(run_dir) > float(first["eval_return_mean"]) + 2 * float(first["eval_return_std"])
+    config = dict(line.split(" = ", 1) for line in (pathlib.Path(run_dir) / "config.txt").read_text().splitlines())
+    n = int(config["eval_episodes"])
+    m0, s0 = float(rows[0]["eval_return_mean"]), float(rows[0]["eval_return_std"])
+    z = statistics.NormalDist().inv_cdf(1 - 0.05 / (len(rows) - 1))
+    return any(float(r["eval_return_mean"]) - m0 > z * ((float(r["eval_return_std"]) ** 2 + s0 ** 2) / n) ** 0.5
+               for r in rows[1:])
 
 
 class SyntheticReport(unittest.TestCase):
@@ -94,6 +99,8 @@ class SyntheticReport(unittest.TestCase):
         (orphan / "config.txt").unlink()
         synth.write_run(root / "async-reacher/lans/seed-6", env="async-reacher", method="lans", seed=6,
                         rng_seed=103, extra={"lans_c": "0.1"})
+        synth.write_run(root / "async-reacher/gru_sac/seed-11", env="async-reacher", method="gru_sac", seed=11,
+                        rng_seed=104, extra={"eval_episodes": "many"})
         cls.out = pathlib.Path(cls.tmp.name) / "report"
         cls.result = synth.run([synth.REPORT, str(root), "--out", str(cls.out)])
         cls.table = synth.read_csv(cls.out / "table1.csv")
@@ -150,6 +157,8 @@ class SyntheticReport(unittest.TestCase):
             self.assertIn(rel, self.md, rel)
             self.assertRegex(self.result.stderr, rf"{word}.*{re.escape(rel)}")
         self.assertRegex(self.md, r"async-reacher/lans/seed-6: differs in lans_c")
+        self.assertRegex(self.result.stderr, r"corrupt.*async-reacher/gru_sac/seed-11")
+        self.assertIn("eval_episodes = 'many' is not a positive integer", self.md)
         self.assertIn("last evaluation at rollout 6 of 8", self.md)
 
     def test_curvature_normalised_by_gru_sac(self):
@@ -291,6 +300,33 @@ class SyntheticReport(unittest.TestCase):
         self.assertIn("## LANS against the other regularisers", text)
         self.assertIn("| Async-Reacher | DAE | 5 / 5 | -6.7, 0.0 (no such return, §16) |", text)
         self.assertIn("| Async-Hopper | DAE | 5 / 5 | 1,400.0, 200.0 |", text)
+
+    def test_left_the_untrained_return(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import rundir
+
+        def run(evals, episodes="16"):
+            rows = [{"eval_return_mean": m, "eval_return_std": s} for m, s in evals]
+            return rundir.RunDir(pathlib.Path("r"), rundir.DONE, "", {"eval_episodes": episodes}, rows)
+
+        # Reacher's DAE seed 1 at its best: 3.5 above the untrained -11.3, under twice the untrained spread
+        # (8.0) but 2.73 standard errors of the difference with 16 episodes each: above Φ⁻¹(0.95) = 1.645.
+        self.assertTrue(rundir.left_untrained(run([(-11.3, 4.0), (-7.8, 3.2)])))
+        # The same gap with 4 episodes each is 1.37 standard errors: not resolved.
+        self.assertFalse(rundir.left_untrained(run([(-11.3, 4.0), (-7.8, 3.2)], episodes="4")))
+        # Walker2d's GAUSSNOISE seed 1 at its best, 1.74 standard errors above the untrained 281.5: enough
+        # for one evaluation, not for the best of twelve (Bonferroni: Φ⁻¹(1 − 0.05/12) = 2.64).
+        best = (332.7, 117.5)
+        self.assertTrue(rundir.left_untrained(run([(281.5, 7.0), best])))
+        self.assertFalse(rundir.left_untrained(run([(281.5, 7.0), best] + [(250.0, 100.0)] * 11)))
+        # Below the untrained return, however far: not left; a non-finite evaluation is passed over.
+        self.assertFalse(rundir.left_untrained(run([(995.1, 2.0), (547.1, 60.0), (-53.9, 62.8)])))
+        self.assertTrue(rundir.left_untrained(run([(0.0, 1.0), (math.nan, 1.0), (5.0, 1.0)])))
+        self.assertFalse(rundir.left_untrained(run([(0.0, 1.0)])))  # no evaluation after the untrained one
+        for bad in (None, "0", "many"):
+            with self.assertRaisesRegex(rundir.RunDirError, rf"eval_episodes = {re.escape(repr(bad))} is not a "
+                                        "positive integer"):
+                rundir.left_untrained(run([(0.0, 1.0), (5.0, 1.0)], episodes=bad))
 
     def test_regulariser_verdicts(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
