@@ -99,6 +99,10 @@ REGULARISERS = ("dae", "gauss")
 METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
 
 
+# When a run has left its untrained return (rundir.left_untrained), in the report's words.
+LEFT = ("one of its K evaluations after the untrained one beat it by more than Φ⁻¹(1 − 0.05/K) standard "
+        "errors of the difference over their episodes, docs/paper-readings.md §21")
+
 class Collected:
     """Every run directory below a root, sorted into groups and problems."""
 
@@ -492,8 +496,8 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "out 0: the direction our seeds point to, not significance (an exact test could not call "
                       "it significant at 5% with three seeds a side; its p is beside it). Below the paper's "
                       "budget, agreeing in sign is the most this table can show, not agreeing in size. Where a "
-                      "method never left the untrained return (none of its runs' best evaluations beat the "
-                      "untrained one by twice that evaluation's spread), the verdict says so: "
+                      f"method never left the untrained return (a run left it when {LEFT}), the verdict says "
+                      "so: "
                       "the difference there is not between two policies that learned the task. "
                       "[agreement.csv](agreement.csv)\n")
         spread = spread_rows(comparison)
@@ -520,8 +524,7 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                   "return is never positive, the table's DAE and GAUSSNOISE entries are no return a run can have, "
                   "so the text's claim, LANS ahead, is read) as the ordering above: at least "
                   f"{MIN_SEEDS_TO_DECIDE} seeds a side and whether the interval leaves out 0. Apart from the sign "
-                  "it counts X's runs that left the untrained return (a best evaluation above the untrained one by "
-                  "twice that evaluation's spread): the paper's \"fail to learn\" is about X alone. "
+                  f"it counts X's runs that left the untrained return (a run left it when {LEFT}): the paper's \"fail to learn\" is about X alone. "
                   "[regularisers.csv](regularisers.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
@@ -770,9 +773,9 @@ def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planne
                "respect to the observed values (diagnostics.txt), divided by the mean of GRU+SAC on the same "
                "task (so GRU+SAC is 1); error bars: standard deviation over seeds, divided the same way.", ""]
         if stuck:
-            md += ["Flagged (†) in the figure: tasks where a method has no run that left the untrained return (its "
-                   "best evaluation never exceeded the untrained one by twice that evaluation's spread), so the "
-                   "comparison there is between a policy that acts and one that does not: " +
+            md += ["Flagged (†) in the figure: tasks where a method has no run that left the untrained return (a "
+                   f"run left it when {LEFT}), so the comparison there is between a policy that acts and one that does "
+                   "not: " +
                    "; ".join(f"{paper.task_label(t)} ({', '.join(paper.method_label(m) for m in ms)})"
                              for t, ms in stuck.items()) + ".", ""]
         md += ["| task | method | seeds | curvature mean (std) | normalised mean (std) |", "|---|---|---|---|---|"]
