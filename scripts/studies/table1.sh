@@ -4,38 +4,53 @@
 # then redraws results/table1 from the committed metrics alone. The same command resumes on this
 # machine (checkpoints in the runs root) or on a new one with only the repository (committed cells are
 # not run again; unfinished ones start afresh). SIGTERM stops it cleanly (every running cell
-# checkpoints, exit 75).
+# checkpoints, exit 75). Once all 60 cells are finished, the same command goes on to the paper's budget
+# on HalfCheetah (scripts/studies/halfcheetah_budget.toml: LANS and GRU+SAC, seed 1, 1,536 rollouts, in
+# RUNS_ROOT-budget, copied to results/halfcheetah-budget and reported there), with the same binary.
 #   bash scripts/studies/table1.sh [RUNS_ROOT]     (default ../runs-table1, beside the repository)
 # Environment: LANS_TABLE1_PARALLEL (cells at once, default 2: measured faster than one cell with two
 # threads, results/table1/README.md), LANS_TABLE1_WORKTREE (where the pinned commit is checked out,
 # default ../lans-table1).
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-root=${1:-../runs-table1}
-pin_file=results/table1/binary.txt
-commit=$(awk '$1 == "commit" {print $2}' "$pin_file")
-flags=$(sed -n 's/^cmake_flags //p' "$pin_file")
-[ -n "$commit" ] && [ -n "$flags" ] || { echo "table1.sh: $pin_file names no commit or cmake_flags" >&2; exit 2; }
-work=${LANS_TABLE1_WORKTREE:-../lans-table1}
-build="$work/build-table1"
-train="$build/examples/train/lans-train"
 
-[ -e /usr/include/mujoco/mujoco.h ] && command -v cmake >/dev/null || bash scripts/install-deps.sh
-if [ ! -e "$work/.git" ]; then
-  git worktree prune
-  git worktree add --detach "$work" "$commit"
-fi
-have=$(git -C "$work" rev-parse HEAD)
-[ "$have" = "$commit" ] || { echo "table1.sh: $work is at $have, the grid's binary is $commit" >&2; exit 2; }
-if [ ! -x "$train" ]; then
-  # shellcheck disable=SC2086  # the flags are several words
-  nice -n 19 cmake -S "$work" -B "$build" $flags
-  nice -n 19 cmake --build "$build" -j "$(nproc)" --target lans-train
-fi
+# One function, which bash reads whole before running it: an edit of this file while a grid runs
+# cannot change what the running copy does next.
+main() {
+  cd "$(dirname "$0")/../.."
+  root=${1:-../runs-table1}
+  pin_file=results/table1/binary.txt
+  commit=$(awk '$1 == "commit" {print $2}' "$pin_file")
+  flags=$(sed -n 's/^cmake_flags //p' "$pin_file")
+  [ -n "$commit" ] && [ -n "$flags" ] || { echo "table1.sh: $pin_file names no commit or cmake_flags" >&2; exit 2; }
+  work=${LANS_TABLE1_WORKTREE:-../lans-table1}
+  build="$work/build-table1"
+  train="$build/examples/train/lans-train"
 
-export OMP_WAIT_POLICY=passive
-status=0
-scripts/lans-sweep run scripts/studies/table1.toml --lans-train "$train" --root "$root" \
-  --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
-scripts/lans-report results/table1/runs --out results/table1 --study scripts/studies/table1.toml || true
-exit "$status"
+  [ -e /usr/include/mujoco/mujoco.h ] && command -v cmake >/dev/null || bash scripts/install-deps.sh
+  if [ ! -e "$work/.git" ]; then
+    git worktree prune
+    git worktree add --detach "$work" "$commit"
+  fi
+  have=$(git -C "$work" rev-parse HEAD)
+  [ "$have" = "$commit" ] || { echo "table1.sh: $work is at $have, the grid's binary is $commit" >&2; exit 2; }
+  if [ ! -x "$train" ]; then
+    # shellcheck disable=SC2086  # the flags are several words
+    nice -n 19 cmake -S "$work" -B "$build" $flags
+    nice -n 19 cmake --build "$build" -j "$(nproc)" --target lans-train
+  fi
+
+  export OMP_WAIT_POLICY=passive
+  status=0
+  scripts/lans-sweep run scripts/studies/table1.toml --lans-train "$train" --root "$root" \
+    --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
+  scripts/lans-report results/table1/runs --out results/table1 --study scripts/studies/table1.toml || true
+  # lans-sweep exits 0 only when every cell is finished: then the stretch, resumed the same way.
+  if [ "$status" -eq 0 ]; then
+    scripts/lans-sweep run scripts/studies/halfcheetah_budget.toml --lans-train "$train" --root "$root-budget" \
+      --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
+    scripts/lans-report --study scripts/studies/halfcheetah_budget.toml --out results/halfcheetah-budget || true
+  fi
+  exit "$status"
+}
+
+main "$@"

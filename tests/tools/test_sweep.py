@@ -323,6 +323,26 @@ class CommittedStudies(unittest.TestCase):
         for path in sorted(named):
             self.assertTrue((synth.SOURCE / path).is_file(), f"{path} is named by a script but does not exist")
 
+    def test_budget_study_extends_the_table1_halfcheetah_cells(self):
+        # The stretch of issue 16: table1's HalfCheetah seed 1 cells of LANS and GRU+SAC at the paper's
+        # 1,536 rollouts, every other argument the grid's; table1.sh runs it after the grid, with its binary.
+        import sys
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import sweepfile
+        grid = sweepfile.load(self.STUDIES / "table1.toml", root_override="/r")
+        budget = sweepfile.load(self.STUDIES / "halfcheetah_budget.toml", root_override="/r")
+        by_name = {c.name: c for c in grid.cells}
+        self.assertEqual(sorted(c.name for c in budget.cells),
+                         ["async-halfcheetah/gru_sac/seed-1", "async-halfcheetah/lans/seed-1"])
+        for c in budget.cells:
+            twin = by_name[c.name]
+            k = twin.train_args.index("--rollouts")
+            self.assertEqual(twin.train_args[k + 1], "96")
+            self.assertEqual(c.train_args, twin.train_args[:k + 1] + ("1536",) + twin.train_args[k + 2:], c.name)
+        self.assertEqual((budget.evaluate, budget.diagnose), (grid.evaluate, grid.diagnose))
+        script = (self.STUDIES / "table1.sh").read_text()
+        self.assertIn("scripts/studies/halfcheetah_budget.toml --lans-train \"$train\"", script)
+
     def test_critic_memory_study_pairs_the_halfcheetah_cells(self):
         import sys
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
