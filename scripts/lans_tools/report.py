@@ -40,9 +40,9 @@ Rules:
   whose return is never positive, the table's DAE 0.0 and GAUSSNOISE 1.1 are not (docs §16). Decided as
   the ordering below.
 * A run *left the untrained return* when one of its K evaluations after the untrained one (the first
-  metrics row) beats it by more than their episodes can explain: Welch's (m − m₀) / √((s² + s₀²) / n),
-  n the eval_episodes, above Φ⁻¹(1 − 0.05/K), so that a run no better than its untrained policy passes
-  with probability at most 0.05 (rundir.left_untrained; docs/paper-readings.md §21). Fig. 3 flags a task where LANS or
+  metrics row) beats it by more than their episodes can explain: Welch's t over the eval_episodes above
+  Student's t quantile at 1 − 0.05/K, so that a run no better than its untrained policy passes with
+  probability at most 0.05 (rundir.left_untrained; docs/paper-readings.md §21). Fig. 3 flags a task where LANS or
   GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
 * Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
   error bars the std over seeds) by the GRU+SAC mean of the same task.
@@ -100,8 +100,8 @@ METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("
 
 
 # When a run has left its untrained return (rundir.left_untrained), in the report's words.
-LEFT = ("one of its K evaluations after the untrained one beat it by more than Φ⁻¹(1 − 0.05/K) standard "
-        "errors of the difference over their episodes, docs/paper-readings.md §21")
+LEFT = ("one of its K evaluations after the untrained one beat it by Welch's t over their episodes above "
+        "Student's t at 1 − 0.05/K, docs/paper-readings.md §21")
 
 class Collected:
     """Every run directory below a root, sorted into groups and problems."""

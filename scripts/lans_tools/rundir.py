@@ -170,24 +170,46 @@ def eval_episodes(run: RunDir) -> int:
     return episodes
 
 
+def t_quantile(p: float, nu: float) -> float:
+    """Student's t quantile at probability p for nu degrees of freedom, by the Cornish–Fisher expansion
+    around the normal quantile (Abramowitz & Stegun 26.7.5, four terms; within 1e-3 for nu >= 5 at the
+    probabilities used here)."""
+    x = statistics.NormalDist().inv_cdf(p)
+    g1 = (x ** 3 + x) / 4
+    g2 = (5 * x ** 5 + 16 * x ** 3 + 3 * x) / 96
+    g3 = (3 * x ** 7 + 19 * x ** 5 + 17 * x ** 3 - 15 * x) / 384
+    g4 = (79 * x ** 9 + 776 * x ** 7 + 1482 * x ** 5 - 1920 * x ** 3 - 945 * x) / 92160
+    return x + g1 / nu + g2 / nu ** 2 + g3 / nu ** 3 + g4 / nu ** 4
+
+
 def left_untrained(run: RunDir, alpha: float = 0.05) -> bool:
     """Whether one of a run's K evaluations after the untrained one beats the untrained return by more than
-    their episodes can explain: Welch's statistic (m − m₀) / √((s² + s₀²) / n), with n the run's
-    eval_episodes and s, s₀ the evaluations' episode spreads (eval_return_std), above Φ⁻¹(1 − α/K). So a
-    run whose policy is no better than its untrained one passes with probability at most α (Bonferroni
-    over the K evaluations; normal approximation): the run did something its initial policy does not."""
+    their episodes can explain: Welch's t, (m − m₀) / √((s² + s₀²) / (n − 1)) with n the run's
+    eval_episodes and s, s₀ the evaluations' episode spreads (eval_return_std, divisor n), above Student's
+    t quantile at 1 − α/K on the Welch–Satterthwaite degrees of freedom. So a run whose policy is no
+    better than its untrained one passes with probability at most α (Bonferroni over the K evaluations):
+    the run did something its initial policy does not. With one episode an evaluation has no spread to
+    test against, and no run counts as having left."""
     metrics = run.metrics or []
     if len(metrics) < 2:
         return False
-    episodes = eval_episodes(run)
+    n = eval_episodes(run)
+    if n < 2:
+        return False
     first, later = metrics[0], metrics[1:]
-    z = statistics.NormalDist().inv_cdf(1 - alpha / len(later))
+    p = 1 - alpha / len(later)
     for r in later:
         gap = r["eval_return_mean"] - first["eval_return_mean"]
-        noise = math.sqrt((r["eval_return_std"] ** 2 + first["eval_return_std"] ** 2) / episodes)
-        if math.isfinite(gap) and math.isfinite(noise) and gap > z * noise:
+        v, v0 = r["eval_return_std"] ** 2, first["eval_return_std"] ** 2
+        if not (math.isfinite(gap) and math.isfinite(v + v0)) or gap <= 0:
+            continue
+        if v + v0 == 0:
+            return True  # every episode of both returned the same: any gain is the policy's
+        nu = (n - 1) * (v + v0) ** 2 / (v * v + v0 * v0)
+        if gap / math.sqrt((v + v0) / (n - 1)) > t_quantile(p, nu):
             return True
     return False
+
 
 
 def find_run_dirs(root) -> list[pathlib.Path]:

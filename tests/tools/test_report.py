@@ -61,16 +61,32 @@ def best_after_untrained(run_dir):
     return max(float(r["eval_return_mean"]) for r in synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:])
 
 
+def t_cdf(x, nu):
+    """Student's t distribution function by Simpson's rule on its density over [0, x] (x >= 0)."""
+    if x > 50:
+        return 1.0
+    c = math.exp(math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)) / math.sqrt(nu * math.pi)
+    m, h = 2000, x / 2000
+
+    def f(t):
+        return c * (1 + t * t / nu) ** (-(nu + 1) / 2)
+
+    return 0.5 + h / 3 * (f(0) + f(x) + sum((4 if k % 2 else 2) * f(k * h) for k in range(1, m)))
+
+
 def left_untrained(run_dir):
-    """Whether any evaluation after the first beats the first by more than Φ⁻¹(1 − 0.05/K) standard errors
-    of the difference of the two means (K such evaluations, each over config.txt's eval_episodes)."""
+    """Whether any evaluation after the first beats the first by Welch's t above its 1 − 0.05/K point (K such
+    evaluations, each over config.txt's eval_episodes n; the spreads in metrics.csv have divisor n)."""
     rows = synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")
     config = dict(line.split(" = ", 1) for line in (pathlib.Path(run_dir) / "config.txt").read_text().splitlines())
     n = int(config["eval_episodes"])
-    m0, s0 = float(rows[0]["eval_return_mean"]), float(rows[0]["eval_return_std"])
-    z = statistics.NormalDist().inv_cdf(1 - 0.05 / (len(rows) - 1))
-    return any(float(r["eval_return_mean"]) - m0 > z * ((float(r["eval_return_std"]) ** 2 + s0 ** 2) / n) ** 0.5
-               for r in rows[1:])
+    m0, v0 = float(rows[0]["eval_return_mean"]), float(rows[0]["eval_return_std"]) ** 2
+    for r in rows[1:]:
+        gap, v = float(r["eval_return_mean"]) - m0, float(r["eval_return_std"]) ** 2
+        if gap > 0 and (v + v0 == 0 or t_cdf(gap / ((v + v0) / (n - 1)) ** 0.5,
+                                             (n - 1) * (v + v0) ** 2 / (v * v + v0 * v0)) > 1 - 0.05 / (len(rows) - 1)):
+            return True
+    return False
 
 
 class SyntheticReport(unittest.TestCase):
@@ -305,23 +321,39 @@ class SyntheticReport(unittest.TestCase):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
         from lans_tools import rundir
 
+        # The t quantile against the distribution function integrated here, where the test reads it.
+        for nu in (5, 15, 22.5, 30):
+            for p in (0.95, 0.975, 1 - 0.05 / 12):
+                q = rundir.t_quantile(p, nu)
+                self.assertAlmostEqual(t_cdf(q, nu), p, delta=2e-4 if nu >= 15 else 1e-3)
+
         def run(evals, episodes="16"):
             rows = [{"eval_return_mean": m, "eval_return_std": s} for m, s in evals]
             return rundir.RunDir(pathlib.Path("r"), rundir.DONE, "", {"eval_episodes": episodes}, rows)
 
         # Reacher's DAE seed 1 at its best: 3.5 above the untrained -11.3, under twice the untrained spread
-        # (8.0) but 2.73 standard errors of the difference with 16 episodes each: above Φ⁻¹(0.95) = 1.645.
+        # (8.0), but Welch's t is 3.5 / √((4.0² + 3.2²) / 15) = 2.65 on 28.6 degrees of freedom, above
+        # the 1.70 of one evaluation.
         self.assertTrue(rundir.left_untrained(run([(-11.3, 4.0), (-7.8, 3.2)])))
-        # The same gap with 4 episodes each is 1.37 standard errors: not resolved.
+        # The same gap over 4 episodes each: t = 1.18 on 5.7 degrees of freedom, not resolved.
         self.assertFalse(rundir.left_untrained(run([(-11.3, 4.0), (-7.8, 3.2)], episodes="4")))
-        # Walker2d's GAUSSNOISE seed 1 at its best, 1.74 standard errors above the untrained 281.5: enough
-        # for one evaluation, not for the best of twelve (Bonferroni: Φ⁻¹(1 − 0.05/12) = 2.64).
-        best = (332.7, 117.5)
-        self.assertTrue(rundir.left_untrained(run([(281.5, 7.0), best])))
-        self.assertFalse(rundir.left_untrained(run([(281.5, 7.0), best] + [(250.0, 100.0)] * 11)))
-        # Below the untrained return, however far: not left; a non-finite evaluation is passed over.
+        # A gain of 12 over spreads of 10, 16 episodes each: t = 3.29 on 30 degrees of freedom, enough for one
+        # evaluation (1.70) and for the best of twelve (Bonferroni: 2.83); 6.5 (t = 1.78) only for one.
+        self.assertTrue(rundir.left_untrained(run([(0.0, 10.0), (12.0, 10.0)] + [(-5.0, 10.0)] * 11)))
+        self.assertTrue(rundir.left_untrained(run([(0.0, 10.0), (6.5, 10.0)])))
+        self.assertFalse(rundir.left_untrained(run([(0.0, 10.0), (6.5, 10.0)] + [(-5.0, 10.0)] * 11)))
+        # 6.1 gives t = 1.67, short of 1.70; read as sample spreads (divisor n - 1 for n) it would be 1.73.
+        self.assertFalse(rundir.left_untrained(run([(0.0, 10.0), (6.1, 10.0)])))
+        # A standing untrained 281.5 (spread 7.0) and 332.7 with episodes spread by 117.5: t = 1.69 on 15.1
+        # degrees of freedom, not even for one evaluation (1.75). (Walker2d's GAUSSNOISE seed 1 reached
+        # 332.7 with a spread of 181.5, t = 1.09, which the old rule, twice the untrained spread, passed.)
+        self.assertFalse(rundir.left_untrained(run([(281.5, 7.0), (332.7, 117.5)])))
+        # Below the untrained return, however far: not left; a non-finite evaluation is passed over; with
+        # no spread at all any gain counts; one episode has no spread to test against.
         self.assertFalse(rundir.left_untrained(run([(995.1, 2.0), (547.1, 60.0), (-53.9, 62.8)])))
         self.assertTrue(rundir.left_untrained(run([(0.0, 1.0), (math.nan, 1.0), (5.0, 1.0)])))
+        self.assertTrue(rundir.left_untrained(run([(0.0, 0.0), (0.5, 0.0)])))
+        self.assertFalse(rundir.left_untrained(run([(0.0, 0.0), (0.5, 0.0)], episodes="1")))
         self.assertFalse(rundir.left_untrained(run([(0.0, 1.0)])))  # no evaluation after the untrained one
         for bad in (None, "0", "many"):
             with self.assertRaisesRegex(rundir.RunDirError, rf"eval_episodes = {re.escape(repr(bad))} is not a "
