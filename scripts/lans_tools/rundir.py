@@ -172,8 +172,9 @@ def eval_episodes(run: RunDir) -> int:
 
 def t_quantile(p: float, nu: float) -> float:
     """Student's t quantile at probability p for nu degrees of freedom, by the Cornish–Fisher expansion
-    around the normal quantile (Abramowitz & Stegun 26.7.5, four terms; within 1e-3 for nu >= 5 at the
-    probabilities used here)."""
+    around the normal quantile (Abramowitz & Stegun 26.7.5, four terms). Up to p = 0.998 it is within
+    5e-5 of the exact quantile for nu >= 15 (Welch's degrees of freedom with App. B's 16 episodes), 3e-4
+    for nu >= 10 and 1e-2 for nu >= 5."""
     x = statistics.NormalDist().inv_cdf(p)
     g1 = (x ** 3 + x) / 4
     g2 = (5 * x ** 5 + 16 * x ** 3 + 3 * x) / 96
