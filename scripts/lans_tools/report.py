@@ -42,8 +42,9 @@ Rules:
 * A run *left the untrained return* when one of its K evaluations after the untrained one (the first
   metrics row) beats it by more than their episodes can explain: Welch's t over the eval_episodes above
   Student's t quantile at 1 − 0.05/K, so that a run no better than its untrained policy passes with
-  probability at most 0.05 (rundir.left_untrained; docs/paper-readings.md §21). Fig. 3 flags a task where LANS or
-  GRU+SAC has no run that did: its curvature then compares a policy that acts with one that does not.
+  probability at most 0.05 (rundir.left_untrained; docs/paper-readings.md §21). Fig. 3 flags a task
+  where LANS or GRU+SAC has no run that did: its curvature then compares a policy that acts with one
+  that does not.
 * Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
   error bars the std over seeds) by the GRU+SAC mean of the same task.
 * overview.png: every task's final returns by method in one panel, each normalised as
@@ -102,6 +103,7 @@ METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("
 # When a run has left its untrained return (rundir.left_untrained), in the report's words.
 LEFT = ("one of its K evaluations after the untrained one beat it by Welch's t over their episodes above "
         "Student's t at 1 − 0.05/K, docs/paper-readings.md §21")
+
 
 class Collected:
     """Every run directory below a root, sorted into groups and problems."""
@@ -497,8 +499,7 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                       "it significant at 5% with three seeds a side; its p is beside it). Below the paper's "
                       "budget, agreeing in sign is the most this table can show, not agreeing in size. Where a "
                       f"method never left the untrained return (a run left it when {LEFT}), the verdict says "
-                      "so: "
-                      "the difference there is not between two policies that learned the task. "
+                      "so: the difference there is not between two policies that learned the task. "
                       "[agreement.csv](agreement.csv)\n")
         spread = spread_rows(comparison)
         if spread:
@@ -524,7 +525,8 @@ def write_table(rows: list[dict], out: pathlib.Path, comparison: list[dict] | No
                   "return is never positive, the table's DAE and GAUSSNOISE entries are no return a run can have, "
                   "so the text's claim, LANS ahead, is read) as the ordering above: at least "
                   f"{MIN_SEEDS_TO_DECIDE} seeds a side and whether the interval leaves out 0. Apart from the sign "
-                  f"it counts X's runs that left the untrained return (a run left it when {LEFT}): the paper's \"fail to learn\" is about X alone. "
+                  f"it counts X's runs that left the untrained return (a run left it when {LEFT}): the "
+                  "paper's \"fail to learn\" is about X alone. "
                   "[regularisers.csv](regularisers.csv)\n")
     (out / "table1.md").write_text("# Table 1: final evaluation return\n\n" + text + notes)
     return text + notes
@@ -774,8 +776,8 @@ def run(roots, out: pathlib.Path, lans_train: str | None, log=sys.stderr, planne
                "task (so GRU+SAC is 1); error bars: standard deviation over seeds, divided the same way.", ""]
         if stuck:
             md += ["Flagged (†) in the figure: tasks where a method has no run that left the untrained return (a "
-                   f"run left it when {LEFT}), so the comparison there is between a policy that acts and one that does "
-                   "not: " +
+                   f"run left it when {LEFT}), so the comparison there is between a policy that acts and one "
+                   "that does not: " +
                    "; ".join(f"{paper.task_label(t)} ({', '.join(paper.method_label(m) for m in ms)})"
                              for t, ms in stuck.items()) + ".", ""]
         md += ["| task | method | seeds | curvature mean (std) | normalised mean (std) |", "|---|---|---|---|---|"]
