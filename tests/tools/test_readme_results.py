@@ -137,11 +137,11 @@ class HalfCheetahSection(unittest.TestCase):
 class Table1Section(unittest.TestCase):
     def test_progress_matches_the_committed_cells(self):
         text = section("## Table 1 at 6% of the paper's budget")
-        m = re.search(r"(\d+) of the grid's 60 cells are finished", text)
+        m = re.search(r"(\d+) of the grid's 60 cells are finished|[Tt]he grid is complete: all (60) of its cells", text)
         self.assertIsNotNone(m, "the section must say how many cells are finished")
         done = [p for p in (TABLE1 / "runs").glob("*/*/seed-*")
                 if all((p / f).exists() for f in ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt"))]
-        self.assertEqual(int(m.group(1)), len(done))
+        self.assertEqual(int(m.group(1) or m.group(2)), len(done))
         status = (TABLE1 / "status.md").read_text()
         self.assertEqual(status.count("| done |"), len(done))
 
@@ -178,14 +178,19 @@ class Table1Section(unittest.TestCase):
                         r"cell-hours", status)
         self.assertIsNotNone(est, "status.md must estimate the time left")
         phase1_left = int(re.search(r"phase 1 \([^)]*\): (\d+) cells", status).group(1))
-        said = re.search(r"the (\d+) remaining cells need about ([\d.]+) hours of the machine(, phase 1 \([^)]*\) "
+        if int(est.group(1)) == 0:
+            # Nothing left: the section says the grid is complete and gives no hours.
+            self.assertIn("the grid is complete", text.lower())
+            self.assertNotIn("remaining cells need", text)
+            return
+        said = re.search(r"the (\d+) remaining cells need about ([\d.]+) hours? of the machine(, phase 1 \([^)]*\) "
                          r"about ([\d.]+) of them)?", text)
         self.assertIsNotNone(said, "the section must say how many hours are left")
         self.assertEqual(int(said.group(1)), int(est.group(1)))
         # Where status.md paces by the cells trained under its root, the README names that count and pace.
-        here = re.search(r"the (\d+) finished cells trained under this root, (?:(\d+)h)?(\d+)m(\d+)s a cell", status)
+        here = re.search(r"the (\d+) finished cells? trained under this root, (?:(\d+)h)?(\d+)m(\d+)s a cell", status)
         if here:
-            pace = re.search(r"the (\d+) cells trained on the [^,]+ machine, (\d+) minutes a cell", text)
+            pace = re.search(r"the (\d+) cells? trained on the [^,]+ machine, (\d+) minutes a cell", text)
             self.assertIsNotNone(pace, "the section must give the pace status.md estimates with")
             self.assertEqual(int(pace.group(1)), int(here.group(1)))
             minutes = int(here.group(2) or 0) * 60 + int(here.group(3)) + int(here.group(4)) / 60
