@@ -10,6 +10,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/backbone.hpp"
+#include "lans/nn/detail/backbone_owner.hpp"
 
 namespace lans::nn {
 
@@ -46,14 +47,16 @@ constexpr double spec_log_std_max() {
 /// log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)). Noise is drawn column by column (column t*B + b,
 /// then action rows) with lans::random::normal, so the same generator state gives the same actions.
 template <NnScalar T, BackboneSpec Spec = actor_spec>
-class actor {
+class actor : public detail::backbone_owner<T, Spec> {
+  using owner = detail::backbone_owner<T, Spec>;
+  using owner::net_;
   static_assert(detail::spec_log_std_min<Spec>() < detail::spec_log_std_max<Spec>(),
                 "lans::nn::actor: Spec::log_std_min must be below Spec::log_std_max");
 
  public:
   using scalar = T;
   using spec = Spec;
-  using backbone_type = backbone<T, Spec>;
+  using typename owner::backbone_type;
 
   /// @brief Acting state: the backbone's hidden state and buffers, plus the noise and the action.
   struct step_state {
@@ -74,7 +77,7 @@ class actor {
 
   /// @brief As above with explicit log-std bounds; log_std_min < log_std_max.
   actor(index obs_dim, index act_dim, std::uint64_t seed, T log_std_min, T log_std_max)
-      : net_(obs_dim, 2 * checked_act(act_dim), seed), act_(act_dim), lo_(log_std_min), hi_(log_std_max) {
+      : owner(obs_dim, 2 * checked_act(act_dim), seed), act_(act_dim), lo_(log_std_min), hi_(log_std_max) {
     if (!(log_std_min < log_std_max)) {
       throw_invalid("lans::nn::actor", "log_std_min", log_std_min, "must be below log_std_max");
     }
@@ -88,24 +91,6 @@ class actor {
   [[nodiscard]] T log_std_min() const noexcept { return lo_; }
   /// @brief Upper log-std clamp.
   [[nodiscard]] T log_std_max() const noexcept { return hi_; }
-  /// @brief The underlying backbone (parameters, tape).
-  [[nodiscard]] backbone_type& net() noexcept { return net_; }
-  /// @brief The underlying backbone.
-  [[nodiscard]] const backbone_type& net() const noexcept { return net_; }
-  /// @brief Total parameters.
-  [[nodiscard]] index param_count() const noexcept { return net_.param_count(); }
-  /// @brief Flat parameters.
-  [[nodiscard]] vector<T>& params() noexcept { return net_.params(); }
-  /// @brief Flat parameters.
-  [[nodiscard]] const vector<T>& params() const noexcept { return net_.params(); }
-  /// @brief Flat gradients.
-  [[nodiscard]] vector<T>& grads() noexcept { return net_.grads(); }
-  /// @brief Flat gradients.
-  [[nodiscard]] const vector<T>& grads() const noexcept { return net_.grads(); }
-  /// @brief Sets the gradients to zero.
-  void zero_grad() { net_.zero_grad(); }
-  /// @brief The backbone's shape signature.
-  [[nodiscard]] std::vector<std::int64_t> shape() const { return net_.shape(); }
 
   /// @brief Training forward over a sequence batch, drawing eps from g (reparameterised sample).
   /// @param obs observations, obs_dim x L*B, time-major
@@ -245,7 +230,6 @@ class actor {
     net_.backward(dy_, mode);
   }
 
-  backbone_type net_;
   index act_;
   T lo_, hi_;
   matrix<T> eps_, ls_, std_, u_, a_, mean_a_, dy_;

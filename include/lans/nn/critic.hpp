@@ -7,6 +7,7 @@
 
 #include "lans/core/error.hpp"
 #include "lans/nn/backbone.hpp"
+#include "lans/nn/detail/backbone_owner.hpp"
 
 namespace lans::nn {
 
@@ -15,15 +16,18 @@ struct critic_spec : backbone_spec {};
 
 /// @brief Q_phi(o_t, a_t, h_t): the backbone with input rows [obs; action] and one output row.
 template <NnScalar T, BackboneSpec Spec = critic_spec>
-class critic {
+class critic : public detail::backbone_owner<T, Spec> {
+  using owner = detail::backbone_owner<T, Spec>;
+  using owner::net_;
+
  public:
   using scalar = T;
   using spec = Spec;
-  using backbone_type = backbone<T, Spec>;
+  using typename owner::backbone_type;
 
   /// @brief A critic for obs_dim observations and act_dim actions, parameters from `seed`.
   critic(index obs_dim, index act_dim, std::uint64_t seed = 0)
-      : net_(checked(obs_dim, "obs_dim") + checked(act_dim, "act_dim"), 1, seed),
+      : owner(checked(obs_dim, "obs_dim") + checked(act_dim, "act_dim"), 1, seed),
         obs_(obs_dim),
         act_(act_dim) {}
 
@@ -31,24 +35,6 @@ class critic {
   [[nodiscard]] index obs_dim() const noexcept { return obs_; }
   /// @brief Action dimensions.
   [[nodiscard]] index act_dim() const noexcept { return act_; }
-  /// @brief The underlying backbone.
-  [[nodiscard]] backbone_type& net() noexcept { return net_; }
-  /// @brief The underlying backbone.
-  [[nodiscard]] const backbone_type& net() const noexcept { return net_; }
-  /// @brief Total parameters.
-  [[nodiscard]] index param_count() const noexcept { return net_.param_count(); }
-  /// @brief Flat parameters.
-  [[nodiscard]] vector<T>& params() noexcept { return net_.params(); }
-  /// @brief Flat parameters.
-  [[nodiscard]] const vector<T>& params() const noexcept { return net_.params(); }
-  /// @brief Flat gradients.
-  [[nodiscard]] vector<T>& grads() noexcept { return net_.grads(); }
-  /// @brief Flat gradients.
-  [[nodiscard]] const vector<T>& grads() const noexcept { return net_.grads(); }
-  /// @brief Sets the gradients to zero.
-  void zero_grad() { net_.zero_grad(); }
-  /// @brief The backbone's shape signature.
-  [[nodiscard]] std::vector<std::int64_t> shape() const { return net_.shape(); }
 
   /// @brief Q over a sequence batch; returns 1 x L*B values (valid until the next forward).
   /// @param obs observations, obs_dim x L*B, time-major
@@ -133,7 +119,6 @@ class critic {
     x.bottomRows(act_) = act;
   }
 
-  backbone_type net_;
   index obs_, act_;
   matrix<T> x_, xm_, xb_;
   row_vector<T> q_, qb_;
