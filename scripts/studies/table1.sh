@@ -48,7 +48,10 @@ main() {
   if [ "$status" -eq 0 ]; then
     scripts/lans-sweep run scripts/studies/halfcheetah_budget.toml --lans-train "$train" --root "$root-budget" \
       --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
-    scripts/lans-report --study scripts/studies/halfcheetah_budget.toml --out results/halfcheetah-budget || true
+    # Until a stretch run has finished, results/halfcheetah-budget has no runs to report.
+    if [ -d results/halfcheetah-budget/runs ]; then
+      scripts/lans-report --study scripts/studies/halfcheetah_budget.toml --out results/halfcheetah-budget || true
+    fi
   fi
   exit "$status"
 }

@@ -12,7 +12,7 @@ import unittest
 import synth
 
 sys.path.insert(0, str(synth.SOURCE / "scripts"))
-from lans_tools import paper  # noqa: E402  (the scripts' package, found through the path above)
+from lans_tools import paper, rundir  # noqa: E402  (the scripts' package, found through the path above)
 
 README = synth.SOURCE / "README.md"
 HC = synth.SOURCE / "results" / "halfcheetah" / "runs" / "async-halfcheetah"
@@ -296,6 +296,64 @@ class Table1Phase1(unittest.TestCase):
         self.assertEqual(sorted(said), sorted(fig3))
         for task, value in said.items():
             self.assertTrue(close(value, fig3[task], 2), (task, value, fig3[task]))
+
+
+class Table1Phase2(unittest.TestCase):
+    """The table of LANS against DAE and GAUSSNOISE the section prints once the grid is complete, and its
+    count of the runs that left the untrained return: means and spreads from the cells' metrics.csv, the
+    counts by rundir.left_untrained (whose rule test_report covers) over the committed runs, the intervals,
+    p and verdicts from regularisers.csv, which must be the committed cells'."""
+
+    text = section("## Table 1 at 6% of the paper's budget")
+
+    def test_regularisers_table(self):
+        ref = paper.table1()
+        rows = table_after(self.text, "| task | X | X, mean (std) | LANS − X [95% CI] |")
+        report = {(r["task"], r["method"]): r for r in synth.read_csv(TABLE1 / "regularisers.csv")}
+        keyed = [(Table1Phase1.task_of(r[0]), LABELS[r[1]], r) for r in rows]
+        self.assertEqual(sorted((t, m) for t, m, _ in keyed), sorted(report))
+        for task, method, r in keyed:
+            a = report[(task, method)]
+            lans, other = table1_finals(task, "lans"), table1_finals(task, method)
+            self.assertEqual((len(lans), len(other)), (3, 3), (task, method))  # the grid is complete
+            mean, std = pair(r[2])
+            self.assertTrue(close(mean, statistics.fmean(other), 1) and close(std, statistics.stdev(other), 1), r)
+            diff = statistics.fmean(lans) - statistics.fmean(other)
+            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)
+            m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[3])
+            self.assertIsNotNone(m, r[3])
+            self.assertTrue(close(number(m.group(1)), diff, 1), r)
+            self.assertTrue(close(number(m.group(2)), float(a["difference_ci95_low"]), 1), r)
+            self.assertTrue(close(number(m.group(3)), float(a["difference_ci95_high"]), 1), r)
+            self.assertTrue(close(number(r[4]), float(a["permutation_p"]), 2), r)
+            if a["paper_matchable"] == "True":
+                self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, method)][0], 1), r)
+            else:
+                self.assertTrue(r[5].startswith("LANS ahead (text"), r)  # docs/paper-readings.md §16
+            self.assertEqual(r[6], a["verdict"])
+
+    def test_signs_and_intervals(self):
+        # "The sign agrees with the paper's in 9 of 10 comparisons, and 5 of the intervals leave out 0"
+        text = " ".join(self.text.split())
+        m = re.search(r"The sign agrees with the paper's in (\d+) of (\d+) comparisons\*\*, and (\d+) of the "
+                      r"intervals leave out 0", text)
+        self.assertIsNotNone(m, "the section must count the regularisers' verdicts")
+        verdicts = [r["verdict"] for r in synth.read_csv(TABLE1 / "regularisers.csv")]
+        self.assertEqual(int(m.group(2)), len(verdicts))
+        self.assertEqual(int(m.group(1)), sum(v.startswith("agrees on the sign") for v in verdicts))
+        self.assertEqual(int(m.group(3)), sum("our interval leaves out 0" in v for v in verdicts))
+
+    def test_runs_that_left_the_untrained_return(self):
+        # "… N of DAE's 15 runs and M of GAUSSNOISE's 15 left the untrained return, against K of LANS's 15
+        # and J of GRU+SAC's 15 …"
+        text = " ".join(self.text.split())
+        m = re.search(r"(\d+) of DAE's (\d+) runs and (\d+) of GAUSSNOISE's (\d+) left the untrained return, "
+                      r"against (\d+) of LANS's (\d+) and (\d+) of GRU\+SAC's (\d+)", text)
+        self.assertIsNotNone(m, "the section must count the runs that left the untrained return")
+        for k, method in enumerate(("dae", "gauss", "lans", "gru_sac")):
+            runs = [rundir.inspect(p) for p in sorted((TABLE1 / "runs").glob(f"*/{method}/seed-*"))]
+            self.assertEqual(int(m.group(2 * k + 2)), len(runs), method)
+            self.assertEqual(int(m.group(2 * k + 1)), sum(rundir.left_untrained(r) for r in runs), method)
 
 
 class QuickStartSection(unittest.TestCase):
