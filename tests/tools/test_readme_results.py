@@ -212,6 +212,17 @@ def table1_finals(task: str, method: str) -> list[float]:
     return [float(metrics(p)[-1]["eval_return_mean"]) for p in runs]
 
 
+def assert_difference(tc: unittest.TestCase, row: list[str], diff: float, csv_row: dict) -> None:
+    """A README row's `difference [low, high]` (cell 3) and exact p (cell 4) against the difference of the
+    cells' means and the report csv's interval and p."""
+    m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", row[3])
+    tc.assertIsNotNone(m, row[3])
+    tc.assertTrue(close(number(m.group(1)), diff, 1), row)
+    tc.assertTrue(close(number(m.group(2)), float(csv_row["difference_ci95_low"]), 1), row)
+    tc.assertTrue(close(number(m.group(3)), float(csv_row["difference_ci95_high"]), 1), row)
+    tc.assertTrue(close(number(row[4]), float(csv_row["permutation_p"]), 2), row)
+
+
 class Table1Phase1(unittest.TestCase):
     """The tables of LANS against GRU+SAC the section prints once phase 1 is complete: the means and spreads
     recomputed from the cells' metrics.csv, the intervals, exact p and verdicts read from the report's csv
@@ -241,12 +252,7 @@ class Table1Phase1(unittest.TestCase):
                 self.assertTrue(close(mean, statistics.fmean(got), 1) and close(std, statistics.stdev(got), 1), r)
             diff = statistics.fmean(lans) - statistics.fmean(gru)
             self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)  # the csv is the committed cells'
-            m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[3])
-            self.assertIsNotNone(m, r[3])
-            self.assertTrue(close(number(m.group(1)), diff, 1), r)
-            self.assertTrue(close(number(m.group(2)), float(a["difference_ci95_low"]), 1), r)
-            self.assertTrue(close(number(m.group(3)), float(a["difference_ci95_high"]), 1), r)
-            self.assertTrue(close(number(r[4]), float(a["permutation_p"]), 2), r)
+            assert_difference(self, r, diff, a)
             self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, "gru_sac")][0], 1), r)
             self.assertEqual(r[6], a["verdict"])
 
@@ -320,12 +326,7 @@ class Table1Phase2(unittest.TestCase):
             self.assertTrue(close(mean, statistics.fmean(other), 1) and close(std, statistics.stdev(other), 1), r)
             diff = statistics.fmean(lans) - statistics.fmean(other)
             self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)
-            m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[3])
-            self.assertIsNotNone(m, r[3])
-            self.assertTrue(close(number(m.group(1)), diff, 1), r)
-            self.assertTrue(close(number(m.group(2)), float(a["difference_ci95_low"]), 1), r)
-            self.assertTrue(close(number(m.group(3)), float(a["difference_ci95_high"]), 1), r)
-            self.assertTrue(close(number(r[4]), float(a["permutation_p"]), 2), r)
+            assert_difference(self, r, diff, a)
             if a["paper_matchable"] == "True":
                 self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, method)][0], 1), r)
             else:
