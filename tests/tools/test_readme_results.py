@@ -214,7 +214,8 @@ def table1_finals(task: str, method: str) -> list[float]:
 
 def assert_difference(tc: unittest.TestCase, row: list[str], diff: float, csv_row: dict) -> None:
     """A README row's `difference [low, high]` (cell 3) and exact p (cell 4) against the difference of the
-    cells' means and the report csv's interval and p."""
+    cells' means and the report csv's interval and p; the csv's difference must be the cells' too."""
+    tc.assertAlmostEqual(float(csv_row["difference"]), diff, delta=1e-6)
     m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", row[3])
     tc.assertIsNotNone(m, row[3])
     tc.assertTrue(close(number(m.group(1)), diff, 1), row)
@@ -251,7 +252,6 @@ class Table1Phase1(unittest.TestCase):
                 mean, std = pair(cell)
                 self.assertTrue(close(mean, statistics.fmean(got), 1) and close(std, statistics.stdev(got), 1), r)
             diff = statistics.fmean(lans) - statistics.fmean(gru)
-            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)  # the csv is the committed cells'
             assert_difference(self, r, diff, a)
             self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, "gru_sac")][0], 1), r)
             self.assertEqual(r[6], a["verdict"])
@@ -325,7 +325,6 @@ class Table1Phase2(unittest.TestCase):
             mean, std = pair(r[2])
             self.assertTrue(close(mean, statistics.fmean(other), 1) and close(std, statistics.stdev(other), 1), r)
             diff = statistics.fmean(lans) - statistics.fmean(other)
-            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)
             assert_difference(self, r, diff, a)
             if a["paper_matchable"] == "True":
                 self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, method)][0], 1), r)

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <vector>
 
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"

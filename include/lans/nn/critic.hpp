@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "lans/core/error.hpp"
 #include "lans/nn/backbone.hpp"
