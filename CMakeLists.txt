@@ -14,8 +14,11 @@ option(LANS_BUILD_BENCHMARKS "Build the lans benchmarks (Google Benchmark)" ${LA
 option(LANS_BUILD_MUJOCO "Build the asynchronous MuJoCo tasks (needs libmujoco-dev)" ${LANS_IS_TOP_LEVEL})
 option(LANS_SANITIZE "Build tests/examples with AddressSanitizer and UBSan" OFF)
 option(LANS_INSTALL "Generate the install target" ${LANS_IS_TOP_LEVEL})
-option(LANS_NATIVE "Compile the project's own binaries with -march=native (benchmark speed; not portable)" OFF)
-option(LANS_OPENMP "Build the project's own binaries with OpenMP (Eigen's GEMM then uses every core)" OFF)
+# The project's own programs (lans-train, the examples, the benchmarks) are fast by default, as ggml's
+# GGML_NATIVE: built for the host CPU and with OpenMP. -DLANS_NATIVE=OFF gives a portable build (or one
+# for the -march a user puts in CMAKE_CXX_FLAGS); the INTERFACE target never carries either.
+option(LANS_NATIVE "Compile the project's own binaries with -march=native (OFF: portable, or CMAKE_CXX_FLAGS's -march)" ${LANS_IS_TOP_LEVEL})
+option(LANS_OPENMP "Build the project's own binaries with OpenMP (the products then use every core)" ${LANS_IS_TOP_LEVEL})
 option(LANS_WERROR "Make warnings in the project's own binaries errors (scripts/test.sh, hence CI)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -61,12 +64,24 @@ if(LANS_IS_TOP_LEVEL)
   if(LANS_WERROR)
     target_compile_options(lans_dev_flags INTERFACE -Werror)
   endif()
-  if(LANS_NATIVE)
+  if(LANS_NATIVE AND CMAKE_CXX_FLAGS MATCHES "-march=")
+    # A later -march=native would silently override the user's target.
+    message(STATUS "lans: CMAKE_CXX_FLAGS sets -march; LANS_NATIVE adds no -march=native")
+  elseif(LANS_NATIVE)
     target_compile_options(lans_dev_flags INTERFACE -march=native)
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    include(CheckCXXSourceCompiles)
+    unset(LANS_TARGET_AVX512 CACHE)
+    set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS}")
+    if(LANS_NATIVE AND NOT CMAKE_CXX_FLAGS MATCHES "-march=")
+      string(APPEND CMAKE_REQUIRED_FLAGS " -march=native")
+    endif()
+    check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}" LANS_TARGET_AVX512)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(LANS_TARGET_AVX512)
       # GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized and -Wuninitialized
-      # (`__m512 __Y = __Y;` in _mm512_undefined_*, GCC PR 105593); the portable default build keeps
-      # both warnings.
+      # (`__m512 __Y = __Y;` in _mm512_undefined_*, GCC PR 105593); builds without AVX-512 keep both.
       target_compile_options(lans_dev_flags INTERFACE -Wno-maybe-uninitialized -Wno-uninitialized)
     endif()
   endif()

@@ -4,9 +4,8 @@
 # then redraws results/table1 from the committed metrics alone. The same command resumes on this
 # machine (checkpoints in the runs root) or on a new one with only the repository (committed cells are
 # not run again; unfinished ones start afresh). SIGTERM stops it cleanly (every running cell
-# checkpoints, exit 75). Once all 60 cells are finished, the same command goes on to the paper's budget
-# on HalfCheetah (scripts/studies/halfcheetah_budget.toml: LANS and GRU+SAC, seed 1, 1,536 rollouts, in
-# RUNS_ROOT-budget, copied to results/halfcheetah-budget and reported there), with the same binary.
+# checkpoints, exit 75). The paper's budget on HalfCheetah has its own script and binary
+# (scripts/studies/halfcheetah_budget.sh).
 #   bash scripts/studies/table1.sh [RUNS_ROOT]     (default ../runs-table1, beside the repository)
 # Environment: LANS_TABLE1_PARALLEL (cells at once, default 2: measured faster than one cell with two
 # threads, results/table1/README.md), LANS_TABLE1_WORKTREE (where the pinned commit is checked out,
@@ -44,15 +43,6 @@ main() {
   scripts/lans-sweep run scripts/studies/table1.toml --lans-train "$train" --root "$root" \
     --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
   scripts/lans-report results/table1/runs --out results/table1 --study scripts/studies/table1.toml || true
-  # lans-sweep exits 0 only when every cell is finished: then the stretch, resumed the same way.
-  if [ "$status" -eq 0 ]; then
-    scripts/lans-sweep run scripts/studies/halfcheetah_budget.toml --lans-train "$train" --root "$root-budget" \
-      --parallel "${LANS_TABLE1_PARALLEL:-2}" || status=$?
-    # Until a stretch run has finished, results/halfcheetah-budget has no runs to report.
-    if [ -d results/halfcheetah-budget/runs ]; then
-      scripts/lans-report --study scripts/studies/halfcheetah_budget.toml --out results/halfcheetah-budget || true
-    fi
-  fi
   exit "$status"
 }
 
