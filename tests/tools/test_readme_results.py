@@ -1,6 +1,6 @@
-"""The README's result tables against the committed metrics in results/: every number a README table
-prints is recomputed here from the run directories (metrics.csv, robustness.csv) with the csv module,
-so that the README cannot drift from the data it reports."""
+"""The result tables of docs/results.md (and the README's quick start) against the committed metrics in
+results/: every number those tables print is recomputed here from the run directories (metrics.csv,
+robustness.csv) with the csv module, so that the pages cannot drift from the data they report."""
 
 import pathlib
 import re
@@ -15,6 +15,7 @@ sys.path.insert(0, str(synth.SOURCE / "scripts"))
 from lans_tools import paper, rundir  # noqa: E402  (the scripts' package, found through the path above)
 
 README = synth.SOURCE / "README.md"
+RESULTS = synth.SOURCE / "docs" / "results.md"
 HC = synth.SOURCE / "results" / "halfcheetah" / "runs" / "async-halfcheetah"
 HC_SAMPLED = synth.SOURCE / "results" / "halfcheetah-sampled" / "runs" / "async-halfcheetah"
 TABLE1 = synth.SOURCE / "results" / "table1"
@@ -33,9 +34,9 @@ def pair(text: str) -> tuple[float, float]:
     return number(m.group(1)), number(m.group(2))
 
 
-def section(title: str) -> str:
-    """The README text from the heading `title` to the next heading of the same or a higher level."""
-    text = README.read_text()
+def section(title: str, page: pathlib.Path = RESULTS) -> str:
+    """The page's text from the heading `title` to the next heading of the same or a higher level."""
+    text = page.read_text()
     start = text.index(title)
     level = len(title) - len(title.lstrip("#"))
     rest = text[start + len(title):]
@@ -365,7 +366,7 @@ class QuickStartSection(unittest.TestCase):
 
         with tempfile.TemporaryDirectory() as tmp:
             header = report.write_table([], pathlib.Path(tmp)).splitlines()[0]
-        text = section("## Quick start")
+        text = section("## Quick start", README)
         shown = next(line for line in text.splitlines() if line.startswith("| task | method |"))
         self.assertEqual(shown, header)
 
