@@ -357,6 +357,34 @@ class Table1Phase2(unittest.TestCase):
             self.assertEqual(int(m.group(2 * k + 1)), sum(rundir.left_untrained(r) for r in runs), method)
 
 
+class HeadlineSection(unittest.TestCase):
+    """The README's "What it achieves": its table and its one number, from results/table1."""
+    text = section("## What it achieves", README)
+
+    def test_table_is_table1_csv(self):
+        rows = table_after(self.text, "| task | LANS | GRU+SAC | paper: LANS | paper: GRU+SAC |")
+        csv_rows = {(r["task"], r["method"]): r for r in synth.read_csv(TABLE1 / "table1.csv")}
+        self.assertEqual(len(rows), len({t for t, _ in csv_rows}))
+        for r in rows:
+            task = "async-" + r[0].split("-", 1)[1].lower()
+            for cell, method in ((r[1], "lans"), (r[2], "gru_sac")):
+                mean, std = pair(cell)
+                c = csv_rows[(task, method)]
+                self.assertTrue(close(mean, float(c["final_return_mean"]), 1), (r, c))
+                self.assertTrue(close(std, float(c["final_return_std"]), 1), (r, c))
+            self.assertEqual(number(r[3]), float(csv_rows[(task, "lans")]["paper_mean"]))
+            self.assertEqual(number(r[4]), float(csv_rows[(task, "gru_sac")]["paper_mean"]))
+
+    def test_how_far_the_locomotion_tasks_got(self):
+        rows = synth.read_csv(TABLE1 / "overview.csv")
+        means = [statistics.fmean(float(r["normalised"]) for r in rows if (r["task"], r["method"]) == k)
+                 for k in {(r["task"], r["method"]) for r in rows
+                           if r["method"] in ("lans", "gru_sac") and r["task"] != "async-reacher"}]
+        m = re.search(r"every LANS and GRU\+SAC mean there is\s+at most (\S+) of the way", self.text)
+        self.assertIsNotNone(m, "the section must say how far the locomotion tasks got")
+        self.assertTrue(close(number(m.group(1)), max(means), 2), (m.group(1), max(means)))
+
+
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):
         # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
