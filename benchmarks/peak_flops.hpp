@@ -1,9 +1,9 @@
-// This CPU's fp32 FMA peak at the build's vector width, measured in the benchmark's own process (issue 19):
+// This CPU's fp32 FMA peak at the build's vector width, measured in the benchmark's own process:
 // the yardstick the benchmarks divide their GFLOP/s by. 12 independent FMA chains per thread (named
 // register variables, so none is spilled: two FMA pipes x 4-5 cycles of latency need at least 10), each
 // chain acc = acc * a + b, for 1 and 2 threads (std::thread, one chain set each, pinned to CPUs 0 and 1
 // when the affinity call succeeds), best of a few repetitions of ~80 ms. Also whether the CPU has
-// AVX512_BF16 (runtime CPUID), for the bf16 question of issue 19. And the other yardstick, for a product
+// AVX512_BF16 (runtime CPUID), for bench_bf16's question. And the other yardstick, for a product
 // that reads its weights once per call (acting: one column): `read_once`, the time to read a buffer with
 // vector loads, and the per-core L2 size that decides where such a buffer stays between calls.
 //

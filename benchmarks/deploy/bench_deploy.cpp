@@ -1,4 +1,4 @@
-// Latency of the deploy path on the HalfCheetah networks (issue 18): stream_observer::tick then
+// Latency of the deploy path on the HalfCheetah networks: stream_observer::tick then
 // controller::act with the paper's App. B actor on async-halfcheetah's observation (17 values in 9
 // channels, 6 actions, the last action in the input), one control step per iteration. Each iteration is
 // timed by itself (manual time), so the counters give the p50 and p99 of single steps, and operator new
@@ -152,7 +152,7 @@ BENCHMARK(deploy_step<timed::act>)->Name("deploy_act")->UseManualTime();
 
 }  // namespace
 
-// The issue's targets as budgets: the mean step against 5 µs (the p50 target), its parts against it.
+// The targets above as budgets: the mean step against 5 µs (the p50 target), its parts against it.
 LANS_BENCHMARK_RATIO_MAIN({{"deploy_tick_act", "@5e-6"},
                            {"deploy_tick", "deploy_tick_act"},
                            {"deploy_act", "deploy_tick_act"}})

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Synchronous sanity check of the learner (issue 5): recurrent SAC (method gru_sac) on HalfCheetah with
+# Synchronous sanity check of the learner: recurrent SAC (method gru_sac) on HalfCheetah with
 # every channel read at every step (renewal `always`, omega = 1) for 100k environment steps
 # (100 rollouts of 1,000 frames, 128 gradient steps each, App. B otherwise). Prints the learning curve
 # and the wall time. Usage: sync_sanity.sh <build-dir> [run-dir] [extra lans-train args]

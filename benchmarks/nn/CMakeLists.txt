@@ -6,8 +6,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's AVX-512 packet code.
   target_compile_options(bench_nn PRIVATE -Wno-maybe-uninitialized)
 endif()
-# The bf16 question of issue 19 (bench_bf16.cpp): its AVX512_BF16 code is compiled per function
-# (target attributes) and runs only where CPUID reports the instruction, so it builds in every build.
+# Whether bf16 products would make the step 1.4x faster (bench_bf16.cpp): its AVX512_BF16 code is
+# compiled per function (target attributes) and runs only where CPUID reports the instruction, so it
+# builds in every build.
 lans_add_benchmark(bench_bf16 SOURCES bench_bf16.cpp)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(bench_bf16 PRIVATE -Wno-maybe-uninitialized)

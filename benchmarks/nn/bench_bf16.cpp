@@ -1,4 +1,4 @@
-// The bf16 question of issue 19, measured: does a bf16-input / fp32-accumulate product (AVX512_BF16's
+// The bf16 question, measured: does a bf16-input / fp32-accumulate product (AVX512_BF16's
 // VDPBF16PS, two multiply-adds per fp32 lane per instruction) beat the library's fp32 products at the
 // gradient step's shapes by enough for the whole step to gain 1.4x?
 //

@@ -1,7 +1,7 @@
 // Neural core benchmarks at the paper's shape (32 sub-trajectories x 64 steps, obs 40, act 6).
 // Fast build: -DLANS_NATIVE=ON -DLANS_OPENMP=ON (see benchmarks/nn/README.md).
 //
-// Against the hardware (issue 19): main first measures this CPU's fp32 FMA peak in this process
+// Against the hardware: main first measures this CPU's fp32 FMA peak in this process
 // (../peak_flops.hpp, 1 and 2 threads); every GFLOP/s counter has an of_peak beside it (the fraction of
 // the peak for the benchmark's thread count), BM_sac_step gives each phase's FLOPs, GFLOP/s and fraction,
 // BM_step_passes the production (replayed) step pass by pass (sac_passes.hpp), BM_gru_recurrence the
@@ -216,7 +216,7 @@ void BM_actor_inference(benchmark::State& st) {
 // Nanoseconds, the unit ratio_main's budgets and ratios assume.
 BENCHMARK(BM_actor_inference)->UseRealTime();
 
-// Issue 19 item 3: one deterministic acting step (GRU cell + MLP + tanh(mu)), single thread, with the
+// One deterministic acting step (GRU cell + MLP + tanh(mu)), single thread, with the
 // heap allocations inside the loop counted (operator new and Eigen's malloc; the target is 0). At the
 // paper's obs 40; benchmarks/deploy's deploy_act is the same step on HalfCheetah's encoded input
 // behind the deploy controller.
@@ -271,7 +271,7 @@ BENCHMARK(BM_actor_weights_read)->Arg(1)->Arg(2)->UseRealTime();
 
 // The malloc setting a training binary would use (see malloc_tuning.hpp); LANS_BENCH_DEFAULT_MALLOC=1 in
 // the environment measures without it. The peak is measured first; the ratios (ratio_main.hpp, ns) set the
-// deterministic acting step against the 5 us target of issue 19, against the sampled step and against
+// deterministic acting step against its 5 us target, against the sampled step and against
 // reading the actor's weights once, and the gradient step at the pinned blocking against the CPU's own.
 int main(int argc, char** argv) {
   if (std::getenv("LANS_BENCH_DEFAULT_MALLOC") == nullptr) lans::nn::keep_freed_memory();

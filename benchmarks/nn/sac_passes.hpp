@@ -1,5 +1,5 @@
 // Where the time of one SAC gradient step goes, pass by pass, against the FMA peak measured in the same
-// process (issue 19, benchmarks/peak_flops.hpp).
+// process (benchmarks/peak_flops.hpp).
 //
 // * FLOP counts per pass from the App. B shapes (embedding 32, GRU 128, MLP 256, 256; 2 FLOPs per
 //   multiply-add; matrix products only: biases, activations and the GRU's gate arithmetic are not counted).
@@ -432,9 +432,8 @@ inline void print_pass_table(const peak_flops& peak) {
     }
     if (r.threads > 1 && agent_step_ms() > 0) {
       const double g = total_flops / (agent_step_ms() * 1e6);
-      std::printf(
-          "  %-28s %8.3f %9.2f %9.1f %7.1f%%           (goal of issue 19: >= 75%% of the 2-thread peak)\n",
-          "agent::update (sac_update)", total_flops * 1e-9, agent_step_ms(), g, 100 * g / pk);
+      std::printf("  %-28s %8.3f %9.2f %9.1f %7.1f%%           (goal: >= 75%% of the 2-thread peak)\n",
+                  "agent::update (sac_update)", total_flops * 1e-9, agent_step_ms(), g, 100 * g / pk);
       std::printf("  replica / agent::update = %.3f (the replica's extra joins between passes)\n",
                   r.step_ms / agent_step_ms());
     }

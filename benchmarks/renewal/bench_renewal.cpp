@@ -1,5 +1,5 @@
-// Construction of thinned renewal laws (issue 9): thinning the long-tailed hand-written law
-// P(Δ > k) = (k + 1)^-3 with c = 0.5 took 66 s with the exact O(K²) recursion up to 2^20 terms. The
+// Construction of thinned renewal laws: thinning the long-tailed hand-written law
+// P(Δ > k) = (k + 1)^-3 with c = 0.5 takes 66 s with the exact O(K²) recursion up to 2^20 terms. The
 // target is a ratio against the paper's capped Gamma law thinned the same way, in the same run, and
 // an absolute budget of well under a second ("@0.25": a quarter of one).
 #include <benchmark/benchmark.h>
@@ -12,7 +12,7 @@
 #include "ratio_main.hpp"
 
 namespace {
-// The issue's user law, all seven members written by hand.
+// That user law, all seven members written by hand.
 struct heavy_tail {
   double survival(int k) const { return k < 1 ? 1.0 : std::pow(k + 1.0, -3.0); }
   double pmf(int k) const { return k < 1 ? 0.0 : survival(k - 1) - survival(k); }

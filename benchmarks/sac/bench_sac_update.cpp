@@ -4,7 +4,7 @@
 // (target: replayed at most 1.15x sampled). Also the data path of a gradient step (replay sampling, LANS
 // masking, input building) on an Ant-sized AMDP batch, and the step's share of it.
 //
-// Against the hardware (issue 19): main measures this CPU's fp32 FMA peak first (benchmarks/peak_flops.hpp,
+// Against the hardware: main measures this CPU's fp32 FMA peak first (benchmarks/peak_flops.hpp,
 // 1 and 2 threads, same process); sac_update reports the step's GFLOP/s and fraction of the 2-thread peak
 // (of_peak_2t), sac_update_passes/{1,2} the step pass by pass (nn/sac_passes.hpp: FLOPs, ms, GFLOP/s and
 // fraction of peak of each), gru_recurrence the serial part; a table after the run says where the time goes.
@@ -85,7 +85,7 @@ double run_updates(benchmark::State& state, lans::sac::critic_memory_mode m) {
 void sac_update(benchmark::State& state) { run_updates(state, lans::sac::critic_memory_mode::replayed); }
 BENCHMARK(sac_update)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
-// critic_memory = sampled: the critics rerun over the sampled window (the earlier update; the work the
+// critic_memory = sampled: the critics rerun over the sampled window (the work the
 // PyTorch reference of compare_torch.sh does). The GFLOP figure counts this step's matrix work.
 void sac_update_sampled(benchmark::State& state) {
   const double ms = run_updates(state, lans::sac::critic_memory_mode::sampled);

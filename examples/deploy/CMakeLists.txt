@@ -1,4 +1,4 @@
-# The deploy example (issue 18): a plant, sensor threads at their own rates and a control loop on real
+# The deploy example: a plant, sensor threads at their own rates and a control loop on real
 # clocks; a log, the laws fitted from it, and a policy trained on them (or a lans-train run's) run live.
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)

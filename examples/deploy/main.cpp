@@ -1,5 +1,5 @@
 // A trained policy on a plant whose sensors deliver timestamped readings at their own rates, with real
-// threads and real clocks (issue 18, docs/deploy.md). One thread steps the plant in real time, sensor
+// threads and real clocks (docs/deploy.md). One thread steps the plant in real time, sensor
 // threads sample its state and publish a channel each, and the control loop ticks with sleep_until.
 // By default the plant is lans::point_mass: the position at 100 Hz, the velocity at 30 Hz and the goal
 // at 5 Hz, from a camera that is blind for 2 s of every 10; control at 50 Hz. With --run DIR of a

@@ -18,15 +18,15 @@ if(LANS_BUILD_TESTS)
   # Clean stops (SIGTERM, SIGINT, --time-limit), divergence and extension.
   add_test(NAME program_stop COMMAND bash ${_program_tests}/program_stop.sh $<TARGET_FILE:lans-train>
                                      ${CMAKE_CURRENT_BINARY_DIR}/test_stop)
-  # fit-renewal (issue 18): a generated log's laws round-trip through the --renewal string; bad logs exit 2.
+  # fit-renewal: a generated log's laws round-trip through the --renewal string; bad logs exit 2.
   add_test(NAME program_fit_renewal COMMAND bash ${_program_tests}/program_fit_renewal.sh $<TARGET_FILE:lans-train>
                                             ${CMAKE_CURRENT_BINARY_DIR}/test_fit_renewal)
   set_tests_properties(program_fit_renewal PROPERTIES LABELS "program" TIMEOUT 300)
-  # A full disk (issue 20): status 74 naming the operation, file and reason; resumes once freed.
+  # A full disk: status 74 naming the operation, file and reason; resumes once freed.
   add_test(NAME program_storage COMMAND bash ${_program_tests}/program_storage.sh $<TARGET_FILE:lans-train>
                                         ${CMAKE_CURRENT_BINARY_DIR}/test_storage)
   set_tests_properties(program_storage PROPERTIES LABELS "program" TIMEOUT 300 SKIP_RETURN_CODE 77)
-  # replay-log (issue 18): a simulated episode's log replayed through the deploy path gives evaluate's
+  # replay-log: a simulated episode's log replayed through the deploy path gives evaluate's
   # actions exactly; bad logs and options exit 2 with nothing written.
   add_test(NAME program_replay_log COMMAND bash ${_program_tests}/program_replay_log.sh $<TARGET_FILE:lans-train>
                                            ${CMAKE_CURRENT_BINARY_DIR}/test_replay_log)

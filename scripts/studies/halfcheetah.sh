@@ -17,6 +17,6 @@ scripts/lans-sweep run scripts/studies/halfcheetah.toml --lans-train "$train" --
 scripts/lans-sweep run scripts/studies/halfcheetah_sampled.toml --lans-train "$train" --root "$root/halfcheetah-sampled"
 bash scripts/studies/collect.sh "$root/halfcheetah" results/halfcheetah
 bash scripts/studies/collect.sh "$root/halfcheetah-sampled" results/halfcheetah-sampled
-# The critic-memory comparison of issue 10, from the committed copies alone.
+# The critic-memory comparison (replayed against sampled), from the committed copies alone.
 scripts/lans-compare results/halfcheetah/runs results/halfcheetah-sampled/runs --by critic_memory \
   --methods lans,gru_sac --out results/critic-memory

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table 1 on all five asynchronous MuJoCo tasks (issue 16, scripts/studies/table1.toml): starts or
+# Table 1 on all five asynchronous MuJoCo tasks (scripts/studies/table1.toml): starts or
 # resumes the grid with the one pinned lans-train, copies each finished cell into results/table1/runs,
 # then redraws results/table1 from the committed metrics alone. The same command resumes on this
 # machine (checkpoints in the runs root) or on a new one with only the repository (committed cells are

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# lans-train fit-renewal end to end (issue 18): a log generated here from known laws is fitted, the
+# lans-train fit-renewal end to end: a log generated here from known laws is fitted, the
 # --renewal string it writes reads back to the rates measured from the log independently (here, in
 # Python), lans-train trains with the string as it stands, and every bad log exits 2 naming the file
 # and line with nothing written.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# lans-train replay-log end to end (issue 18): a log recorded from a simulated episode (--simulate), fed
+# lans-train replay-log end to end: a log recorded from a simulated episode (--simulate), fed
 # through lans::deploy::stream_observer and controller tick by tick, gives exactly the actions that
 # lans-train evaluate takes in that episode; the read flags are the log's read steps computed here
 # independently (Python, integer nanoseconds); channel mappings, merged channels and epoch timestamps

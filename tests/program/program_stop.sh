@@ -62,8 +62,8 @@ done
 [ $slices -ge 2 ] || { echo "FAIL: --time-limit never stopped the run ($slices slices)"; fail=1; }
 same_as "$work/full" "$dir" "run in $slices slices of --time-limit 3s"
 
-# Divergence: exit 4 naming the gradient step and the quantity, before the diverged policy acts. The
-# issue's reproduction (lr = 1e30) diverges in the first gradient step; lr = 3 after the checkpoint of
+# Divergence: exit 4 naming the gradient step and the quantity, before the diverged policy acts. A
+# learning rate of 1e30 diverges in the first gradient step; lr = 3 after the checkpoint of
 # rollout 1, which must stay the last finite one: a rerun diverges at the same step and changes nothing.
 div=(--env point-mass --seed 1 --rollouts 12 --grad-steps 20 --set eval_every=40 --set eval_episodes=1 --quiet)
 for lr in 1e30 3; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A full disk with the real program (issue 20): a point-mass run on a small tmpfs warns once that the
+# A full disk with the real program: a point-mass run on a small tmpfs warns once that the
 # next checkpoint may not fit, then stops with status 74 naming the operation, the file and the
 # system's reason; its last checkpoint loads; once the file system is enlarged, the same command
 # resumes and ends with metrics.csv identical (but for wall time) to an uninterrupted run's.

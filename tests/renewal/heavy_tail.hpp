@@ -1,4 +1,4 @@
-// Hand-written user laws of issue 9: every one of the seven members written out, as a user would.
+// Hand-written user laws: every one of the seven members written out, as a user would.
 #pragma once
 
 #include <cmath>
@@ -7,7 +7,7 @@
 
 namespace lans_test {
 
-// P(Δ > k) = (k + 1)^-3: the long-tailed law whose thinning took 66 s before issue 9. μ = ζ(3).
+// P(Δ > k) = (k + 1)^-3: the long-tailed law whose exact thinning recursion takes 66 s. μ = ζ(3).
 struct heavy_tail {
   static constexpr double zeta3 = 1.2020569031595942;
   double survival(int k) const { return k < 1 ? 1.0 : std::pow(k + 1.0, -3.0); }

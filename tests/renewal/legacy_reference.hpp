@@ -1,5 +1,5 @@
-// The thinned table and the stationary scans exactly as they were before issue 9, kept verbatim as the
-// reference of the bit-identity tests: learning curves depend on these values and draws.
+// The thinned table (the plain exact recursion) and the stationary scans (plain inverse CDFs, without
+// checks), the reference of the bit-identity tests: learning curves depend on these values and draws.
 #pragma once
 
 #include <algorithm>
@@ -11,7 +11,8 @@
 
 namespace lans_test {
 
-// thinned<R>::build_table() before issue 9: the exact O(K²) recursion (the pmf, before pmf_table).
+// The exact O(K²) recursion up to a tail below 1e-15, with no work budget: what thinned<R> must give
+// to the last bit wherever it stays within exact_work.
 template <class R>
 std::vector<double> legacy_thinned_pmf(const R& inner, double keep) {
   constexpr double tail = 1e-15;
@@ -37,7 +38,7 @@ std::vector<double> legacy_thinned_pmf(const R& inner, double keep) {
   return f;
 }
 
-// sample_stationary_phase before issue 9.
+// sample_stationary_phase's two scans, without its checks on the law.
 template <class R, class G>
 lans::renewal::stationary_phase legacy_stationary_phase(const R& r, G& g) {
   const double lambda = r.rate();

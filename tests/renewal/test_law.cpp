@@ -15,7 +15,7 @@
 using namespace lans::renewal;
 
 namespace {
-// A user's law in a handful of lines: the heavy tail P(Δ > k) = (k + 1)^-3, pmf only.
+// A user's law in a handful of lines: the heavy tail P(Δ > k) = (k + 1)^-3, pmf only.
 struct heavy_pmf {
   double pmf(int k) const { return std::pow(k, -3.0) - std::pow(k + 1.0, -3.0); }
 };

@@ -44,7 +44,7 @@ TEST_CASE("sample_stationary_phase: age law is λ·P(Δ > a)") {
 }
 
 namespace {
-// Draws of the new scans against the pre-issue-9 ones, value by value, and the generator state after.
+// Draws of sample_stationary_phase against the plain scans, value by value, and the generator state after.
 template <class R>
 void check_same_draws(const R& r, std::uint64_t seed) {
   lans::rng a(seed), b(seed);

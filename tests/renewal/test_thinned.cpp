@@ -68,7 +68,7 @@ TEST_CASE("thinned: keep probability outside (0, 1]") {
 namespace {
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
-// pmf, survival and hazard of thinned<R> against the pre-issue-9 recursion, bit for bit.
+// pmf, survival and hazard of thinned<R> against the plain exact recursion, bit for bit.
 template <class R>
 void check_bit_identical(const R& inner, double c) {
   CAPTURE(c);
@@ -137,7 +137,7 @@ TEST_CASE("thinned: the truncated recursion is a lower bound within table_error(
 }
 
 TEST_CASE("thinned: a (k + 1)^-3 tail is tabulated by the truncated recursion with its bound") {
-  // The issue's 66 s case; its speed is the benchmark's business (bench_renewal), not this test's.
+  // 66 s with the plain exact recursion; its speed is bench_renewal's business, not this test's.
   const thinned<lans_test::heavy_tail> t(lans_test::heavy_tail{}, 0.5);
   CHECK(t.rate() == 0.5 * lans_test::heavy_tail{}.rate());
   CHECK(t.table_error() > 1e-15);  // the exact recursion would report below 1e-15

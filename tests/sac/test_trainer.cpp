@@ -148,7 +148,7 @@ TEST_CASE("trainer: a non-finite loss or parameter stops training with divergenc
   cfg.seq_len = 8;
   cfg.eval_every = 1000;
   cfg.eval_episodes = 1;
-  cfg.lr = 1e30;  // the issue's reproduction: the networks reach NaN within a few steps
+  cfg.lr = 1e30;  // the networks reach NaN within a few steps
   lans::sac::trainer<amdp_t, lans::no_noise, quick> tr(target(), target(), lans::no_noise{}, cfg, 3);
   std::int64_t step = 0;
   std::string what;

@@ -324,7 +324,7 @@ class CommittedStudies(unittest.TestCase):
             self.assertTrue((synth.SOURCE / path).is_file(), f"{path} is named by a script but does not exist")
 
     def test_budget_study_extends_the_table1_halfcheetah_cells(self):
-        # The stretch of issue 16: table1's HalfCheetah seed 1 cells of LANS and GRU+SAC at the paper's
+        # The budget study: table1's HalfCheetah seed 1 cells of LANS and GRU+SAC at the paper's
         # 1,536 rollouts, every other argument the grid's; table1.sh runs it after the grid, with its binary.
         import sys
         sys.path.insert(0, str(synth.SOURCE / "scripts"))

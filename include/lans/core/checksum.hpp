@@ -2,7 +2,7 @@
 /// @brief The one checksum of every lans file record: XXH64 (seed 0), fed incrementally.
 ///
 /// XXH64 reads eight bytes per multiply on four independent lanes, so it checks a checkpoint at memory
-/// speed; the byte-at-a-time FNV-1a of earlier versions was the slowest part of writing one.
+/// speed; a byte-at-a-time hash such as FNV-1a would be the slowest part of writing one.
 #pragma once
 
 #include <algorithm>

@@ -24,7 +24,8 @@
 
 namespace lans::nn {
 
-/// @brief Version of the NNET and NNAD records (3: the archive's fields; 2 was the LANSNET framing).
+/// @brief Version of the NNET and NNAD records (3: the archive's fields; 2: the LANSNET framing). A
+/// record of another version is refused naming its version.
 inline constexpr std::uint32_t serialize_version = 3;
 
 namespace detail {

@@ -1,5 +1,5 @@
 /// @file law.hpp
-/// @brief A renewal law defined by its pmf or its hazard alone; every other member derived (issue 9).
+/// @brief A renewal law defined by its pmf or its hazard alone; every other member derived.
 #pragma once
 
 #include <algorithm>

@@ -36,7 +36,7 @@ struct stationary_phase {
 /// tail (the draw takes the last step with positive mass) and a larger one throws
 /// `std::invalid_argument` naming rate() or pmf() and the sums: a law whose rate() is too small would
 /// otherwise return δ₀ = 2²⁴. A rate() too large is not detected here (it only distorts the age law);
-/// `verify_law` catches both. Draws of a consistent law are those of the plain scans, unchanged.
+/// `verify_law` catches both. Draws of a consistent law are exactly those of the plain scans.
 template <RenewalProcess R, class G>
 [[nodiscard]] stationary_phase sample_stationary_phase(const R& r, G& g) {
   constexpr const char* where = "lans::renewal::sample_stationary_phase";

@@ -36,8 +36,8 @@ struct thinning_options {
 /// closed form (a power) would not reproduce.
 ///
 /// Otherwise `pmf` solves f(k) = c·g(k) + (1 − c) Σ_{j<k} g(j) f(k − j), g the inner pmf tabulated
-/// up to its bound or to a tail below 1e-15. The exact recursion (as it always was: the table ends
-/// when 1 − Σ f < 1e-15) runs while it has spent at most `exact_work` multiply-adds, which covers every
+/// up to its bound or to a tail below 1e-15. The exact recursion (the table ends when
+/// 1 − Σ f < 1e-15) runs while it has spent at most `exact_work` multiply-adds, which covers every
 /// built-in law in practical use (table identical to the last bit). Past that budget, e.g. a
 /// long-tailed inner law with P(Δ > k) = (k + 1)⁻³, it continues with g cut at the first L where
 /// P(Δ > L) ≤ c·ε (L ≤ `max_inner`) and stops at the first K ≥ L whose remaining mass, computed
@@ -133,7 +133,8 @@ class thinned {
     std::vector<double> f;
     double remaining = 1.0;
     long long work = 0;
-    // The exact recursion, summed in the order it always was so that its tables stay bit-identical.
+    // The exact recursion, each sum in ascending j, so that its tables equal the plain O(K²) recursion's
+    // to the last bit (tests/renewal/legacy_reference.hpp).
     for (std::size_t k = 1; k <= max_len; ++k) {
       double v = k <= used ? keep_ * g[k - 1] : 0.0;
       const std::size_t jmax = std::min(k - 1, used);

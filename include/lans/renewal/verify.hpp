@@ -1,5 +1,5 @@
 /// @file verify.hpp
-/// @brief Checks that a hand-written renewal law's seven members agree with one another (issue 9).
+/// @brief Checks that a hand-written renewal law's seven members agree with one another.
 #pragma once
 
 #include <algorithm>

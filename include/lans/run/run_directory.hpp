@@ -67,7 +67,7 @@ class run_directory {
   /// @brief Decides how the configuration `resolved` (asking for `rollouts`) begins here. Throws
   /// `std::invalid_argument` when the directory holds another configuration, asks for fewer rollouts
   /// than a stored run (a run can be extended, never shortened), or holds files this configuration
-  /// did not write; `record_error` for a one-file checkpoint of lans before checkpoint directories.
+  /// did not write; `record_error` for a one-file checkpoint.bin (checkpoint version 2).
   [[nodiscard]] run_plan plan(const std::string& resolved, int rollouts) const {
     namespace fs = std::filesystem;
     if (fs::exists(root_ / "checkpoint.bin"))

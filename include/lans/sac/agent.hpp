@@ -197,8 +197,8 @@ class agent {
     return {};
   }
 
-  /// @brief Version of the AGNT record (4: the archive's fields, no inner framing; 3 had the input layout
-  /// first and a LANSNET record per network).
+  /// @brief Version of the AGNT record (4: the archive's fields, no inner framing; 3: the input layout
+  /// first, then a LANSNET record per network). A record of another version is refused naming its version.
   static constexpr std::uint32_t record_version = 4;
 
   /// @brief The fields of the AGNT record (core/archive.hpp): the input layout, every network with its

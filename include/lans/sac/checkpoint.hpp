@@ -47,8 +47,9 @@
 
 namespace lans::sac {
 
-/// @brief Version of the state file (4: every record an archive of one serialize; 3 wrote them by hand,
-/// with a LANSNET record per network inside AGNT; 2 was one file holding everything).
+/// @brief Version of the state file (4: every record an archive of one serialize; 3: records written
+/// field by field, with a LANSNET record per network inside AGNT; 2: one file, checkpoint.bin, holding
+/// everything). A file of any other version is refused naming its version.
 inline constexpr std::uint32_t checkpoint_version = 4;
 /// @brief Version of the segment files (2: archived ROLL records).
 inline constexpr std::uint32_t segment_version = 2;

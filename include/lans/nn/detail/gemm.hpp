@@ -40,7 +40,7 @@ struct gemm_traits {
 #endif
   // Accumulators mr x nr, mr packets of A and one broadcast must fit the register file: 24 + 3 + 1 of
   // 32, or 12 + 2 + 1 of 16. With 16 registers the 2 x 6 tile loads 8 values per 12 FMAs, which
-  // Zen 2's two load ports sustain; a 3 x 4 tile (7 per 12) was no faster than Eigen's 3 x 4 kernel,
+  // Zen 2's two load ports sustain; a 3 x 4 tile (7 per 12) is no faster than Eigen's 3 x 4 kernel,
   // because it has the same shape and also pays the pass over B's columns in steps of 4.
   static constexpr int mr = many_registers ? 3 : 2;
   static constexpr int nr = many_registers ? 8 : 6;
@@ -281,7 +281,7 @@ void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
              const Eigen::Ref<const matrix<T>>& b, bool accumulate) {
   eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows());
   // With few columns (a GRU step's state: 16-32) the transpose of A costs more than the tiles gain:
-  // Eigen's product was 1.1-1.4x faster there on AVX2 (benchmarks/nn/README.md).
+  // Eigen's product is 1.1-1.4x faster there on AVX2 (benchmarks/nn/README.md).
   if (!Tiles || c.cols() < transpose_min_cols) {
     if (accumulate) {
       c.noalias() += a.transpose() * b;
