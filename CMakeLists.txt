@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(lans VERSION 0.1.0 DESCRIPTION "Header-only C++20 RL with asynchronous sensors (LANS)" LANGUAGES CXX)
+project(lans VERSION 0.2.0 DESCRIPTION "Header-only C++20 RL with asynchronous sensors (LANS)" LANGUAGES CXX)
 
 # Options default ON only when lans is the top-level project (nlohmann/json, mp-units style).
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)

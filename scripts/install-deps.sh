@@ -11,4 +11,5 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libeigen3-dev doctest-dev libbenchmark-dev libcli11-dev \
   libmujoco-dev libmujoco-samples doxygen \
   clang-14 libclang-rt-14-dev clang-format-14 \
-  slurm-wlm munge python3-matplotlib python3-pandas python3-scipy python3-rosbag python3-std-msgs
+  slurm-wlm munge python3-matplotlib python3-pandas python3-scipy python3-rosbag python3-std-msgs \
+  python3-zstandard python3-lz4

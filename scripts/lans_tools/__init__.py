@@ -1,4 +1,5 @@
-"""Tooling around lans-train: sweeps of run directories (lans-sweep) and the paper's report (lans-report).
+"""Tooling around lans-train: sweeps of run directories (lans-sweep), the paper's report (lans-report) and
+sensor logs (lans-log2csv).
 
 Modules:
     sweepfile  -- reads and validates a sweep file (TOML) into cells
@@ -10,4 +11,5 @@ Modules:
     paper      -- the paper's Table 1, transcribed
     figures    -- Fig. 2, Fig. 3 and robustness plots
     report     -- lans-report: Table 1, figures and report.md from a tree of run directories
+    mcap       -- reads the messages of an MCAP file (lans-log2csv)
 """

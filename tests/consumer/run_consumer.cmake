@@ -16,6 +16,24 @@ if(MODE STREQUAL "find_package")
     message(FATAL_ERROR "install did not put lans/lans.hpp under include/")
   endif()
   run(${CMAKE_COMMAND} -S ${CONSUMER_DIR}/find_package -B ${work}/build -DCMAKE_PREFIX_PATH=${work}/prefix)
+  # SemVer below 1.0: a minor version is a breaking change, so a project asking for another minor (or
+  # major) version must not find this one.
+  file(STRINGS ${LANS_SOURCE_DIR}/CMakeLists.txt _project REGEX "^project\\(lans VERSION ")
+  string(REGEX MATCH "VERSION ([0-9]+)\\.([0-9]+)\\.([0-9]+)" _ "${_project}")
+  set(_major ${CMAKE_MATCH_1})
+  set(_minor ${CMAKE_MATCH_2})
+  math(EXPR _other_minor "${_minor} + 1")
+  math(EXPR _other_major "${_major} + 1")
+  foreach(wrong ${_major}.${_other_minor} ${_other_major}.${_minor})
+    file(WRITE ${work}/wrong-${wrong}/CMakeLists.txt
+         "cmake_minimum_required(VERSION 3.20)\nproject(wrong LANGUAGES CXX)\nfind_package(lans ${wrong} REQUIRED)\n")
+    execute_process(COMMAND ${CMAKE_COMMAND} -S ${work}/wrong-${wrong} -B ${work}/wrong-${wrong}/build
+                            -DCMAKE_PREFIX_PATH=${work}/prefix
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(rc EQUAL 0 OR NOT err MATCHES "version")
+      message(FATAL_ERROR "find_package(lans ${wrong}) accepted lans ${_major}.${_minor} (rc ${rc}):\n${err}")
+    endif()
+  endforeach()
 else()
   run(${CMAKE_COMMAND} -S ${CONSUMER_DIR}/add_subdirectory -B ${work}/build -DLANS_SOURCE_DIR=${LANS_SOURCE_DIR})
 endif()

@@ -107,3 +107,11 @@ endforeach()
 if(NOT _names)
   message(FATAL_ERROR "the documentation has no ```cpp block; tests/readme expects at least one")
 endif()
+
+# Every ```sh block of the same pages parses (bash -n).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_shell_blocks COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/check_shell_blocks.py
+                                          ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_shell_blocks PROPERTIES LABELS "readme" TIMEOUT 60)
+endif()

@@ -15,6 +15,9 @@ set_tests_properties(tools_report PROPERTIES LABELS "tools" TIMEOUT 180)
 # scripts/lans-log2csv on bags written in the real formats (rosbag2 SQLite; ROS 1 via python3-rosbag).
 add_test(NAME tools_log2csv COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_log2csv WORKING_DIRECTORY ${_tools_dir})
 set_tests_properties(tools_log2csv PROPERTIES LABELS "tools" TIMEOUT 120)
+# scripts/lans-log2csv on MCAP files written by the test (chunks: none, zstd, lz4; python3-zstandard, python3-lz4).
+add_test(NAME tools_mcap COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_mcap WORKING_DIRECTORY ${_tools_dir})
+set_tests_properties(tools_mcap PROPERTIES LABELS "tools" TIMEOUT 120)
 
 # The tests that run lans-train. tests/ is configured before examples/, so whether the target exists
 # is asked at the end of the top-level directory (the tests are registered there).

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
 project(lans_consumer_find_package LANGUAGES CXX)
-find_package(lans 0.1 REQUIRED)
+find_package(lans 0.2 REQUIRED)
 add_executable(consumer ../main.cpp)
 target_link_libraries(consumer PRIVATE lans::lans)
