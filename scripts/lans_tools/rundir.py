@@ -15,7 +15,6 @@ import dataclasses
 import math
 import pathlib
 import re
-import statistics
 
 METRICS_COLUMNS = ("env_frames", "learning_frames", "grad_steps", "rollouts", "eval_return_mean",
                    "eval_return_std", "critic_loss", "actor_loss", "alpha", "wall_time_s")
@@ -156,6 +155,24 @@ def best_row(metrics: list[dict[str, float]]) -> dict[str, float]:
     return max(rows, key=lambda r: r["eval_return_mean"])
 
 
+# How many of a run's last evaluations stand for its final return: one evaluation averages 16 episodes
+# of one policy snapshot and moves by more than the methods differ; at lans-train's eval_every of 1,024
+# gradient steps, five are the last 5,120 gradient steps of a 96-rollout run.
+LAST_K = 5
+
+
+def last_evaluations(metrics: list[dict[str, float]], k: int = LAST_K) -> list[dict[str, float]]:
+    """The last k rows after the untrained one (all of them when there are fewer; none without any)."""
+    return metrics[1:][-k:]
+
+
+def last_k_mean(metrics: list[dict[str, float]], k: int = LAST_K) -> float:
+    """The mean evaluation return of last_evaluations(metrics, k); NaN without an evaluation after the
+    untrained one."""
+    rows = last_evaluations(metrics, k)
+    return math.fsum(r["eval_return_mean"] for r in rows) / len(rows) if rows else math.nan
+
+
 def eval_episodes(run: RunDir) -> int:
     """config.txt's eval_episodes, the episodes each evaluation averages; RunDirError unless a positive
     integer."""
@@ -170,17 +187,102 @@ def eval_episodes(run: RunDir) -> int:
     return episodes
 
 
+def regularized_beta(x: float, a: float, b: float) -> float:
+    """The regularized incomplete beta function I_x(a, b), by the continued fraction of Numerical
+    Recipes (6.4) evaluated with the modified Lentz method, in whichever of x and 1 − x it converges
+    fast for; accurate to about 1e-14 for the a, b of Student's t and F at a handful of seeds."""
+    if not 0.0 <= x <= 1.0:
+        raise ValueError(f"regularized_beta: x = {x} is outside [0, 1]")
+    if x == 0.0 or x == 1.0:
+        return x
+    log_front = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
+    if x > (a + 1) / (a + b + 2):
+        return 1.0 - math.exp(log_front) * _beta_fraction(1.0 - x, b, a) / b
+    return math.exp(log_front) * _beta_fraction(x, a, b) / a
+
+
+def _beta_fraction(x: float, a: float, b: float) -> float:
+    tiny, eps = 1e-300, 1e-16
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 1000):
+        for num in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                    -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < eps:
+            break
+    return h
+
+
+def beta_quantile(p: float, a: float, b: float) -> float:
+    """The x in [0, 1] with I_x(a, b) = p: Newton's method on regularized_beta, kept inside a bracket
+    that bisection narrows whenever a Newton step would leave it."""
+    if not 0.0 <= p <= 1.0:
+        raise ValueError(f"beta_quantile: p = {p} is outside [0, 1]")
+    if p in (0.0, 1.0):
+        return p
+    lo, hi = 0.0, 1.0
+    x = a / (a + b)
+    log_norm = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
+    for _ in range(200):
+        f = regularized_beta(x, a, b) - p
+        if f == 0.0:
+            return x
+        if f < 0:
+            lo = x
+        else:
+            hi = x
+        density = math.exp(log_norm + (a - 1) * math.log(x) + (b - 1) * math.log1p(-x))
+        step = f / density if density > 0 and math.isfinite(density) else math.inf
+        new = x - step
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - x) <= 1e-15 * max(x, 1e-300) or hi - lo <= 1e-16 * max(x, 1e-300):
+            return new
+        x = new
+    return x
+
+
+def t_cdf(t: float, nu: float) -> float:
+    """Student's t distribution function for nu > 0 degrees of freedom (nu need not be an integer:
+    Welch–Satterthwaite's are not), from the incomplete beta function."""
+    if nu <= 0 or math.isnan(t):
+        return math.nan
+    if math.isinf(t):
+        return 1.0 if t > 0 else 0.0
+    tail = 0.5 * regularized_beta(nu / (nu + t * t), nu / 2, 0.5)
+    return 1.0 - tail if t > 0 else tail
+
+
 def t_quantile(p: float, nu: float) -> float:
-    """Student's t quantile at probability p for nu degrees of freedom, by the Cornish–Fisher expansion
-    around the normal quantile (Abramowitz & Stegun 26.7.5, four terms). Up to p = 0.998 it is within
-    5e-5 of the exact quantile for nu >= 15 (Welch's degrees of freedom with App. B's 16 episodes), 3e-4
-    for nu >= 10 and 1e-2 for nu >= 5."""
-    x = statistics.NormalDist().inv_cdf(p)
-    g1 = (x ** 3 + x) / 4
-    g2 = (5 * x ** 5 + 16 * x ** 3 + 3 * x) / 96
-    g3 = (3 * x ** 7 + 19 * x ** 5 + 17 * x ** 3 - 15 * x) / 384
-    g4 = (79 * x ** 9 + 776 * x ** 7 + 1482 * x ** 5 - 1920 * x ** 3 - 945 * x) / 92160
-    return x + g1 / nu + g2 / nu ** 2 + g3 / nu ** 3 + g4 / nu ** 4
+    """Student's t quantile at probability p for nu > 0 degrees of freedom. One, two and four degrees
+    of freedom have closed forms (Hill 1970); any other nu inverts the incomplete beta function, to
+    about 1e-12. A series around the normal quantile (Cornish–Fisher) is not enough at a few seeds:
+    at 95% two-sided it gives 11.30 for one degree of freedom (exactly 12.71) and 4.27 for two (4.30)."""
+    if not 0.0 < p < 1.0:
+        raise ValueError(f"t_quantile: p = {p} is outside (0, 1)")
+    if not nu > 0:
+        raise ValueError(f"t_quantile: nu = {nu} degrees of freedom")
+    if p == 0.5:
+        return 0.0
+    if p < 0.5:
+        return -t_quantile(1.0 - p, nu)
+    if nu == 1:
+        return math.tan(math.pi * (p - 0.5))
+    if nu == 2:
+        return (2 * p - 1) / math.sqrt(2 * p * (1 - p))
+    if nu == 4:
+        alpha = 4 * p * (1 - p)
+        q = math.cos(math.acos(math.sqrt(alpha)) / 3) / math.sqrt(alpha)
+        return 2 * math.sqrt(q - 1)
+    # P(T > t) = I_z(nu/2, 1/2) / 2 with z = nu / (nu + t²).
+    z = beta_quantile(2 * (1 - p), nu / 2, 0.5)
+    return math.sqrt(nu * (1 - z) / z)
 
 
 def left_untrained(run: RunDir, alpha: float = 0.05) -> bool:

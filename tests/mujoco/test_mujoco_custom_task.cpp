@@ -1,4 +1,4 @@
-// A sixth task in one small file, as the README shows it: a damped pendulum held upright.
+// A sixth task in one small file, as examples/mujoco/README.md shows it: a damped pendulum held upright.
 #include <doctest/doctest.h>
 
 #include <array>

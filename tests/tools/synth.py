@@ -2,9 +2,11 @@
 writes them), and small independent readers the tests recompute with."""
 
 import csv
+import math
 import os
 import pathlib
 import random
+import statistics
 import subprocess
 import sys
 
@@ -79,6 +81,103 @@ def read_csv(path) -> list[dict]:
 def final_return(run_dir) -> float:
     """The eval_return_mean of metrics.csv's last row, read with the csv module."""
     return float(read_csv(pathlib.Path(run_dir) / "metrics.csv")[-1]["eval_return_mean"])
+
+
+def last_k_mean(run_dir, k=5) -> float:
+    """The mean eval_return_mean of the last k metrics.csv rows after the first (the untrained one)."""
+    rows = read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:][-k:]
+    return sum(float(r["eval_return_mean"]) for r in rows) / len(rows)
+
+
+def t_cdf(x, nu):
+    """Student's t distribution function by Simpson's rule on its density over [0, |x|], with enough
+    intervals for the heavy tails of one or two degrees of freedom."""
+    c = math.exp(math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)) / math.sqrt(nu * math.pi)
+    a = abs(x)
+    m = 2000 * max(1, math.ceil(a / 4))
+    h = a / m
+
+    def f(t):
+        return c * (1 + t * t / nu) ** (-(nu + 1) / 2)
+
+    half = h / 3 * (f(0) + f(a) + sum((4 if k % 2 else 2) * f(k * h) for k in range(1, m)))
+    return 0.5 + half if x >= 0 else 0.5 - half
+
+
+def t_quantile(p, nu):
+    """The t quantile by bisection on t_cdf (another method than the tool's incomplete beta function)."""
+    lo, hi = 0.0, 1.0
+    while t_cdf(hi, nu) < p:
+        lo, hi = hi, hi * 2
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if t_cdf(mid, nu) < p else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def welch(xs, ys):
+    """(difference, low, high, degrees of freedom) of Welch's 95% interval, with the statistics module
+    and t_quantile."""
+    vx, vy = statistics.variance(xs) / len(xs), statistics.variance(ys) / len(ys)
+    df = (vx + vy) ** 2 / (vx ** 2 / (len(xs) - 1) + vy ** 2 / (len(ys) - 1))
+    diff = statistics.fmean(xs) - statistics.fmean(ys)
+    half = t_quantile(0.975, df) * math.sqrt(vx + vy)
+    return diff, diff - half, diff + half, df
+
+
+def mask_permutation_p(xs, ys):
+    """The exact two-sided permutation p by walking every bit mask of the pooled values with len(xs) bits
+    set (another enumeration than the tool's, with fractions instead of floats)."""
+    from fractions import Fraction
+    pooled = [Fraction(v) for v in list(xs) + list(ys)]
+    n, m = len(xs), len(ys)
+    observed = abs(sum(pooled[:n]) / n - sum(pooled[n:]) / m)
+    extreme = total = 0
+    for mask in range(1 << (n + m)):
+        if bin(mask).count("1") != n:
+            continue
+        a = [v for i, v in enumerate(pooled) if mask >> i & 1]
+        b = [v for i, v in enumerate(pooled) if not mask >> i & 1]
+        total += 1
+        extreme += abs(sum(a) / n - sum(b) / m) >= observed
+    return extreme / total
+
+
+def spread_mask_p(xs, ys):
+    """The permutation p of the log ratio of spreads by walking every bit mask (another enumeration than
+    the tool's): deviations from each group's mean, S² = (sum of squares) / (size − 1) of each side."""
+    dev = [x - statistics.fmean(xs) for x in xs] + [y - statistics.fmean(ys) for y in ys]
+    n, m = len(xs), len(ys)
+
+    def stat(a, b):
+        sa, sb = sum(v * v for v in a) / (n - 1), sum(v * v for v in b) / (m - 1)
+        return math.inf if sa == 0 or sb == 0 else abs(math.log(sa / sb))
+
+    observed = stat(dev[:n], dev[n:])
+    extreme = total = 0
+    for mask in range(1 << (n + m)):
+        if bin(mask).count("1") != n:
+            continue
+        total += 1
+        a = [v for i, v in enumerate(dev) if mask >> i & 1]
+        b = [v for i, v in enumerate(dev) if not mask >> i & 1]
+        extreme += stat(a, b) >= observed * (1 - 1e-12)
+    return extreme / total
+
+
+def left_untrained(run_dir):
+    """Whether any evaluation after the first beats the first by Welch's t above its 1 − 0.05/K point (K such
+    evaluations, each over config.txt's eval_episodes n; the spreads in metrics.csv have divisor n)."""
+    rows = read_csv(pathlib.Path(run_dir) / "metrics.csv")
+    config = dict(line.split(" = ", 1) for line in (pathlib.Path(run_dir) / "config.txt").read_text().splitlines())
+    n = int(config["eval_episodes"])
+    m0, v0 = float(rows[0]["eval_return_mean"]), float(rows[0]["eval_return_std"]) ** 2
+    for r in rows[1:]:
+        gap, v = float(r["eval_return_mean"]) - m0, float(r["eval_return_std"]) ** 2
+        if gap > 0 and (v + v0 == 0 or t_cdf(gap / ((v + v0) / (n - 1)) ** 0.5,
+                                             (n - 1) * (v + v0) ** 2 / (v * v + v0 * v0)) > 1 - 0.05 / (len(rows) - 1)):
+            return True
+    return False
 
 
 def png_stats(path):

@@ -1,5 +1,5 @@
 """Every setting named once: the committed schema (scripts/lans_tools/config_schema.json, what the
-tools read) is what `lans-train --config-schema` prints; the README's key list names exactly its keys;
+tools read) is what `lans-train --config-schema` prints; docs/training.md's key list names exactly its keys;
 and a sweep file's [set] is checked against it before any cell runs."""
 
 import json
@@ -16,7 +16,7 @@ import synth
 sys.path.insert(0, str(synth.SOURCE / "scripts"))
 from lans_tools import schema, sweepfile  # noqa: E402
 
-README = synth.SOURCE / "README.md"
+TRAINING = synth.SOURCE / "docs" / "training.md"
 
 
 class ConfigSchema(unittest.TestCase):
@@ -36,15 +36,15 @@ class ConfigSchema(unittest.TestCase):
         self.assertEqual(out, schema.SCHEMA.read_text())
 
     def test_readme_key_list_names_every_key_and_nothing_else(self):
-        text = README.read_text()
+        text = TRAINING.read_text()
         start = text.index("The keys are")
         paragraph = text[start:text.index("\n* ", start)]
         named = set(re.findall(r"`([A-Za-z_][A-Za-z0-9_]*)`", paragraph))
         keys = set(schema.keys())
-        self.assertEqual(sorted(keys - named), [], "keys the README does not list")
+        self.assertEqual(sorted(keys - named), [], "keys docs/training.md does not list")
         values = {c for f in schema.fields().values() for c in (f["choices"] or ())}
         self.assertEqual(sorted(named - keys - values - {"config_table"}), [],
-                         "names in the README's key list that are neither keys nor their values")
+                         "names in docs/training.md's key list that are neither keys nor their values")
 
     def test_schema_has_types_ranges_and_choices(self):
         f = schema.fields()

@@ -2,6 +2,7 @@
 results/: every number those tables print is recomputed here from the run directories (metrics.csv,
 robustness.csv) with the csv module, so that the pages cannot drift from the data they report."""
 
+import math
 import pathlib
 import re
 import statistics
@@ -206,29 +207,67 @@ class Table1Section(unittest.TestCase):
             self.assertIn("phase 1 is complete", text.lower())
 
 
-def table1_finals(task: str, method: str) -> list[float]:
-    """The final returns of a task's and method's finished cells in results/table1/runs, by seed."""
-    runs = sorted(p for p in (TABLE1 / "runs" / task / method).glob("seed-*")
+def table1_runs(task: str, method: str) -> list[pathlib.Path]:
+    """A task's and method's finished cells in results/table1/runs, by seed."""
+    return sorted(p for p in (TABLE1 / "runs" / task / method).glob("seed-*")
                   if all((p / f).exists() for f in ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")))
-    return [float(metrics(p)[-1]["eval_return_mean"]) for p in runs]
 
 
-def assert_difference(tc: unittest.TestCase, row: list[str], diff: float, csv_row: dict) -> None:
-    """A README row's `difference [low, high]` (cell 3) and exact p (cell 4) against the difference of the
-    cells' means and the report csv's interval and p; the csv's difference must be the cells' too."""
-    tc.assertAlmostEqual(float(csv_row["difference"]), diff, delta=1e-6)
-    m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", row[3])
-    tc.assertIsNotNone(m, row[3])
-    tc.assertTrue(close(number(m.group(1)), diff, 1), row)
-    tc.assertTrue(close(number(m.group(2)), float(csv_row["difference_ci95_low"]), 1), row)
-    tc.assertTrue(close(number(m.group(3)), float(csv_row["difference_ci95_high"]), 1), row)
-    tc.assertTrue(close(number(row[4]), float(csv_row["permutation_p"]), 2), row)
+def table1_finals(task: str, method: str) -> list[float]:
+    """The last evaluation of each finished cell."""
+    return [float(metrics(p)[-1]["eval_return_mean"]) for p in table1_runs(task, method)]
+
+
+def table1_last5(task: str, method: str) -> list[float]:
+    """The mean of the last 5 evaluations after the untrained one of each finished cell."""
+    return [synth.last_k_mean(p) for p in table1_runs(task, method)]
+
+
+def table1_bests(task: str, method: str) -> list[float]:
+    """The largest evaluation after the untrained one of each finished cell."""
+    return [max(float(r["eval_return_mean"]) for r in metrics(p)[1:]) for p in table1_runs(task, method)]
+
+
+def left_count(task: str, method: str) -> int:
+    """How many of the cells left the untrained return (rundir's rule, which test_report covers)."""
+    return sum(rundir.left_untrained(rundir.inspect(p)) for p in table1_runs(task, method))
+
+
+def sign(x: float) -> int:
+    return (x > 0) - (x < 0)
+
+
+def decides(lo: float, hi: float) -> bool:
+    return lo > 0 or hi < 0
+
+
+def assert_welch(tc: unittest.TestCase, cell: str, x: list[float], y: list[float]) -> tuple[float, float, float]:
+    """A page's `difference [low, high]` against Welch's interval of mean(x) − mean(y), recomputed here;
+    returns (difference, low, high)."""
+    diff, lo, hi, _ = synth.welch(x, y)
+    m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", cell)
+    tc.assertIsNotNone(m, cell)
+    for got, want in zip(m.groups(), (diff, lo, hi)):
+        tc.assertTrue(close(number(got), want, 1), (cell, want))
+    return diff, lo, hi
+
+
+def assert_sign_verdict(tc: unittest.TestCase, verdict: str, paper_sign: int, diff: float, lo: float, hi: float):
+    """A verdict's words against the signs and the Welch interval recomputed here: its head names the
+    paper's sign against ours, and it points to a sign exactly when the interval leaves out 0."""
+    head = "the paper has a tie" if paper_sign == 0 else "agrees on the sign" if sign(diff) == paper_sign \
+        else "the opposite sign"
+    tc.assertTrue(verdict.startswith(head + "; "), (verdict, head))
+    tc.assertEqual("the Welch interval leaves out 0" in verdict, decides(lo, hi), verdict)
+    tc.assertEqual("the seeds do not separate them" in verdict, not decides(lo, hi), verdict)
 
 
 class Table1Phase1(unittest.TestCase):
-    """The tables of LANS against GRU+SAC the section prints once phase 1 is complete: the means and spreads
-    recomputed from the cells' metrics.csv, the intervals, exact p and verdicts read from the report's csv
-    files (whose computation test_report covers), which must themselves be those of the committed cells."""
+    """The tables of LANS against GRU+SAC the section prints once phase 1 is complete, and the sentences
+    that count or compare from them: every mean, spread, Welch interval, exact p and spread test
+    recomputed from the cells' metrics.csv (the last-5 means, the last snapshots, the best returns), and
+    every verdict's words checked against that recomputation; the verdicts must also be the report's
+    (agreement.csv, spread.csv)."""
 
     text = section("## Table 1 at 6% of the paper's budget")
 
@@ -237,7 +276,7 @@ class Table1Phase1(unittest.TestCase):
         return next(t for t in paper.TASK_LABELS if paper.task_label(t) == label)
 
     def rows_with_csv(self, header_start: str, csv_name: str):
-        """(README row, its task, the csv's row of that task) for the table whose header starts so; the
+        """(page row, its task, the csv's row of that task) for the table whose header starts so; the
         table must have every task of the csv, once."""
         labelled = [(r, self.task_of(r[0])) for r in table_after(self.text, header_start)]
         report = {r["task"]: r for r in synth.read_csv(TABLE1 / csv_name)}
@@ -246,37 +285,139 @@ class Table1Phase1(unittest.TestCase):
 
     def test_returns_and_ordering(self):
         ref = paper.table1()
-        for r, task, a in self.rows_with_csv("| task | LANS, mean (std) | GRU+SAC, mean (std) |", "agreement.csv"):
-            lans, gru = table1_finals(task, "lans"), table1_finals(task, "gru_sac")
+        for r, task, a in self.rows_with_csv("| task | LANS, last-5 mean (std) | GRU+SAC, last-5 mean (std) |",
+                                             "agreement.csv"):
+            lans, gru = table1_last5(task, "lans"), table1_last5(task, "gru_sac")
             self.assertEqual((len(lans), len(gru)), (3, 3), task)  # phase 1 is complete
             for cell, got in ((r[1], lans), (r[2], gru)):
                 mean, std = pair(cell)
                 self.assertTrue(close(mean, statistics.fmean(got), 1) and close(std, statistics.stdev(got), 1), r)
-            diff = statistics.fmean(lans) - statistics.fmean(gru)
-            assert_difference(self, r, diff, a)
-            self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, "gru_sac")][0], 1), r)
-            self.assertEqual(r[6], a["verdict"])
+            diff, lo, hi = assert_welch(self, r[3], lans, gru)
+            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)
+            self.assertTrue(close(number(r[4]), synth.mask_permutation_p(lans, gru), 2), r)
+            assert_welch(self, r[5], table1_finals(task, "lans"), table1_finals(task, "gru_sac"))
+            theirs = ref[(task, "lans")][0] - ref[(task, "gru_sac")][0]
+            self.assertTrue(close(number(r[6]), theirs, 1), r)
+            self.assertEqual(r[7], a["verdict"])
+            assert_sign_verdict(self, r[7], sign(theirs), diff, lo, hi)
+            stuck = [m for m in ("lans", "gru_sac") if left_count(task, m) == 0]
+            suffix = ("; neither method left the untrained return" if len(stuck) == 2 else
+                      f"; {paper.method_label(stuck[0])} never left the untrained return" if stuck else "")
+            if stuck:
+                self.assertTrue(r[7].endswith(suffix), (r, suffix))
+            else:
+                self.assertNotIn("left the untrained return", r[7], r)
+
+    def test_headline_counts(self):
+        # "the sign agrees with the paper's on 2 of the 4 tasks where it has one, and the Welch interval
+        # leaves out 0 on 1"
+        text = " ".join(self.text.split())
+        m = re.search(r"the sign agrees with the paper's on (\d+) of the (\d+) tasks where it has one, and the "
+                      r"Welch interval leaves out 0 on (\d+)", text)
+        self.assertIsNotNone(m, "the section must count the headline comparison's verdicts")
+        ref = paper.table1()
+        signed = same = decided = 0
+        for task in {t for t, _ in ref}:
+            theirs = sign(ref[(task, "lans")][0] - ref[(task, "gru_sac")][0])
+            diff, lo, hi, _ = synth.welch(table1_last5(task, "lans"), table1_last5(task, "gru_sac"))
+            decided += decides(lo, hi)
+            if theirs:
+                signed += 1
+                same += sign(diff) == theirs
+        self.assertEqual((int(m.group(1)), int(m.group(2)), int(m.group(3))), (same, signed, decided))
+
+    def test_how_to_read(self):
+        text = " ".join(section("### How to read these tables").split())
+        self.assertIn("cannot go below 0.10 with three seeds a side", text)
+        self.assertEqual(synth.mask_permutation_p([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]), 0.1)  # complete separation
+        self.assertIn(f"±{synth.t_quantile(0.975, 2):.2f} standard errors", text)
+        dfs, widths = {}, {}
+        for task in {t for t, _ in paper.table1()}:
+            diff, lo, hi, df = synth.welch(table1_last5(task, "lans"), table1_last5(task, "gru_sac"))
+            dfs[task], widths[task] = df, (hi - lo) / 2
+        m = re.search(r"has between (\S+) and (\S+) degrees of freedom here", text)
+        self.assertIsNotNone(m)
+        self.assertTrue(close(number(m.group(1)), min(dfs.values()), 1) and close(number(m.group(2)), max(dfs.values()), 1))
+        m = re.search(r"at the spreads they have: ([^(]+) \(the report", text)
+        self.assertIsNotNone(m, "the section must give the smallest difference the Welch interval resolves")
+        said = {f"async-{t.lower()}": number(v) for v, t in re.findall(r"(\S+) on (\w+)", m.group(1).replace(" and ", ", "))}
+        self.assertEqual(sorted(said), sorted(widths))
+        for task, value in said.items():
+            self.assertTrue(close(value, widths[task], 1), (task, value, widths[task]))
+        # The report prints the same numbers.
+        for row in synth.read_csv(TABLE1 / "agreement.csv"):
+            self.assertAlmostEqual(float(row["welch_half_width"]), widths[row["task"]], delta=1e-6)
 
     def test_spread(self):
         ref = paper.table1()
-        for r, task, s in self.rows_with_csv("| task | LANS / GRU+SAC std [95% CI] |", "spread.csv"):
-            ratio = statistics.stdev(table1_finals(task, "lans")) / statistics.stdev(table1_finals(task, "gru_sac"))
+        for r, task, s in self.rows_with_csv("| task | LANS / GRU+SAC std, last-5 mean [95% F interval] |", "spread.csv"):
+            lans, gru = table1_last5(task, "lans"), table1_last5(task, "gru_sac")
+            self.assertEqual((len(lans), len(gru)), (3, 3), task)
+            ratio = statistics.stdev(lans) / statistics.stdev(gru)
             self.assertAlmostEqual(float(s["std_ratio"]), ratio, delta=1e-9 * ratio)
+            # Three seeds a side: F(2, 2), whose 97.5% point is 39, so the interval is ratio ×/÷ √39.
+            lo, hi = ratio / math.sqrt(39), ratio * math.sqrt(39)
             m = re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", r[1])
             self.assertIsNotNone(m, r[1])
-            self.assertTrue(close(number(m.group(1)), ratio, 2), r)
-            self.assertTrue(close(number(m.group(2)), float(s["std_ratio_ci95_low"]), 2), r)
-            self.assertTrue(close(number(m.group(3)), float(s["std_ratio_ci95_high"]), 2), r)
-            self.assertEqual([number(x) for x in r[2].split(", ")], [ref[(task, "lans")][1], ref[(task, "gru_sac")][1]])
-            self.assertEqual(r[3], s["verdict"])
+            for got, want in zip(m.groups(), (ratio, lo, hi)):
+                self.assertTrue(close(number(got), want, 2), (r, want))
+            p = synth.spread_mask_p(lans, gru)
+            self.assertTrue(close(number(r[2]), p, 2), (r, p))
+            others = [statistics.stdev(get(task, "lans")) / statistics.stdev(get(task, "gru_sac"))
+                      for get in (table1_finals, table1_bests)]
+            self.assertEqual(len(r[3].split(", ")), 2)
+            for got, want in zip(r[3].split(", "), others):
+                self.assertTrue(close(number(got), want, 2), (r, want))
+            self.assertEqual([number(x) for x in r[4].split(", ")], [ref[(task, "lans")][1], ref[(task, "gru_sac")][1]])
+            self.assertEqual(r[5], s["verdict"])
+            paper_smaller = "lans" if ref[(task, "lans")][1] < ref[(task, "gru_sac")][1] else "gru_sac"
+            self.assertTrue(r[5].startswith("agrees on the direction" if (ratio < 1) == (paper_smaller == "lans")
+                                            else "the opposite direction"), r)
+            normal = lo > 1 or hi < 1
+            self.assertEqual("leaves out 1 only if returns are normal" in r[5], normal and p > 0.05, r)
+            self.assertEqual("F interval includes 1" in r[5], not normal, r)
+            self.assertNotIn("settled:", r[5].replace("not settled", ""))  # three a side: p is 0.1 at least
+
+    def test_hopper_spread_sentence(self):
+        text = " ".join(self.text.split())
+        m = re.search(r"On the last snapshot LANS's seeds spread (\S+) times as widely as GRU\+SAC's \((\S+) against "
+                      r"(\S+)\), and the F interval of that ratio leaves out 1, but it assumes normal returns; the "
+                      r"permutation test of the spreads, which does not, gives p = (\S+), the smallest three seeds a "
+                      r"side allow. On the best return the ratio reverses \((\S+):.*?on the last-5 mean it is (\S+), "
+                      r"with an F interval that includes 1 and a permutation p of (\S+)\.", text)
+        self.assertIsNotNone(m, "the Hopper bullet must give the spread ratios it reads")
+        get = {"final": table1_finals, "best": table1_bests, "last5": table1_last5}
+        x = {k: f("async-hopper", "lans") for k, f in get.items()}
+        y = {k: f("async-hopper", "gru_sac") for k, f in get.items()}
+        ratio = {k: statistics.stdev(x[k]) / statistics.stdev(y[k]) for k in get}
+        self.assertTrue(close(number(m.group(1)), ratio["final"], 2))
+        self.assertTrue(close(number(m.group(2)), statistics.stdev(x["final"]), 1))
+        self.assertTrue(close(number(m.group(3)), statistics.stdev(y["final"]), 1))
+        self.assertGreater(ratio["final"] / math.sqrt(39), 1)  # "leaves out 1"
+        self.assertTrue(close(number(m.group(4)), synth.spread_mask_p(x["final"], y["final"]), 2))
+        self.assertAlmostEqual(synth.spread_mask_p(x["final"], y["final"]), 0.1, delta=1e-12)  # the floor
+        self.assertTrue(close(number(m.group(5)), ratio["best"], 2))
+        self.assertLess(ratio["best"], 1)  # "reverses"
+        self.assertTrue(close(number(m.group(6)), ratio["last5"], 2))
+        self.assertLess(ratio["last5"] / math.sqrt(39), 1)  # "includes 1"
+        self.assertTrue(close(number(m.group(7)), synth.spread_mask_p(x["last5"], y["last5"]), 2))
 
     def test_how_far_the_budget_got(self):
-        # "… between −0.70 (Ant, GRU+SAC) and 0.11 (Hopper, LANS) …; on Reacher LANS is at 0.74 and GRU+SAC at 0.49"
-        rows = synth.read_csv(TABLE1 / "overview.csv")
+        # "… between −0.69 (Ant, GRU+SAC) and 0.12 (Hopper, LANS) …; on Reacher LANS is at 0.76 and GRU+SAC at
+        # 0.56", recomputed from the cells: each seed's last-5 mean as (R − R_untrained) / (R_ref −
+        # R_untrained), R_untrained the mean first evaluation of the task's cells, R_ref the paper's LANS.
+        ref = paper.table1()
         means = {}
-        for task, method in {(r["task"], r["method"]) for r in rows if r["method"] in ("lans", "gru_sac")}:
-            means[(task, method)] = statistics.fmean(float(r["normalised"]) for r in rows
-                                                     if (r["task"], r["method"]) == (task, method))
+        for task in {t for t, _ in ref}:
+            first = [float(metrics(p)[0]["eval_return_mean"]) for m in LABELS.values() for p in table1_runs(task, m)]
+            untrained = statistics.fmean(first)
+            for method in ("lans", "gru_sac"):
+                means[(task, method)] = statistics.fmean((x - untrained) / (ref[(task, "lans")][0] - untrained)
+                                                         for x in table1_last5(task, method))
+        rows = synth.read_csv(TABLE1 / "overview.csv")
+        for (task, method), value in means.items():  # the report's overview.csv is the same
+            got = statistics.fmean(float(r["normalised"]) for r in rows if (r["task"], r["method"]) == (task, method))
+            self.assertAlmostEqual(got, value, delta=1e-9)
         text = " ".join(self.text.split())
         m = re.search(r"between (\S+) \((\S+), (\S+)\) and (\S+) \((\S+), (\S+)\) of the way from the untrained "
                       r"policy to the paper's LANS", text)
@@ -304,82 +445,133 @@ class Table1Phase1(unittest.TestCase):
         for task, value in said.items():
             self.assertTrue(close(value, fig3[task], 2), (task, value, fig3[task]))
 
+    def test_machines(self):
+        # The pinned binary's numbers were checked on every machine the grid ran on: results/table1/README.md
+        # names a third.
+        text = " ".join(self.text.split())
+        self.assertIn("the three machines the grid has run on", text)
+        readme = " ".join((TABLE1 / "README.md").read_text().split())
+        self.assertIn("trained on a third machine", readme)
+        self.assertNotIn("both machines", text)
+
 
 class Table1Phase2(unittest.TestCase):
     """The table of LANS against DAE and GAUSSNOISE the section prints once the grid is complete, and its
-    count of the runs that left the untrained return: means and spreads from the cells' metrics.csv, the
-    counts by rundir.left_untrained (whose rule test_report covers) over the committed runs, the intervals,
-    p and verdicts from regularisers.csv, which must be the committed cells'."""
+    counts: means, spreads, Welch intervals and exact p recomputed from the cells' metrics.csv, the runs
+    that left the untrained return by rundir.left_untrained (whose rule test_report covers), and every
+    verdict's words checked against them; the verdicts must also be regularisers.csv's."""
 
     text = section("## Table 1 at 6% of the paper's budget")
 
     def test_regularisers_table(self):
         ref = paper.table1()
-        rows = table_after(self.text, "| task | X | X, mean (std) | LANS − X [95% CI] |")
+        rows = table_after(self.text, "| task | X | X, last-5 mean (std) | LANS − X [95% Welch] |")
         report = {(r["task"], r["method"]): r for r in synth.read_csv(TABLE1 / "regularisers.csv")}
         keyed = [(Table1Phase1.task_of(r[0]), LABELS[r[1]], r) for r in rows]
         self.assertEqual(sorted((t, m) for t, m, _ in keyed), sorted(report))
         for task, method, r in keyed:
             a = report[(task, method)]
-            lans, other = table1_finals(task, "lans"), table1_finals(task, method)
+            lans, other = table1_last5(task, "lans"), table1_last5(task, method)
             self.assertEqual((len(lans), len(other)), (3, 3), (task, method))  # the grid is complete
             mean, std = pair(r[2])
             self.assertTrue(close(mean, statistics.fmean(other), 1) and close(std, statistics.stdev(other), 1), r)
-            diff = statistics.fmean(lans) - statistics.fmean(other)
-            assert_difference(self, r, diff, a)
+            diff, lo, hi = assert_welch(self, r[3], lans, other)
+            self.assertAlmostEqual(float(a["difference"]), diff, delta=1e-6)
+            self.assertTrue(close(number(r[4]), synth.mask_permutation_p(lans, other), 2), r)
+            snap = statistics.fmean(table1_finals(task, "lans")) - statistics.fmean(table1_finals(task, method))
+            self.assertTrue(close(number(r[5]), snap, 1), r)
             if a["paper_matchable"] == "True":
-                self.assertTrue(close(number(r[5]), ref[(task, "lans")][0] - ref[(task, method)][0], 1), r)
+                claim = ref[(task, "lans")][0] - ref[(task, method)][0]
+                self.assertTrue(close(number(r[6]), claim, 1), r)
             else:
-                self.assertTrue(r[5].startswith("LANS ahead (text"), r)  # docs/paper-readings.md §16
-            self.assertEqual(r[6], a["verdict"])
+                claim = 1.0
+                self.assertTrue(r[6].startswith("LANS ahead (text"), r)  # docs/paper-readings.md §16
+            self.assertEqual(r[7], a["verdict"])
+            assert_sign_verdict(self, r[7], sign(claim), diff, lo, hi)
+            left = left_count(task, method)
+            label = paper.method_label(method)
+            self.assertIn(f"{label} never left the untrained return" if left == 0 else
+                          f"{label} left the untrained return in {left} of 3 runs", r[7])
 
     def test_signs_and_intervals(self):
-        # "The sign agrees with the paper's in 9 of 10 comparisons, and 5 of the intervals leave out 0"
+        # "The sign agrees with the paper's in 9 of 10 comparisons, and 2 of the Welch intervals leave out 0",
+        # recomputed from the cells.
         text = " ".join(self.text.split())
         m = re.search(r"The sign agrees with the paper's in (\d+) of (\d+) comparisons\*\*, and (\d+) of the "
-                      r"intervals leave out 0", text)
+                      r"Welch intervals leave out 0", text)
         self.assertIsNotNone(m, "the section must count the regularisers' verdicts")
-        verdicts = [r["verdict"] for r in synth.read_csv(TABLE1 / "regularisers.csv")]
-        self.assertEqual(int(m.group(2)), len(verdicts))
-        self.assertEqual(int(m.group(1)), sum(v.startswith("agrees on the sign") for v in verdicts))
-        self.assertEqual(int(m.group(3)), sum("our interval leaves out 0" in v for v in verdicts))
+        ref = paper.table1()
+        same = decided = total = 0
+        for task in {t for t, _ in ref}:
+            for method in ("dae", "gauss"):
+                total += 1
+                matchable = paper.matchable(task, ref[(task, "lans")][0]) and paper.matchable(task, ref[(task, method)][0])
+                claim = sign(ref[(task, "lans")][0] - ref[(task, method)][0]) if matchable else 1
+                diff, lo, hi, _ = synth.welch(table1_last5(task, "lans"), table1_last5(task, method))
+                same += sign(diff) == claim
+                decided += decides(lo, hi)
+        self.assertEqual((int(m.group(1)), int(m.group(2)), int(m.group(3))), (same, total, decided))
 
     def test_runs_that_left_the_untrained_return(self):
         # "… N of DAE's 15 runs and M of GAUSSNOISE's 15 left the untrained return, against K of LANS's 15
-        # and J of GRU+SAC's 15 …"
+        # and J of GRU+SAC's 15: fewer than LANS's, more than GRU+SAC's", and again under what the grid
+        # cannot show.
         text = " ".join(self.text.split())
+        counts = {}
+        for method in ("dae", "gauss", "lans", "gru_sac"):
+            runs = [rundir.inspect(p) for p in sorted((TABLE1 / "runs").glob(f"*/{method}/seed-*"))]
+            counts[method] = (sum(rundir.left_untrained(r) for r in runs), len(runs))
         m = re.search(r"(\d+) of DAE's (\d+) runs and (\d+) of GAUSSNOISE's (\d+) left the untrained return, "
-                      r"against (\d+) of LANS's (\d+) and (\d+) of GRU\+SAC's (\d+)", text)
+                      r"against (\d+) of LANS's (\d+) and (\d+) of GRU\+SAC's (\d+): (fewer|more) than LANS's, "
+                      r"(fewer|more) than GRU\+SAC's", text)
         self.assertIsNotNone(m, "the section must count the runs that left the untrained return")
         for k, method in enumerate(("dae", "gauss", "lans", "gru_sac")):
-            runs = [rundir.inspect(p) for p in sorted((TABLE1 / "runs").glob(f"*/{method}/seed-*"))]
-            self.assertEqual(int(m.group(2 * k + 2)), len(runs), method)
-            self.assertEqual(int(m.group(2 * k + 1)), sum(rundir.left_untrained(r) for r in runs), method)
+            self.assertEqual((int(m.group(2 * k + 1)), int(m.group(2 * k + 2))), counts[method], method)
+        both = [counts["dae"][0], counts["gauss"][0]]
+        for word, other in ((m.group(9), counts["lans"][0]), (m.group(10), counts["gru_sac"][0])):
+            self.assertTrue(all(n < other for n in both) if word == "fewer" else all(n > other for n in both),
+                            (word, both, other))
+        m = re.search(r"(\d+) of DAE's (\d+) runs and (\d+) of GAUSSNOISE's (\d+) left the untrained return, "
+                      r"(less|more) often than LANS's \((\d+) of (\d+)\) and (less|more) often than GRU\+SAC's "
+                      r"\((\d+) of (\d+)\)", text)
+        self.assertIsNotNone(m, "the section must say what the counts say about the paper's claim")
+        self.assertEqual([(int(m.group(1)), int(m.group(2))), (int(m.group(3)), int(m.group(4))),
+                          (int(m.group(6)), int(m.group(7))), (int(m.group(9)), int(m.group(10)))],
+                         [counts[k] for k in ("dae", "gauss", "lans", "gru_sac")])
+        for word, other in ((m.group(5), counts["lans"][0]), (m.group(8), counts["gru_sac"][0])):
+            self.assertTrue(all(n < other for n in both) if word == "less" else all(n > other for n in both),
+                            (word, both, other))
+        self.assertNotIn("about as often as LANS", text)
 
 
 class HeadlineSection(unittest.TestCase):
-    """The README's "What it achieves": its table and its one number, from results/table1."""
+    """The README's "What it achieves": its table and its one number, recomputed from the grid's runs."""
     text = section("## What it achieves", README)
 
-    def test_table_is_table1_csv(self):
+    def test_table_is_the_last_5_means_of_the_runs(self):
         rows = table_after(self.text, "| task | LANS | GRU+SAC | paper: LANS | paper: GRU+SAC |")
-        csv_rows = {(r["task"], r["method"]): r for r in synth.read_csv(TABLE1 / "table1.csv")}
-        self.assertEqual(len(rows), len({t for t, _ in csv_rows}))
+        tasks = sorted(p.name for p in (TABLE1 / "runs").iterdir())
+        self.assertEqual(["async-" + r[0].split("-", 1)[1].lower() for r in rows], tasks)
+        ref = {(r["task"], r["method"]): r for r in synth.read_csv(TABLE1 / "table1.csv")}
         for r in rows:
             task = "async-" + r[0].split("-", 1)[1].lower()
             for cell, method in ((r[1], "lans"), (r[2], "gru_sac")):
+                # Each run's last 5 evaluations after the untrained one, straight from metrics.csv.
+                runs = sorted((TABLE1 / "runs" / task / method).glob("seed-*"))
+                per_run = [statistics.fmean(float(m["eval_return_mean"]) for m in metrics(run)[1:][-5:])
+                           for run in runs]
                 mean, std = pair(cell)
-                c = csv_rows[(task, method)]
-                self.assertTrue(close(mean, float(c["final_return_mean"]), 1), (r, c))
-                self.assertTrue(close(std, float(c["final_return_std"]), 1), (r, c))
-            self.assertEqual(number(r[3]), float(csv_rows[(task, "lans")]["paper_mean"]))
-            self.assertEqual(number(r[4]), float(csv_rows[(task, "gru_sac")]["paper_mean"]))
+                self.assertTrue(close(mean, statistics.fmean(per_run), 1), (r, per_run))
+                self.assertTrue(close(std, statistics.stdev(per_run), 1), (r, per_run))
+            self.assertEqual(number(r[3]), float(ref[(task, "lans")]["paper_mean"]))
+            self.assertEqual(number(r[4]), float(ref[(task, "gru_sac")]["paper_mean"]))
 
     def test_how_far_the_locomotion_tasks_got(self):
         rows = synth.read_csv(TABLE1 / "overview.csv")
+        keys = {(r["task"], r["method"]) for r in rows
+                if r["method"] in ("lans", "gru_sac") and r["task"] != "async-reacher"}
         means = [statistics.fmean(float(r["normalised"]) for r in rows if (r["task"], r["method"]) == k)
-                 for k in {(r["task"], r["method"]) for r in rows
-                           if r["method"] in ("lans", "gru_sac") and r["task"] != "async-reacher"}]
+                 for k in keys]
         m = re.search(r"every LANS and GRU\+SAC mean there is\s+at most (\S+) of the way", self.text)
         self.assertIsNotNone(m, "the section must say how far the locomotion tasks got")
         self.assertTrue(close(number(m.group(1)), max(means), 2), (m.group(1), max(means)))

@@ -1,5 +1,7 @@
 """lans-report on synthetic run directories: Table 1 and Fig. 3 numbers against a recomputation with
-the standard library, the pictures, and incomplete / corrupt / excluded runs being reported."""
+the standard library (Student's t by Simpson's rule and bisection, synth.t_quantile), the intervals and
+tests against values computed by hand, the pictures, the readout of runs in progress, and incomplete /
+corrupt / excluded runs being reported."""
 
 import csv
 import math
@@ -16,6 +18,10 @@ import synth
 TASKS = ("async-hopper", "async-reacher")
 METHODS = ("lans", "gru_sac", "dae")
 SEEDS = (1, 2, 3, 4, 5)
+# Six evaluations after the untrained one: the last-5 mean leaves out the first of them.
+ROLLOUTS = 12
+# Student's t quantiles at 97.5% (two-sided 95%), exact to the digits given.
+T975 = {1: 12.706204736, 2: 4.302652730, 4: 2.776445105}
 
 
 def independent_bootstrap(xs, resamples=20000, seed=99):
@@ -39,54 +45,21 @@ def pairs_probability(xs, ys):
     return wins / (len(xs) * len(ys))
 
 
-def mask_permutation_p(xs, ys):
-    """The exact two-sided permutation p by walking every bit mask of the pooled values with len(xs) bits
-    set (another enumeration than the tool's, with fractions instead of floats)."""
-    from fractions import Fraction
-    pooled = [Fraction(v) for v in list(xs) + list(ys)]
-    n, m = len(xs), len(ys)
-    observed = abs(sum(pooled[:n]) / n - sum(pooled[n:]) / m)
-    extreme = total = 0
-    for mask in range(1 << (n + m)):
-        if bin(mask).count("1") != n:
-            continue
-        a = [v for i, v in enumerate(pooled) if mask >> i & 1]
-        b = [v for i, v in enumerate(pooled) if not mask >> i & 1]
-        total += 1
-        extreme += abs(sum(a) / n - sum(b) / m) >= observed
-    return extreme / total
+mask_permutation_p = synth.mask_permutation_p
+spread_mask_p = synth.spread_mask_p
 
 
 def best_after_untrained(run_dir):
     return max(float(r["eval_return_mean"]) for r in synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")[1:])
 
 
-def t_cdf(x, nu):
-    """Student's t distribution function by Simpson's rule on its density over [0, x] (x >= 0)."""
-    if x > 50:
-        return 1.0
-    c = math.exp(math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)) / math.sqrt(nu * math.pi)
-    m, h = 2000, x / 2000
-
-    def f(t):
-        return c * (1 + t * t / nu) ** (-(nu + 1) / 2)
-
-    return 0.5 + h / 3 * (f(0) + f(x) + sum((4 if k % 2 else 2) * f(k * h) for k in range(1, m)))
+t_cdf = synth.t_cdf
+left_untrained = synth.left_untrained
 
 
-def left_untrained(run_dir):
-    """Whether any evaluation after the first beats the first by Welch's t above its 1 − 0.05/K point (K such
-    evaluations, each over config.txt's eval_episodes n; the spreads in metrics.csv have divisor n)."""
-    rows = synth.read_csv(pathlib.Path(run_dir) / "metrics.csv")
-    config = dict(line.split(" = ", 1) for line in (pathlib.Path(run_dir) / "config.txt").read_text().splitlines())
-    n = int(config["eval_episodes"])
-    m0, v0 = float(rows[0]["eval_return_mean"]), float(rows[0]["eval_return_std"]) ** 2
-    for r in rows[1:]:
-        gap, v = float(r["eval_return_mean"]) - m0, float(r["eval_return_std"]) ** 2
-        if gap > 0 and (v + v0 == 0 or t_cdf(gap / ((v + v0) / (n - 1)) ** 0.5,
-                                             (n - 1) * (v + v0) ** 2 / (v * v + v0 * v0)) > 1 - 0.05 / (len(rows) - 1)):
-            return True
-    return False
+def measure_of(measure):
+    """The independent reader of a run's return for a comparison row's measure."""
+    return {"last5": synth.last_k_mean, "final": synth.final_return, "best": best_after_untrained}[measure]
 
 
 class SyntheticReport(unittest.TestCase):
@@ -102,21 +75,21 @@ class SyntheticReport(unittest.TestCase):
                     curv = 0.05 + 0.01 * n if method in ("lans", "gru_sac") else None
                     rob = [(w, 1000 * w + n) for w in (0.39, 0.2, 0.05)] + [(1, 2000 + n)]
                     synth.write_run(root / task / method / f"seed-{seed}", env=task, method=method, seed=seed,
-                                    rng_seed=n, curvature=curv, robustness=rob)
+                                    rollouts=ROLLOUTS, rng_seed=n, curvature=curv, robustness=rob)
         # Not to be averaged in: a partial run, a corrupt CSV, a missing config, another configuration.
         synth.write_run(root / "async-hopper/lans/seed-9", env="async-hopper", method="lans", seed=9,
                         finished=False, rng_seed=100)
         bad = root / "async-hopper/gru_sac/seed-8"
-        synth.write_run(bad, env="async-hopper", method="gru_sac", seed=8, rng_seed=101)
+        synth.write_run(bad, env="async-hopper", method="gru_sac", seed=8, rollouts=ROLLOUTS, rng_seed=101)
         with open(bad / "metrics.csv", "a") as f:
             f.write("1,2,three\n")
         orphan = root / "async-reacher/dae/seed-7"
-        synth.write_run(orphan, env="async-reacher", method="dae", seed=7, rng_seed=102)
+        synth.write_run(orphan, env="async-reacher", method="dae", seed=7, rollouts=ROLLOUTS, rng_seed=102)
         (orphan / "config.txt").unlink()
         synth.write_run(root / "async-reacher/lans/seed-6", env="async-reacher", method="lans", seed=6,
-                        rng_seed=103, extra={"lans_c": "0.1"})
+                        rollouts=ROLLOUTS, rng_seed=103, extra={"lans_c": "0.1"})
         synth.write_run(root / "async-reacher/gru_sac/seed-11", env="async-reacher", method="gru_sac", seed=11,
-                        rng_seed=104, extra={"eval_episodes": "many"})
+                        rollouts=ROLLOUTS, rng_seed=104, extra={"eval_episodes": "many"})
         cls.out = pathlib.Path(cls.tmp.name) / "report"
         cls.result = synth.run([synth.REPORT, str(root), "--out", str(cls.out)])
         cls.table = synth.read_csv(cls.out / "table1.csv")
@@ -133,24 +106,38 @@ class SyntheticReport(unittest.TestCase):
         self.assertEqual(len(self.table), len(TASKS) * len(METHODS))
         for row in self.table:
             dirs = [self.root / row["task"] / row["method"] / f"seed-{s}" for s in SEEDS]
+            last5 = [synth.last_k_mean(d) for d in dirs]
             finals = [synth.final_return(d) for d in dirs]
             self.assertEqual(int(row["seeds"]), len(SEEDS), row)
             self.assertEqual(row["seed_list"].split(), [str(s) for s in SEEDS])
+            self.assertEqual(row["last_k"], "5")
+            self.assertAlmostEqual(float(row["last5_mean"]), statistics.fmean(last5), delta=1e-9)
+            self.assertAlmostEqual(float(row["last5_std"]), statistics.stdev(last5), delta=1e-9)
+            self.assertEqual([float(x) for x in row["per_seed_last5"].split()], [float(f"{x:.9g}") for x in last5])
+            # Five seeds: the t interval is mean ± t(0.975, 4) s / √5.
+            for prefix, got in (("last5_t_", last5), ("final_t_", finals)):
+                half = T975[4] * statistics.stdev(got) / math.sqrt(len(got))
+                self.assertAlmostEqual(float(row[prefix + "ci95_low"]), statistics.fmean(got) - half, delta=1e-6)
+                self.assertAlmostEqual(float(row[prefix + "ci95_high"]), statistics.fmean(got) + half, delta=1e-6)
             self.assertAlmostEqual(float(row["final_return_mean"]), statistics.fmean(finals), delta=1e-9)
             self.assertAlmostEqual(float(row["final_return_std"]), statistics.stdev(finals), delta=1e-9)
-            middle = sorted(finals)[1:-1]  # 5 seeds: one dropped at each end
-            self.assertAlmostEqual(float(row["final_return_iqm"]), statistics.fmean(middle), delta=1e-9)
-            lo, hi = float(row["ci95_low"]), float(row["ci95_high"])
-            self.assertLessEqual(min(finals), lo)
-            self.assertLess(lo, statistics.fmean(finals))
-            self.assertLess(statistics.fmean(finals), hi)
-            self.assertLessEqual(hi, max(finals))
-            ilo, ihi = independent_bootstrap(finals)
-            spread = max(finals) - min(finals)
+            # Five seeds: the IQM drops one at each end, and the bootstrap is shown.
+            self.assertAlmostEqual(float(row["last5_iqm"]), statistics.fmean(sorted(last5)[1:-1]), delta=1e-9)
+            self.assertAlmostEqual(float(row["final_return_iqm"]), statistics.fmean(sorted(finals)[1:-1]), delta=1e-9)
+            lo, hi = float(row["last5_bootstrap_ci95_low"]), float(row["last5_bootstrap_ci95_high"])
+            self.assertLessEqual(min(last5), lo)
+            self.assertLess(lo, statistics.fmean(last5))
+            self.assertLess(statistics.fmean(last5), hi)
+            self.assertLessEqual(hi, max(last5))
+            ilo, ihi = independent_bootstrap(last5)
+            spread = max(last5) - min(last5)
             self.assertAlmostEqual(lo, ilo, delta=0.03 * spread)
             self.assertAlmostEqual(hi, ihi, delta=0.03 * spread)
             frames = {synth.read_csv(d / "metrics.csv")[-1]["learning_frames"] for d in dirs}
             self.assertEqual(row["learning_frames"], "/".join(sorted(frames)))
+        text = (self.out / "table1.md").read_text()
+        self.assertIn("| 95% t interval of the mean | 95% bootstrap interval (5+ seeds) | IQM (4+ seeds) |", text)
+        self.assertIn("±2.78 standard errors at 5 seeds (4 degrees of freedom)", text)
 
     def test_paper_values_beside_ours(self):
         lines = [l for l in (synth.SOURCE / "scripts/lans_tools/paper_table1.csv").read_text().splitlines()
@@ -226,16 +213,20 @@ class SyntheticReport(unittest.TestCase):
 
     def test_lans_against_gru_sac(self):
         rows = synth.read_csv(self.out / "comparison.csv")
-        self.assertEqual(len(rows), 2 * len(TASKS))
+        self.assertEqual([(r["task"], r["measure"]) for r in rows],
+                         [(t, m) for t in sorted(TASKS) for m in ("last5", "final", "best")])
         for row in rows:
-            task, measure = row["task"], row["measure"]
-            get = synth.final_return if measure == "final" else best_after_untrained
+            task, get = row["task"], measure_of(row["measure"])
             x = [get(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
             y = [get(self.root / task / "gru_sac" / f"seed-{s}") for s in SEEDS]
-            diff = statistics.fmean(x) - statistics.fmean(y)
+            diff, wlo, whi, df = synth.welch(x, y)
             self.assertAlmostEqual(float(row["difference"]), diff, delta=1e-9)
+            self.assertAlmostEqual(float(row["welch_df"]), df, delta=1e-9 * df)
+            self.assertAlmostEqual(float(row["welch_ci95_low"]), wlo, delta=1e-6 * (whi - wlo))
+            self.assertAlmostEqual(float(row["welch_ci95_high"]), whi, delta=1e-6 * (whi - wlo))
+            self.assertAlmostEqual(float(row["welch_half_width"]), (whi - wlo) / 2, delta=1e-6 * (whi - wlo))
             self.assertAlmostEqual(float(row["p_improvement"]), pairs_probability(x, y), delta=1e-12)
-            lo, hi = float(row["difference_ci95_low"]), float(row["difference_ci95_high"])
+            lo, hi = float(row["bootstrap_ci95_low"]), float(row["bootstrap_ci95_high"])
             self.assertLess(lo, diff)
             self.assertLess(diff, hi)
             ilo, ihi = independent_difference_ci(x, y)
@@ -249,29 +240,40 @@ class SyntheticReport(unittest.TestCase):
             self.assertTrue(0 <= plo <= phi <= 1)
             self.assertAlmostEqual(float(row["permutation_p"]), mask_permutation_p(x, y), delta=1e-12)
             self.assertAlmostEqual(float(row["permutation_p_floor"]), 2 / math.comb(10, 5), delta=1e-15)
+            self.assertAlmostEqual(float(row["spread_permutation_p"]), spread_mask_p(x, y), delta=1e-12)
         text = (self.out / "table1.md").read_text()
         self.assertIn("## LANS vs GRU+SAC", text)
         self.assertIn("| Async-Hopper | best | 5 / 5 |", text)
+        self.assertIn("| Async-Hopper | last-5 mean | 5 / 5 |", text)
+        self.assertIn("| Async-Hopper | last snapshot | 5 / 5 |", text)
 
     def test_against_the_papers_ordering(self):
         with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
             paper = {(r["task"], r["method"]): float(r["mean"])
                      for r in csv.DictReader(line for line in f if not line.startswith("#"))}
-        comparison = {r["task"]: r for r in synth.read_csv(self.out / "comparison.csv") if r["measure"] == "final"}
+        comparison = {(r["task"], r["measure"]): r for r in synth.read_csv(self.out / "comparison.csv")}
         rows = synth.read_csv(self.out / "agreement.csv")
         self.assertEqual([r["task"] for r in rows], sorted(TASKS))
         for row in rows:
             task = row["task"]
             theirs = paper[(task, "lans")] - paper[(task, "gru_sac")]
             self.assertAlmostEqual(float(row["paper_difference"]), theirs, delta=1e-9)
-            ours = comparison[task]
-            self.assertEqual(row["difference"], ours["difference"])
-            self.assertEqual((row["permutation_p"], row["permutation_p_floor"]),
-                             (ours["permutation_p"], ours["permutation_p_floor"]))
-            lo, hi = float(ours["difference_ci95_low"]), float(ours["difference_ci95_high"])
-            self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side: the interval decides
-            same = (float(ours["difference"]) > 0) == (theirs > 0)
+            self.assertEqual(row["measure"], "last5")
+            ours, snap = comparison[(task, "last5")], comparison[(task, "final")]
+            for key in ("difference", "welch_ci95_low", "welch_ci95_high", "bootstrap_ci95_low", "permutation_p",
+                        "permutation_p_floor", "welch_half_width"):
+                self.assertEqual(row[key], ours[key], key)
+            self.assertEqual((row["final_difference"], row["final_welch_ci95_low"]),
+                             (snap["difference"], snap["welch_ci95_low"]))
+            # The verdict reads the last-5 mean's Welch interval, recomputed here.
+            x = [synth.last_k_mean(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [synth.last_k_mean(self.root / task / "gru_sac" / f"seed-{s}") for s in SEEDS]
+            diff, lo, hi, _ = synth.welch(x, y)
+            self.assertEqual(row["decided"], str(lo > 0 or hi < 0))
+            same = (diff > 0) == (theirs > 0)
             self.assertEqual(row["sign"], "same" if same else "opposite")
+            self.assertTrue(row["verdict"].startswith("agrees on the sign; " if same else "the opposite sign; "), row)
+            self.assertIn("leaves out 0" if lo > 0 or hi < 0 else "do not separate them", row["verdict"])
             self.assertEqual(row["not_learned"], "")  # every synthetic run rises above its first evaluation
         text = (self.out / "table1.md").read_text()
         self.assertIn("## Against the paper's ordering", text)
@@ -286,17 +288,23 @@ class SyntheticReport(unittest.TestCase):
         self.assertEqual([(r["task"], r["method"]) for r in rows], [(t, "dae") for t in sorted(TASKS)])
         for row in rows:
             task = row["task"]
-            x = [synth.final_return(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
-            y = [synth.final_return(self.root / task / "dae" / f"seed-{s}") for s in SEEDS]
-            diff = statistics.fmean(x) - statistics.fmean(y)
+            x = [synth.last_k_mean(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [synth.last_k_mean(self.root / task / "dae" / f"seed-{s}") for s in SEEDS]
+            diff, wlo, whi, _ = synth.welch(x, y)
             self.assertAlmostEqual(float(row["difference"]), diff, delta=1e-9)
+            self.assertAlmostEqual(float(row["welch_ci95_low"]), wlo, delta=1e-6 * (whi - wlo))
+            self.assertAlmostEqual(float(row["welch_ci95_high"]), whi, delta=1e-6 * (whi - wlo))
             self.assertAlmostEqual(float(row["p_improvement"]), pairs_probability(x, y), delta=1e-12)
             self.assertAlmostEqual(float(row["permutation_p"]), mask_permutation_p(x, y), delta=1e-12)
-            lo, hi = float(row["difference_ci95_low"]), float(row["difference_ci95_high"])
+            lo, hi = float(row["bootstrap_ci95_low"]), float(row["bootstrap_ci95_high"])
             ilo, ihi = independent_difference_ci(x, y)
             self.assertAlmostEqual(lo, ilo, delta=0.04 * (ihi - ilo))  # as for LANS vs GRU+SAC
             self.assertAlmostEqual(hi, ihi, delta=0.04 * (ihi - ilo))
-            self.assertEqual(row["decided"], str(lo > 0 or hi < 0))  # five seeds a side
+            self.assertEqual(row["decided"], str(wlo > 0 or whi < 0))  # the Welch interval decides
+            fx = [synth.final_return(self.root / task / "lans" / f"seed-{s}") for s in SEEDS]
+            fy = [synth.final_return(self.root / task / "dae" / f"seed-{s}") for s in SEEDS]
+            self.assertAlmostEqual(float(row["final_difference"]), statistics.fmean(fx) - statistics.fmean(fy),
+                                   delta=1e-9)
             left = {m: sum(left_untrained(self.root / task / m / f"seed-{s}") for s in SEEDS)
                     for m in ("dae", "gru_sac")}
             self.assertEqual((int(row["other_left_untrained"]), int(row["gru_sac_left_untrained"])),
@@ -325,7 +333,7 @@ class SyntheticReport(unittest.TestCase):
         for nu in (5, 15, 22.5, 30):
             for p in (0.95, 0.975, 1 - 0.05 / 12):
                 q = rundir.t_quantile(p, nu)
-                self.assertAlmostEqual(t_cdf(q, nu), p, delta=2e-4 if nu >= 15 else 1e-3)
+                self.assertAlmostEqual(t_cdf(q, nu), p, delta=1e-9)
 
         def run(evals, episodes="16"):
             rows = [{"eval_return_mean": m, "eval_return_std": s} for m, s in evals]
@@ -362,73 +370,78 @@ class SyntheticReport(unittest.TestCase):
 
     def test_regulariser_verdicts(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
-        from lans_tools import paper, report
+        from lans_tools import paper, verdicts
 
         self.assertFalse(paper.matchable("async-reacher", 0.0))
         self.assertFalse(paper.matchable("async-reacher", 1.1))
         self.assertTrue(paper.matchable("async-reacher", -6.7))
         self.assertTrue(paper.matchable("async-hopper", 200.0))
-        # (difference, interval, seeds a side, claim, X's runs that left, GRU+SAC's) -> (decided, verdict)
-        cases = [((4.0, 1.0, 7.0, 3, 3, 1, 2, 3), True,
-                  "agrees on the sign; our interval leaves out 0; DAE left the untrained return in 2 of 3 runs"),
-                 ((-4.0, -7.0, -1.0, 3, 3, 1, 3, 3), True,
-                  "the opposite sign; our interval leaves out 0; DAE left the untrained return in 3 of 3 runs"),
-                 ((4.0, -1.0, 7.0, 3, 3, 1, 0, 2), False,
-                  "agrees on the sign; our interval includes 0; DAE never left the untrained return"),
+        nan = math.nan
+        point = "the Welch interval leaves out 0: the sign these seeds point to"
+        apart = "the seeds do not separate them (the Welch interval includes 0)"
+        # (difference, Welch interval, X's seeds, claim, X's runs that left, GRU+SAC's) -> (decided, verdict)
+        cases = [((4.0, 1.0, 7.0, 3, 1, 2, 3), True, f"agrees on the sign; {point}; DAE left the untrained return in 2 of 3 runs"),
+                 ((-4.0, -7.0, -1.0, 3, 1, 3, 3), True,
+                  f"the opposite sign; {point}; DAE left the untrained return in 3 of 3 runs"),
+                 ((4.0, -1.0, 7.0, 3, 1, 0, 2), False, f"agrees on the sign; {apart}; DAE never left the untrained return"),
                  # Neither X nor GRU+SAC left it: at this budget that may be the budget's doing.
-                 ((4.0, 1.0, 7.0, 3, 3, 1, 0, 0), True,
-                  "agrees on the sign; our interval leaves out 0; DAE never left the untrained return, nor did "
-                  "GRU+SAC"),
-                 ((4.0, 1.0, 7.0, 3, 3, 1, 0, None), True,
-                  "agrees on the sign; our interval leaves out 0; DAE never left the untrained return"),
-                 ((4.0, 1.0, 7.0, 3, 2, 1, 1, 3), False,
-                  "agrees on the sign; too few seeds to tell (fewer than 3 a side); DAE left the untrained return "
-                  "in 1 of 2 runs"),
-                 ((-4.0, -7.0, -1.0, 3, 3, 0, 3, 3), True,
-                  "the paper has a tie; our interval leaves out 0, favouring DAE; DAE left the untrained return in "
-                  "3 of 3 runs")]
-        for (diff, lo, hi, n, m, claim, left, gru_left), decided, verdict in cases:
-            got = report.regulariser_verdict(diff, lo, hi, n, m, claim, "dae", left, gru_left)
-            self.assertEqual(got, (decided, verdict), (diff, lo, hi, n, m, claim, left, gru_left))
-        self.assertIn("GAUSSNOISE never left", report.regulariser_verdict(1.0, 0.5, 2.0, 3, 3, 1, "gauss", 0)[1])
+                 ((4.0, 1.0, 7.0, 3, 1, 0, 0), True,
+                  f"agrees on the sign; {point}; DAE never left the untrained return, nor did GRU+SAC"),
+                 ((4.0, 1.0, 7.0, 3, 1, 0, None), True, f"agrees on the sign; {point}; DAE never left the untrained return"),
+                 # Two seeds: the Welch interval exists (one degree of freedom or more) and is read.
+                 ((4.0, 1.0, 7.0, 2, 1, 1, 3), True, f"agrees on the sign; {point}; DAE left the untrained return in 1 of 2 runs"),
+                 # One seed on a side: no interval, nothing decided.
+                 ((4.0, nan, nan, 1, 1, 1, 3), False,
+                  "agrees on the sign; too few seeds for a Welch interval (it needs two a side); DAE left the "
+                  "untrained return in 1 of 1 runs"),
+                 ((-4.0, -7.0, -1.0, 3, 0, 3, 3), True,
+                  "the paper has a tie; the Welch interval leaves out 0: these seeds put DAE ahead; DAE left the "
+                  "untrained return in 3 of 3 runs")]
+        for (diff, lo, hi, m, claim, left, gru_left), decided, verdict in cases:
+            got = verdicts.regulariser_verdict(diff, lo, hi, m, claim, "dae", left, gru_left)
+            self.assertEqual(got, (decided, verdict), (diff, lo, hi, m, claim, left, gru_left))
+        self.assertIn("GAUSSNOISE never left", verdicts.regulariser_verdict(1.0, 0.5, 2.0, 3, 1, "gauss", 0)[1])
 
-    def test_agreement_needs_seeds_and_an_interval_without_zero(self):
+    def test_agreement_reads_the_welch_interval(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
-        from lans_tools import report
+        from lans_tools import tables
 
         ref = {("a", "lans"): (10.0, 1.0), ("a", "gru_sac"): (5.0, 1.0),
                ("t", "lans"): (3.0, 1.0), ("t", "gru_sac"): (3.0, 1.0)}
 
-        def row(task, n, diff, lo, hi, measure="final"):
+        def row(task, n, diff, lo, hi, measure="last5", boot=(-100.0, 100.0)):
             return {"task": task, "measure": measure, "lans_seeds": n, "gru_sac_seeds": n, "difference": diff,
-                    "difference_ci95_low": lo, "difference_ci95_high": hi}
+                    "welch_ci95_low": lo, "welch_ci95_high": hi, "bootstrap_ci95_low": boot[0],
+                    "bootstrap_ci95_high": boot[1]}
 
-        cases = [(row("a", 3, 4.0, 1.0, 7.0), "same", True, "agrees on the sign; our interval leaves out 0"),
-                 (row("a", 3, -4.0, -7.0, -1.0), "opposite", True, "the opposite sign; our interval leaves out 0"),
-                 (row("a", 3, 2.0, -1.0, 5.0), "same", False, "agrees on the sign; our interval includes 0"),
-                 (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, "the opposite sign; our interval includes 0"),
-                 # One seed a side: the bootstrap interval is the point itself, which decides nothing.
-                 (row("a", 1, -4.0, -4.0, -4.0), "opposite", False,
-                  "the opposite sign; too few seeds to tell (fewer than 3 a side)"),
-                 # Two a side: the interval is the range of the seeds' differences; it leaves out 0
-                 # whenever both seeds of one method beat both of the other's, which is no evidence.
-                 (row("a", 2, 4.0, 1.0, 7.0), "same", False,
-                  "agrees on the sign; too few seeds to tell (fewer than 3 a side)"),
-                 (dict(row("a", 3, 4.0, 1.0, 7.0), gru_sac_seeds=2), "same", False,
-                  "agrees on the sign; too few seeds to tell (fewer than 3 a side)"),
+        nan = math.nan
+        point = "the Welch interval leaves out 0: the sign these seeds point to"
+        apart = "the seeds do not separate them (the Welch interval includes 0)"
+        cases = [(row("a", 3, 4.0, 1.0, 7.0), "same", True, f"agrees on the sign; {point}"),
+                 (row("a", 3, -4.0, -7.0, -1.0), "opposite", True, f"the opposite sign; {point}"),
+                 (row("a", 3, 2.0, -1.0, 5.0), "same", False, f"agrees on the sign; {apart}"),
+                 (row("a", 3, -2.0, -5.0, 1.0), "opposite", False, f"the opposite sign; {apart}"),
+                 # A bootstrap interval that leaves out 0 decides nothing: the Welch interval is read.
+                 (row("a", 3, 2.0, -1.0, 5.0, boot=(0.5, 3.5)), "same", False, f"agrees on the sign; {apart}"),
+                 (row("a", 3, 2.0, 0.5, 5.0, boot=(-1.0, 3.5)), "same", True, f"agrees on the sign; {point}"),
+                 # One seed a side: no Welch interval.
+                 (row("a", 1, -4.0, nan, nan), "opposite", False,
+                  "the opposite sign; too few seeds for a Welch interval (it needs two a side)"),
                  (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True,
-                  "the paper has a tie; our interval leaves out 0, favouring LANS"),
-                 (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, "the paper has a tie; our interval includes 0"),
+                  "the paper has a tie; the Welch interval leaves out 0: these seeds put LANS ahead"),
+                 (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, f"the paper has a tie; {apart}"),
                  (row("t", 3, -4.0, -7.0, -1.0), "paper_tie", True,
-                  "the paper has a tie; our interval leaves out 0, favouring GRU+SAC"),
-                 (row("t", 2, 4.0, 1.0, 7.0), "paper_tie", False,
-                  "the paper has a tie; too few seeds to tell (fewer than 3 a side)")]
+                  "the paper has a tie; the Welch interval leaves out 0: these seeds put GRU+SAC ahead")]
         for given, sign, decided, verdict in cases:
-            (got,) = report.agreement_rows([given, dict(given, measure="best")], ref)
+            snapshot = dict(given, measure="final", difference=-9.0, welch_ci95_low=-10.0, welch_ci95_high=-8.0)
+            (got,) = tables.agreement_rows([given, snapshot, dict(given, measure="best")], ref)
             self.assertEqual((got["sign"], got["decided"], got["verdict"]), (sign, decided, verdict), given)
             self.assertEqual(got["paper_difference"], ref[(given["task"], "lans")][0] - ref[(given["task"], "gru_sac")][0])
-        # A task the paper's table does not have gets no row.
-        self.assertEqual(report.agreement_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
+            # The last snapshot is shown beside, never read.
+            self.assertEqual((got["final_difference"], got["final_welch_ci95_high"]), (-9.0, -8.0))
+        # A task the paper's table does not have gets no row, nor one without a last-5 row.
+        self.assertEqual(tables.agreement_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
+        self.assertEqual(tables.agreement_rows([row("a", 3, 1.0, 0.5, 1.5, measure="final")], ref), [])
         # A method that never left the untrained return is named; the sign and the decision stay.
         decided = row("a", 3, -4.0, -7.0, -1.0)
         for stuck, not_learned, suffix in (({"a": ["gru_sac"]}, "gru_sac", "; GRU+SAC never left the untrained return"),
@@ -436,10 +449,15 @@ class SyntheticReport(unittest.TestCase):
                                            ({"a": ["gru_sac", "lans"]}, "lans gru_sac",
                                             "; neither method left the untrained return"),
                                            ({"t": ["lans"]}, "", ""), ({}, "", "")):
-            (got,) = report.agreement_rows([decided], ref, stuck)
+            (got,) = tables.agreement_rows([decided], ref, stuck)
             self.assertEqual(got["not_learned"], not_learned, stuck)
-            self.assertEqual(got["verdict"], "the opposite sign; our interval leaves out 0" + suffix, stuck)
+            self.assertEqual(got["verdict"], f"the opposite sign; {point}" + suffix, stuck)
             self.assertEqual((got["sign"], got["decided"]), ("opposite", True))
+        # The counts the notes give: with the paper's sign, and Welch intervals that leave out 0.
+        rows = [tables.agreement_rows([r], ref)[0] for r, *_ in cases]
+        s = tables.summary(rows)
+        self.assertEqual((s["comparisons"], s["paper_signed"], s["same_sign"], s["decided"], s["decided_same"],
+                          s["decided_opposite"]), (10, 7, 4, 5, 2, 1))
 
     def test_exact_permutation_test(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
@@ -522,51 +540,69 @@ class SyntheticReport(unittest.TestCase):
 
     def test_spread_against_the_paper(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
-        from lans_tools import report
+        from lans_tools import tables
 
         # The synthetic report: five seeds a side, every paper task.
-        comparison = {r["task"]: r for r in synth.read_csv(self.out / "comparison.csv") if r["measure"] == "final"}
+        comparison = {(r["task"], r["measure"]): r for r in synth.read_csv(self.out / "comparison.csv")}
         rows = synth.read_csv(self.out / "spread.csv")
         self.assertEqual([r["task"] for r in rows], sorted(TASKS))
         for row in rows:
-            x = [synth.final_return(self.root / row["task"] / "lans" / f"seed-{s}") for s in SEEDS]
-            y = [synth.final_return(self.root / row["task"] / "gru_sac" / f"seed-{s}") for s in SEEDS]
+            x = [synth.last_k_mean(self.root / row["task"] / "lans" / f"seed-{s}") for s in SEEDS]
+            y = [synth.last_k_mean(self.root / row["task"] / "gru_sac" / f"seed-{s}") for s in SEEDS]
             ratio = statistics.stdev(x) / statistics.stdev(y)
             self.assertAlmostEqual(float(row["std_ratio"]), ratio, delta=1e-9 * ratio)
             self.assertAlmostEqual(float(row["std_ratio_ci95_low"]), ratio / math.sqrt(9.6045), delta=1e-4 * ratio)
             self.assertAlmostEqual(float(row["std_ratio_ci95_high"]), ratio * math.sqrt(9.6045), delta=1e-4 * ratio)
-            self.assertEqual(row["std_ratio"], comparison[row["task"]]["std_ratio"])
+            self.assertAlmostEqual(float(row["spread_permutation_p"]), spread_mask_p(x, y), delta=1e-12)
+            self.assertEqual(row["std_ratio"], comparison[(row["task"], "last5")]["std_ratio"])
+            self.assertEqual(row["final_std_ratio"], comparison[(row["task"], "final")]["std_ratio"])
+            self.assertEqual(row["best_std_ratio"], comparison[(row["task"], "best")]["std_ratio"])
             self.assertEqual(row["ours_smaller"], "lans" if ratio < 1 else "gru_sac")
+            normal = ratio / math.sqrt(9.6045) > 1 or ratio * math.sqrt(9.6045) < 1
+            self.assertEqual(row["decided_if_normal"], str(normal))
+            self.assertEqual(row["decided"], str(normal and spread_mask_p(x, y) <= 0.05))
         self.assertIn("## Spread over seeds, against the paper's", (self.out / "table1.md").read_text())
 
         ref = {("a", "lans"): (10.0, 1.0), ("a", "gru_sac"): (5.0, 2.0),
                ("t", "lans"): (3.0, 1.0), ("t", "gru_sac"): (3.0, 1.0)}
 
-        def row(task, n, ratio, lo, hi, m=None):
-            return {"task": task, "measure": "final", "lans_seeds": n, "gru_sac_seeds": n if m is None else m,
+        def row(task, n, ratio, lo, hi, p, m=None):
+            return {"task": task, "measure": "last5", "lans_seeds": n, "gru_sac_seeds": n if m is None else m,
                     "lans_std": ratio, "gru_sac_std": 1.0, "std_ratio": ratio, "std_ratio_ci95_low": lo,
-                    "std_ratio_ci95_high": hi}
+                    "std_ratio_ci95_high": hi, "spread_permutation_p": p}
 
         nan = math.nan
-        cases = [(row("a", 3, 0.1, 0.02, 0.6), "lans", True, "agrees on the direction; our interval leaves out 1"),
-                 (row("a", 3, 8.0, 1.3, 50.0), "gru_sac", True, "the opposite direction; our interval leaves out 1"),
-                 (row("a", 3, 0.5, 0.08, 3.1), "lans", False, "agrees on the direction; our interval includes 1"),
-                 (row("a", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the opposite direction; our interval includes 1"),
-                 (row("a", 2, 0.01, 0.0, 0.2), "lans", False,
-                  "agrees on the direction; too few seeds to tell (fewer than 3 a side)"),
-                 (row("a", 3, nan, nan, nan, m=1), "", False, "a spread needs two seeds a side (and GRU+SAC's not 0)"),
-                 (row("t", 3, 0.1, 0.02, 0.6), "lans", True,
-                  "the paper has a tie; our interval leaves out 1, LANS spreading less"),
-                 (row("t", 3, 2.0, 0.3, 12.0), "gru_sac", False, "the paper has a tie; our interval includes 1"),
-                 (row("t", 3, 8.0, 1.3, 50.0), "gru_sac", True,
-                  "the paper has a tie; our interval leaves out 1, GRU+SAC spreading less"),
-                 (row("t", 2, 8.0, 1.3, 50.0), "gru_sac", False,
-                  "the paper has a tie; too few seeds to tell (fewer than 3 a side)")]
+        free = "the permutation test, which does not assume normal returns, gives"
+        cases = [(row("a", 3, 0.1, 0.02, 0.6, 0.1), "lans", (True, False),
+                  f"agrees on the direction; the F interval leaves out 1 only if returns are normal; {free} p = 0.1, "
+                  "the smallest 3 seeds a side allow: not settled"),
+                 (row("a", 3, 8.0, 1.3, 50.0, 0.3), "gru_sac", (True, False),
+                  f"the opposite direction; the F interval leaves out 1 only if returns are normal; {free} p = 0.3: "
+                  "not settled"),
+                 (row("a", 3, 0.5, 0.08, 3.1, 0.4), "lans", (False, False),
+                  f"agrees on the direction; not settled: the F interval includes 1 even for normal returns ({free} "
+                  "p = 0.4)"),
+                 # Both checks leave out "no difference" (possible from five seeds a side on): settled.
+                 (row("a", 5, 0.1, 0.03, 0.3, 0.0079), "lans", (True, True),
+                  f"agrees on the direction; settled: the F interval leaves out 1 and {free} p = 0.0079, the "
+                  "smallest 5 seeds a side allow"),
+                 (row("a", 4, 8.0, 2.0, 30.0, 0.03, m=5), "gru_sac", (True, True),
+                  f"the opposite direction; settled: the F interval leaves out 1 and {free} p = 0.03"),
+                 (row("a", 3, nan, nan, nan, nan, m=1), "", (False, False),
+                  "a spread needs two seeds a side (and GRU+SAC's not 0)"),
+                 (row("t", 3, 0.1, 0.02, 0.6, 0.1), "lans", (True, False),
+                  f"the paper has a tie; LANS spreads less here; the F interval leaves out 1 only if returns are "
+                  f"normal; {free} p = 0.1, the smallest 3 seeds a side allow: not settled"),
+                 (row("t", 3, 2.0, 0.3, 12.0, 0.5), "gru_sac", (False, False),
+                  f"the paper has a tie; GRU+SAC spreads less here; not settled: the F interval includes 1 even for "
+                  f"normal returns ({free} p = 0.5)")]
         for given, ours, decided, verdict in cases:
-            (got,) = report.spread_rows([given, dict(given, measure="best")], ref)
-            self.assertEqual((got["ours_smaller"], got["decided"], got["verdict"]), (ours, decided, verdict), given)
+            (got,) = tables.spread_rows([given, dict(given, measure="best", std_ratio=9.0)], ref)
+            self.assertEqual((got["ours_smaller"], (got["decided_if_normal"], got["decided"]), got["verdict"]),
+                             (ours, decided, verdict), given)
             self.assertEqual(got["paper_smaller"], "lans" if given["task"] == "a" else "tie")
-        self.assertEqual(report.spread_rows([row("point-mass", 3, 1.0, 0.5, 1.5)], ref), [])
+            self.assertEqual(got["best_std_ratio"], 9.0)
+        self.assertEqual(tables.spread_rows([row("point-mass", 3, 1.0, 0.5, 1.5, 0.5)], ref), [])
 
     def test_overview_normalised_per_task(self):
         with open(synth.SOURCE / "scripts/lans_tools/paper_table1.csv", newline="") as f:
@@ -589,7 +625,7 @@ class SyntheticReport(unittest.TestCase):
                 continue
             defined += 1
             for r in mine:
-                want = (synth.final_return(self.root / task / r["method"] / f"seed-{r['seed']}") - untrained) / span
+                want = (synth.last_k_mean(self.root / task / r["method"] / f"seed-{r['seed']}") - untrained) / span
                 self.assertAlmostEqual(float(r["normalised"]), want, delta=1e-9)
         self.assertGreaterEqual(defined, 1)  # the synthetic data must exercise the normalisation
         h, w, colours, flat = synth.png_stats(self.out / "overview.png")
@@ -610,10 +646,11 @@ class SyntheticReport(unittest.TestCase):
         root = tmp / "overview"
 
         def run_with(task, method, seed, untrained, final):
+            # Every evaluation after the untrained one at `final`: so is the last-5 mean.
             d = root / task / method / f"seed-{seed}"
             synth.write_run(d, env=task, method=method, seed=seed, rng_seed=seed)
             lines = (d / "metrics.csv").read_text().splitlines()
-            for i, ret in ((1, untrained), (len(lines) - 1, final)):
+            for i, ret in [(1, untrained)] + [(k, final) for k in range(2, len(lines))]:
                 cells = lines[i].split(",")
                 cells[4] = repr(ret)
                 lines[i] = ",".join(cells)
@@ -652,6 +689,8 @@ class SyntheticReport(unittest.TestCase):
         for row in self.table:
             finals = [synth.final_return(self.root / row["task"] / row["method"] / f"seed-{s}") for s in SEEDS]
             self.assertEqual([float(x) for x in row["per_seed"].split()], finals)
+            last5 = [synth.last_k_mean(self.root / row["task"] / row["method"] / f"seed-{s}") for s in SEEDS]
+            self.assertEqual([float(x) for x in row["per_seed_last5"].split()], [float(f"{x:.9g}") for x in last5])
             self.assertEqual(row["setting"], "c = 0.5" if row["method"] == "lans" else "")
 
     def test_stuck_method_flagged_in_fig3(self):
@@ -716,6 +755,223 @@ class SyntheticReport(unittest.TestCase):
         self.assertIn("async-ant/gru_sac/seed-1: no robustness.csv", md)
         row = synth.read_csv(tmp / "few-out/table1.csv")[0]
         self.assertTrue(math.isnan(float(row["final_return_std"])))  # one seed: no std
+
+    def test_student_t_exact(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import rundir, stats
+
+        # Two-sided 95% at one, two and four degrees of freedom (closed forms), and the values the
+        # Cornish-Fisher series got wrong by 1.41, 0.032 and 0.00086.
+        for nu, want in T975.items():
+            self.assertAlmostEqual(rundir.t_quantile(0.975, nu), want, delta=1e-8, msg=nu)
+            self.assertAlmostEqual(rundir.t_quantile(0.025, nu), -want, delta=1e-8, msg=nu)
+        # Any other (Welch's non-integer) degrees of freedom: against Simpson's rule and bisection.
+        for nu in (1.3, 2.5, 3.0, 4.0755, 7.7, 15.3):
+            for p in (0.9, 0.975, 1 - 0.05 / 12):
+                self.assertAlmostEqual(rundir.t_quantile(p, nu), synth.t_quantile(p, nu), delta=1e-7, msg=(p, nu))
+                self.assertAlmostEqual(rundir.t_cdf(synth.t_quantile(p, nu), nu), p, delta=1e-9, msg=(p, nu))
+        try:
+            from scipy import stats as scipy_stats
+        except ImportError:
+            scipy_stats = None
+        if scipy_stats is not None:  # a cross-check where Debian's python3-scipy is installed
+            for nu in (1, 1.5, 2, 3, 4, 6.2, 30):
+                self.assertAlmostEqual(rundir.t_quantile(0.975, nu), float(scipy_stats.t.ppf(0.975, nu)), delta=1e-7)
+            self.assertAlmostEqual(stats.f_quantile(0.975, 2, 4), float(scipy_stats.f.ppf(0.975, 2, 4)), delta=1e-7)
+        with self.assertRaises(ValueError):
+            rundir.t_quantile(1.0, 3)
+
+    def test_t_interval_of_the_mean(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import stats
+
+        # 1, 2, 3: mean 2, s = 1, two degrees of freedom: 2 ± 4.302653 / √3.
+        lo, hi = stats.t_interval([1.0, 2.0, 3.0])
+        self.assertAlmostEqual(lo, 2 - T975[2] / math.sqrt(3), delta=1e-8)
+        self.assertAlmostEqual(hi, 2 + T975[2] / math.sqrt(3), delta=1e-8)
+        # 0, 2: mean 1, s = √2, one degree of freedom: 1 ± 12.706205 (valid but wide).
+        lo, hi = stats.t_interval([0.0, 2.0])
+        self.assertAlmostEqual(lo, 1 - T975[1], delta=1e-8)
+        self.assertAlmostEqual(hi, 1 + T975[1], delta=1e-8)
+        # 1..5: mean 3, s = √2.5, four degrees of freedom.
+        lo, hi = stats.t_interval([1.0, 2.0, 3.0, 4.0, 5.0])
+        self.assertAlmostEqual(hi - 3, T975[4] * math.sqrt(2.5 / 5), delta=1e-8)
+        self.assertAlmostEqual(3 - lo, hi - 3, delta=1e-12)
+        self.assertTrue(all(math.isnan(v) for v in stats.t_interval([4.0])))
+        # At three seeds the bootstrap interval is the seeds' range; the t interval is far wider.
+        xs = [10.0, 11.0, 30.0]
+        self.assertEqual(stats.bootstrap_ci(xs), (10.0, 30.0))
+        lo, hi = stats.t_interval(xs)
+        self.assertAlmostEqual(hi - 17.0, T975[2] * statistics.stdev(xs) / math.sqrt(3), delta=1e-8)
+        self.assertLess(lo, 10.0 - 20)
+        self.assertGreater(hi, 30.0 + 10)
+
+    def test_welch_by_hand(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import stats
+
+        # 1, 2, 3 (s² = 1) against 2, 4, 6, 8 (s² = 20/3): SE² = 1/3 + 5/3 = 2, and
+        # ν = 2² / ((1/3)² / 2 + (5/3)² / 3) = 4 / (1/18 + 25/27) = 216/53 = 4.0755.
+        w = stats.welch([1.0, 2.0, 3.0], [2.0, 4.0, 6.0, 8.0])
+        self.assertAlmostEqual(w["df"], 216 / 53, delta=1e-12)
+        self.assertEqual(w["difference"], -3.0)
+        half = synth.t_quantile(0.975, 216 / 53) * math.sqrt(2.0)
+        self.assertAlmostEqual(w["half_width"], half, delta=1e-7)
+        self.assertAlmostEqual(w["low"], -3.0 - half, delta=1e-7)
+        self.assertAlmostEqual(w["high"], -3.0 + half, delta=1e-7)
+        self.assertLess(w["low"], 0)
+        self.assertGreater(w["high"], 0)  # a difference of 3 is not resolved at these spreads
+        # Equal sizes and spreads: ν = 2 (n − 1), the pooled t interval.
+        w = stats.welch([0.0, 1.0, 2.0], [10.0, 11.0, 12.0])
+        self.assertAlmostEqual(w["df"], 4.0, delta=1e-12)
+        self.assertAlmostEqual(w["half_width"], T975[4] * math.sqrt(2 / 3), delta=1e-8)
+        # One spread 0: ν is the other side's n − 1.
+        w = stats.welch([5.0, 5.0, 5.0], [1.0, 2.0, 3.0])
+        self.assertAlmostEqual(w["df"], 2.0, delta=1e-12)
+        # No interval below two values a side; no spread at all: the point itself.
+        self.assertTrue(math.isnan(stats.welch([1.0], [2.0, 3.0])["low"]))
+        w = stats.welch([1.0, 1.0], [2.0, 2.0])
+        self.assertEqual((w["low"], w["high"], w["half_width"]), (-1.0, -1.0, 0.0))
+
+    def test_last_k_mean(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import rundir
+
+        def rows(*returns):
+            return [{"eval_return_mean": r} for r in returns]
+
+        # The untrained evaluation (first) never counts; the last five after it do.
+        self.assertEqual(rundir.last_k_mean(rows(1000.0, 1, 2, 3, 4, 5, 6, 7)), 5.0)
+        self.assertEqual(rundir.last_evaluations(rows(1000.0, 1, 2, 3, 4, 5, 6, 7)), rows(3, 4, 5, 6, 7))
+        # Fewer than five after it: all of them.
+        self.assertEqual(rundir.last_k_mean(rows(1000.0, 2, 4)), 3.0)
+        self.assertEqual(rundir.last_k_mean(rows(1000.0, 1, 2, 3), k=2), 2.5)
+        self.assertTrue(math.isnan(rundir.last_k_mean(rows(1000.0))))
+
+    def test_spread_permutation_by_hand(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import stats
+
+        # 1, 2, 3 and 10, 12, 14: deviations −1, 0, 1 and −2, 0, 2, squares 1, 0, 1 | 4, 0, 4 (total 10).
+        # A split is as extreme as the observed 2 against 8 when its first three squares sum to 2 or less
+        # or 8 or more: the four triples drawn from the two 1s and two 0s, and their four complements.
+        self.assertAlmostEqual(stats.spread_permutation_p([1.0, 2.0, 3.0], [10.0, 12.0, 14.0]), 8 / 20, delta=1e-15)
+        # A difference of means alone is no difference of spreads.
+        self.assertEqual(stats.spread_permutation_p([1.0, 2.0, 3.0], [101.0, 102.0, 103.0]), 1.0)
+        # 1, 2, 3 against 0, 20, 22 (squares 196, 36, 64): only the observed split and its mirror are as
+        # extreme, the floor of three a side.
+        self.assertAlmostEqual(stats.spread_permutation_p([1.0, 2.0, 3.0], [0.0, 20.0, 22.0]), 0.1, delta=1e-15)
+        self.assertAlmostEqual(stats.spread_permutation_p([0.0, 20.0, 22.0], [1.0, 2.0, 3.0]), 0.1, delta=1e-15)
+        # Two against three: 0, 2 (squares 1, 1; S² = 2) against 0, 3, 6 (9, 0, 9; S² = 9). A pair of squares
+        # summing to s gives the ratio 2s / (20 − s), as extreme as 2/9 for s ≤ 2 or s ≥ 13.85: the pairs
+        # {1, 1}, {1, 0}, {1, 0}, {9, 9}, 4 of 10.
+        self.assertAlmostEqual(stats.spread_permutation_p([0.0, 2.0], [0.0, 3.0, 6.0]), 0.4, delta=1e-15)
+        # Against the bit-mask walk on returns of the grid's size.
+        rng = random.Random(5)
+        for n, m in ((3, 3), (2, 3), (4, 3), (5, 5)):
+            for _ in range(4):
+                xs = [round(rng.uniform(-300, 1000), 1) for _ in range(n)]
+                ys = [round(rng.uniform(-300, 1000), 1) for _ in range(m)]
+                self.assertAlmostEqual(stats.spread_permutation_p(xs, ys), spread_mask_p(xs, ys), delta=1e-12)
+        # Undefined below two values a side or with no spread at all.
+        for bad in (([1.0], [1.0, 2.0]), ([1.0, 1.0], [3.0, 3.0]), ([1.0, 2.0], [3.0, 3.0])):
+            self.assertTrue(math.isnan(stats.spread_permutation_p(*bad)), bad)
+
+    def test_iqm_and_bootstrap_need_seeds(self):
+        # Three seeds: no IQM and no bootstrap column (the notes say why, once); Table 1's header is the
+        # one the README's quick start shows.
+        tmp = pathlib.Path(self.tmp.name)
+        root = tmp / "three"
+        for method in ("lans", "gru_sac"):
+            for seed in (1, 2, 3):
+                synth.write_run(root / "async-hopper" / method / f"seed-{seed}", env="async-hopper", method=method,
+                                seed=seed, rollouts=ROLLOUTS, rng_seed=10 * seed + len(method))
+        r = synth.run([synth.REPORT, str(root), "--out", str(tmp / "three-out")])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        text = (tmp / "three-out/table1.md").read_text()
+        header = text.splitlines()[2]
+        self.assertEqual(header, "| task | method | setting | seeds | last-5 mean, mean (std) | 95% t interval of the "
+                                 "mean | last snapshot, mean (std) | per seed, last-5 mean | learning frames | paper, "
+                                 "mean (spread) at 400M frames |")
+        self.assertEqual(text.count("shown only from 4 seeds on"), 1)
+        self.assertEqual(text.count("shown only from 5 seeds on"), 1)
+        self.assertIn("±4.30 standard errors at 3 seeds (2 degrees of freedom)", text)
+        for row in synth.read_csv(tmp / "three-out/table1.csv"):
+            self.assertTrue(math.isnan(float(row["last5_iqm"])))
+            self.assertTrue(math.isnan(float(row["last5_bootstrap_ci95_low"])))
+            x = [synth.last_k_mean(root / "async-hopper" / row["method"] / f"seed-{s}") for s in (1, 2, 3)]
+            half = T975[2] * statistics.stdev(x) / math.sqrt(3)
+            self.assertAlmostEqual(float(row["last5_t_ci95_high"]), statistics.fmean(x) + half, delta=1e-6)
+        # The how-to-read notes give the floor and the Welch degrees of freedom of these seeds.
+        self.assertIn("cannot go below 0.100 with 3 / 3 seeds", text)
+        (agree,) = synth.read_csv(tmp / "three-out/agreement.csv")
+        x, y = ([synth.last_k_mean(root / "async-hopper" / m / f"seed-{s}") for s in (1, 2, 3)] for m in ("lans", "gru_sac"))
+        _, lo, hi, df = synth.welch(x, y)
+        self.assertAlmostEqual(float(agree["welch_half_width"]), (hi - lo) / 2, delta=1e-6 * (hi - lo))
+        self.assertIn(f"| {float(agree['welch_half_width']):,.1f} |", text)
+        # With two seeds the t interval is still given (one degree of freedom), and the notes say it is wide.
+        two = tmp / "two"
+        for seed in (1, 2):
+            synth.write_run(two / "async-hopper/lans" / f"seed-{seed}", env="async-hopper", seed=seed, rng_seed=seed)
+        synth.run([synth.REPORT, str(two), "--out", str(tmp / "two-out")])
+        self.assertIn("±12.71 standard errors at 2 seeds (1 degree of freedom, valid for normal returns but wide)",
+                      (tmp / "two-out/table1.md").read_text())
+
+    def test_readout_of_runs_in_progress(self):
+        tmp = pathlib.Path(self.tmp.name)
+        root = tmp / "progress"
+        for method in ("lans", "gru_sac"):
+            for seed in (1, 2):
+                synth.write_run(root / "async-walker2d" / method / f"seed-{seed}", env="async-walker2d",
+                                method=method, seed=seed, rollouts=16, rng_seed=seed + len(method))
+        # In progress: a third LANS seed at rollout 14 of 16 (7 evaluations after the untrained one), and a
+        # task with no finished run at all.
+        partial = root / "async-walker2d/lans/seed-3"
+        synth.write_run(partial, env="async-walker2d", method="lans", seed=3, rollouts=16, finished=False, rng_seed=7)
+        alone = root / "async-ant/gru_sac/seed-1"
+        synth.write_run(alone, env="async-ant", method="gru_sac", seed=1, rollouts=16, finished=False, rng_seed=8)
+
+        plain = tmp / "progress-plain"
+        r = synth.run([synth.REPORT, str(root), "--out", str(plain)])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = (plain / "report.md").read_text()
+        self.assertFalse((plain / "readout.csv").exists())
+        self.assertFalse((plain / "fig2-async-ant.png").exists())  # not drawn without --readout
+        self.assertIn("| async-walker2d/lans/seed-3 | partial | last evaluation at rollout 14 of 16 |", md)
+        self.assertNotIn("in progress", md)
+
+        out = tmp / "progress-readout"
+        r = synth.run([synth.REPORT, str(root), "--out", str(out), "--readout"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = (out / "report.md").read_text()
+        rows = {row["run"]: row for row in synth.read_csv(out / "readout.csv")}
+        self.assertEqual(len(rows), 6)
+        for run_dir, state in ((partial, "in progress"), (alone, "in progress"),
+                               (root / "async-walker2d/gru_sac/seed-2", "done")):
+            row = rows[str(run_dir.relative_to(root))]
+            metrics = synth.read_csv(run_dir / "metrics.csv")
+            self.assertEqual(row["state"], state)
+            self.assertEqual((row["rollouts_reached"], row["rollouts_total"]),
+                             (metrics[-1]["rollouts"], "16"))
+            self.assertEqual(float(row["last_eval_return"]), float(metrics[-1]["eval_return_mean"]))
+            self.assertAlmostEqual(float(row["last5_mean"]), synth.last_k_mean(run_dir), delta=1e-9)
+            self.assertEqual(float(row["best_return"]), best_after_untrained(run_dir))
+            self.assertEqual(float(row["wall_time_s"]), float(metrics[-1]["wall_time_s"]))
+        self.assertEqual(rows["async-walker2d/lans/seed-3"]["rollouts_reached"], "14")
+        self.assertIn("| async-walker2d/lans/seed-3 | **in progress** | 14 of 16 |", md)
+        self.assertIn("Dashed: runs in progress (--readout)", md)
+        # The task with no finished run is drawn, and the tables still hold finished runs only.
+        self.assertIn("(fig2-async-ant.png)", md)
+        h, w, colours, flat = synth.png_stats(out / "fig2-async-ant.png")
+        self.assertGreater(synth.fraction_near(flat, (255, 127, 14), 20), 1e-4)
+        table = synth.read_csv(out / "table1.csv")
+        self.assertEqual(sorted((r["task"], r["method"], r["seeds"]) for r in table),
+                         [("async-walker2d", "gru_sac", "2"), ("async-walker2d", "lans", "2")])
+        # The in-progress seed changes the figure and nothing else.
+        for name in ("table1.md", "table1.csv", "comparison.csv"):
+            self.assertEqual((out / name).read_bytes(), (plain / name).read_bytes(), name)
+        self.assertNotEqual((out / "fig2-async-walker2d.png").read_bytes(),
+                            (plain / "fig2-async-walker2d.png").read_bytes())
 
     def test_no_runs_is_an_error(self):
         empty = pathlib.Path(self.tmp.name) / "empty"

@@ -324,24 +324,53 @@ class CommittedStudies(unittest.TestCase):
             self.assertTrue((synth.SOURCE / path).is_file(), f"{path} is named by a script but does not exist")
 
     def test_budget_study_extends_the_table1_halfcheetah_cells(self):
-        # The budget study: table1's HalfCheetah seed 1 cells of LANS and GRU+SAC at the paper's
-        # 1,536 rollouts, every other argument the grid's; table1.sh runs it after the grid, with its binary.
+        # The budget study: table1's HalfCheetah cells of LANS and GRU+SAC, seeds 1-3, at the paper's
+        # 1,536 rollouts, every other argument the grid's, seed by seed (the seed-1 pair first); its own
+        # script runs it one cell at a time with the binary its pin file names, after checking the CPU.
         import sys
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
         from lans_tools import sweepfile
         grid = sweepfile.load(self.STUDIES / "table1.toml", root_override="/r")
         budget = sweepfile.load(self.STUDIES / "halfcheetah_budget.toml", root_override="/r")
         by_name = {c.name: c for c in grid.cells}
-        self.assertEqual(sorted(c.name for c in budget.cells),
-                         ["async-halfcheetah/gru_sac/seed-1", "async-halfcheetah/lans/seed-1"])
+        self.assertEqual([c.name for c in budget.cells],
+                         [f"async-halfcheetah/{m}/seed-{s}" for s in (1, 2, 3) for m in ("lans", "gru_sac")])
         for c in budget.cells:
             twin = by_name[c.name]
             k = twin.train_args.index("--rollouts")
             self.assertEqual(twin.train_args[k + 1], "96")
             self.assertEqual(c.train_args, twin.train_args[:k + 1] + ("1536",) + twin.train_args[k + 2:], c.name)
         self.assertEqual((budget.evaluate, budget.diagnose), (grid.evaluate, grid.diagnose))
-        script = (self.STUDIES / "table1.sh").read_text()
+        script = (self.STUDIES / "halfcheetah_budget.sh").read_text()
         self.assertIn("scripts/studies/halfcheetah_budget.toml --lans-train \"$train\"", script)
+        self.assertIn("--parallel 1", script)
+        self.assertNotIn("halfcheetah_budget", (self.STUDIES / "table1.sh").read_text().split("main() {", 1)[1])
+        pin = dict(line.split(" ", 1) for line in
+                   (synth.SOURCE / "results" / "halfcheetah-budget" / "binary.txt").read_text().splitlines())
+        self.assertRegex(pin["commit"], r"^[0-9a-f]{40}$")
+        self.assertIn("-march=", pin["cmake_flags"])
+        self.assertIn("avx512f", pin["cpu_features"].split())
+
+    def test_budget_study_refuses_a_cpu_without_the_pinned_features(self):
+        # The pin names a feature no CPU has: the script stops before any build or run, exit 3, naming it.
+        import shutil
+        import subprocess
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            repo = pathlib.Path(tmp) / "repo"
+            (repo / "scripts" / "studies").mkdir(parents=True)
+            (repo / "results" / "halfcheetah-budget").mkdir(parents=True)
+            shutil.copy(self.STUDIES / "halfcheetah_budget.sh", repo / "scripts" / "studies")
+            (repo / "results" / "halfcheetah-budget" / "binary.txt").write_text(
+                "commit 0123456789abcdef0123456789abcdef01234567\n"
+                "cmake_flags -DCMAKE_CXX_FLAGS=-march=x86-64-v4\n"
+                "cpu_features sse2 no_such_feature_xyz\n")
+            r = subprocess.run(["bash", str(repo / "scripts" / "studies" / "halfcheetah_budget.sh"),
+                                str(pathlib.Path(tmp) / "runs")], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 3, r.stderr)
+            self.assertIn("lacks no_such_feature_xyz", r.stderr)
+            self.assertNotIn("sse2", r.stderr.split("lacks", 1)[1].split(",", 1)[0])
+            self.assertFalse((pathlib.Path(tmp) / "runs").exists(), "nothing may be written before the check")
 
     def test_critic_memory_study_pairs_the_halfcheetah_cells(self):
         import sys
