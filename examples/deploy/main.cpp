@@ -332,8 +332,8 @@ class rig {
       const std::int64_t j = (t + period_ns - 1) / period_ns - 1;
       const bool stale = slot < j - 1;
       if (observer_ != nullptr &&
-          observer_->push(i, t, std::span<const double>(value.data(), static_cast<std::size_t>(dim))) !=
-              lans::deploy::push_status::accepted)
+          !lans::deploy::stored(
+              observer_->push(i, t, std::span<const double>(value.data(), static_cast<std::size_t>(dim)))))
         refused_[static_cast<std::size_t>(i)].fetch_add(1, std::memory_order_relaxed);
       log_[static_cast<std::size_t>(i)].push_back({t, value, stale});
     }

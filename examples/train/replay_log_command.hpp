@@ -364,7 +364,9 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
         const Eigen::Map<const Eigen::VectorXd> v(f.values.data() + next[i] * static_cast<std::size_t>(dim),
                                                   dim);
         if (obs.push(static_cast<int>(i), f.times[next[i]], v) != lans::deploy::push_status::accepted)
-          throw std::logic_error("replay-log: a checked reading was refused by the observer");
+          throw std::logic_error(
+              "replay-log: a checked reading was refused by the observer or displaced an "
+              "unread one (its rings hold what a tick takes)");
       }
     }
     const auto& ob = obs.tick(t);

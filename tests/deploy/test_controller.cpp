@@ -31,6 +31,8 @@ using amdp_t =
 using enc_t = lans::encoding_for<amdp_t>;
 using ctrl_t = lans::deploy::controller<amdp_t, lans_test::small_actor>;
 using observer_t = lans::deploy::stream_observer<env_t::space_type, 1, 2, double>;
+static_assert(std::is_same_v<lans::deploy::stream_observer_for<amdp_t>, observer_t>,
+              "stream_observer_for<A> is the observer of A's space, action width, history and scalar");
 constexpr std::int64_t period = 20'000'000;
 
 // Positive and negative checks of the template's constraints.
@@ -159,6 +161,11 @@ TEST_CASE("controller: loaded from a run directory it acts as the trained policy
       doctest::Contains("the policy reads the last 1 actions (k), the AMDP's observation 2"),
       lans::record_error);
   CHECK_THROWS_AS((pm_ctrl::from_run<quick>(dir / "missing", amdp)), lans::record_error);
+  // A lans-train run directory, whose checkpoint is in checkpoint/, loads the same actor.
+  const auto run = std::filesystem::temp_directory_path() / "lans_test_deploy_controller" / "run-dir";
+  std::filesystem::remove_all(run);
+  lans::sac::save_checkpoint(run / "checkpoint", tr);
+  CHECK(pm_ctrl::from_run<quick>(run, amdp).actor().params() == tr.learner().actor().params());
 }
 
 TEST_CASE("controller: tick and act allocate nothing after construction") {

@@ -281,11 +281,17 @@ TEST_CASE_TEMPLATE("stream_observer: late, collapsed, waiting and overwritten re
   CHECK(o.imputed[2] == T(4));
   o = obs.tick(400);
   CHECK(o.delta[0] == 2);
-  // Six readings into a ring of 4 before a tick: the two oldest are overwritten and counted.
-  for (int k = 0; k < 6; ++k) CHECK(obs.push(1, 401 + k, one(T(10 + k))) == push_status::accepted);
+  // Six readings into a ring of 4 before a tick: the fifth and sixth each displace the oldest unread one,
+  // and say so; the two lost readings are counted at the tick.
+  for (int k = 0; k < 6; ++k)
+    CHECK(obs.push(1, 401 + k, one(T(10 + k))) ==
+          (k < 4 ? push_status::accepted : push_status::accepted_overwrote));
   o = obs.tick(500);
   CHECK(o.values[2] == T(15));
   CHECK(obs.counters(1).overwritten == 2);
+  CHECK(obs.push(1, 501, one(T(20))) == push_status::accepted);  // the tick freed the ring
+  CHECK(lans::deploy::stored(push_status::accepted_overwrote));
+  CHECK_FALSE(lans::deploy::stored(push_status::out_of_order));
   CHECK(obs.counters(1).collapsed == 2 + 3);
   CHECK(obs.counters(1).consumed + obs.counters(1).overwritten == obs.counters(1).accepted);
   // A tick not after the previous one is a control-loop bug.

@@ -14,6 +14,7 @@
 #include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/policy_concepts.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
+#include "lans/deploy/stream_observer.hpp"
 #include "lans/sac/agent.hpp"
 #include "lans/sac/checkpoint.hpp"
 #include "lans/sac/sac_spec.hpp"
@@ -28,6 +29,12 @@ namespace lans::deploy {
 /// and the action bounds. The action history is the observation's (the observer's `record_action`),
 /// so `act` reads it from its argument. Every buffer is allocated by the constructor: `reset` and
 /// `act` do not allocate.
+/// @brief The `stream_observer` that builds `A`'s observations: its space, action width, action history
+/// and scalar, so that a robot program names the AMDP once.
+template <AsyncMdp A>
+using stream_observer_for =
+    stream_observer<typename A::space_type, A::action_dim, A::history, typename A::scalar_type>;
+
 template <AsyncMdp A, DeterministicPolicy Actor = typename sac::agent<sac::default_spec>::actor_type>
 class controller {
  public:
@@ -52,15 +59,19 @@ class controller {
   controller(const encoded_policy<Actor, encoding_type>& p, const A& amdp)
       : controller(p.actor(), p.encoding(), amdp.action_low(), amdp.action_high()) {}
 
-  /// @brief The actor of the checkpoint in run directory (or state file) `run`, loaded with
-  /// `sac::load_agent` (the replay is not read), for `amdp`; its encoding is rebuilt from the saved
-  /// layout. Throws `lans::record_error` naming the difference when the policy was trained for an AMDP
-  /// of another shape (and on a missing or corrupt file).
+  /// @brief The actor of the checkpoint of `run` (a `lans-train` run directory, whose `checkpoint/` is
+  /// read, or a checkpoint directory or state file itself), loaded with `sac::load_agent` (the replay is
+  /// not read), for `amdp`; its encoding is rebuilt from the saved layout. Throws `lans::record_error`
+  /// naming the difference when the policy was trained for an AMDP of another shape (and on a missing or
+  /// corrupt file).
   template <class Spec = sac::default_spec>
   requires std::same_as<Actor, typename sac::agent<Spec>::actor_type>
   [[nodiscard]] static controller from_run(const std::filesystem::path& run, const A& amdp) {
     sac::agent<Spec> ag(encoding_type().layout(), 0, sac::train_config::template from_spec<Spec>());
-    sac::load_agent(run, ag);
+    // A run directory holds its checkpoint in checkpoint/; a checkpoint directory holds state.bin.
+    const bool run_dir =
+        std::filesystem::is_directory(run / "checkpoint") && !std::filesystem::exists(run / "state.bin");
+    sac::load_agent(run_dir ? run / "checkpoint" : run, ag);
     return controller(ag.actor(),
                       encoding_type::from_layout(ag.layout(), "lans::deploy::controller::from_run"),
                       amdp.action_low(), amdp.action_high());

@@ -23,12 +23,18 @@ namespace lans::deploy {
 
 /// @brief What `stream_observer::push` did with a reading.
 enum class push_status {
-  accepted,         ///< stored; a later tick reads it
-  non_finite,       ///< a value is NaN or ±∞: refused
-  wrong_width,      ///< the number of values is not the channel's dimension: refused
-  unknown_channel,  ///< the channel index is outside [0, n): refused
-  out_of_order,     ///< stamped before the channel's previous accepted reading: refused
+  accepted,            ///< stored; a later tick reads it
+  accepted_overwrote,  ///< stored, displacing the oldest reading no tick has taken yet (that one is lost)
+  non_finite,          ///< a value is NaN or ±∞: refused
+  wrong_width,         ///< the number of values is not the channel's dimension: refused
+  unknown_channel,     ///< the channel index is outside [0, n): refused
+  out_of_order,        ///< stamped before the channel's previous accepted reading: refused
 };
+
+/// @brief Whether `push` stored the reading (`accepted` or `accepted_overwrote`).
+[[nodiscard]] constexpr bool stored(push_status s) noexcept {
+  return s == push_status::accepted || s == push_status::accepted_overwrote;
+}
 
 /// @brief Counters of one channel (a snapshot; every field only grows until `reset_counters`).
 struct channel_counters {
@@ -106,7 +112,9 @@ class stream_observer {
   [[nodiscard]] int capacity() const noexcept { return capacity_; }
 
   /// @brief Offers channel `channel`'s reading `values` stamped `timestamp_ns`; never throws, never
-  /// blocks. One writer per channel at a time (see the class).
+  /// blocks. One writer per channel at a time (see the class). Returns `accepted_overwrote` when the
+  /// ring was full of readings no tick had taken, so that storing this one lost the oldest of them (the
+  /// sensor outpaces the control loop, or the ring is too small); the tick counts it as overwritten.
   push_status push(int channel, std::int64_t timestamp_ns, std::span<const Scalar> values) noexcept {
     if (channel < 0 || channel >= n_channels) {
       unknown_.fetch_add(1, std::memory_order_relaxed);
@@ -126,6 +134,10 @@ class stream_observer {
     // Per-channel order is what makes "the latest reading ≤ t" a prefix of the ring (sensor_log.hpp
     // requires the same of a log); equal stamps are allowed.
     const std::uint64_t w = c.head.load(std::memory_order_relaxed);  // only this writer stores head
+    // The control thread's position, as far as this writer can see it: a tick taking readings at this
+    // moment may free the slot an instant later, so the answer errs towards reporting a loss.
+    const bool displaces =
+        w - c.tail.load(std::memory_order_acquire) >= static_cast<std::uint64_t>(capacity_);
     if (w > 0 && timestamp_ns < c.last_ts.load(std::memory_order_relaxed)) {
       c.out_of_order.fetch_add(1, std::memory_order_relaxed);
       return push_status::out_of_order;
@@ -142,7 +154,7 @@ class stream_observer {
     c.last_ts.store(timestamp_ns, std::memory_order_relaxed);
     c.head.store(w + 1, std::memory_order_release);
     c.accepted.fetch_add(1, std::memory_order_relaxed);
-    return push_status::accepted;
+    return displaces ? push_status::accepted_overwrote : push_status::accepted;
   }
 
   /// @brief `push` from any Eigen vector (copied to a stack buffer when it fits the channel).
@@ -228,8 +240,9 @@ class stream_observer {
     std::atomic<std::uint64_t> head{0};
     std::atomic<std::int64_t> last_ts{0};
     std::atomic<std::uint64_t> accepted{0}, non_finite{0}, wrong_width{0}, out_of_order{0};
-    // Written by the control thread only (atomic so that `counters` may read them from elsewhere).
-    std::uint64_t tail = 0;
+    // Written by the control thread only (atomic so that `counters`, and for `tail` the writer's
+    // overwrite check, may read them from elsewhere).
+    std::atomic<std::uint64_t> tail{0};
     std::atomic<std::uint64_t> consumed{0}, reads{0}, collapsed{0}, late{0}, overwritten{0};
   };
 
@@ -244,15 +257,16 @@ class stream_observer {
     auto& c = ch_[idx(i)];
     const auto cap = static_cast<std::uint64_t>(capacity_);
     const std::uint64_t head = c.head.load(std::memory_order_acquire);
-    if (head - c.tail > cap) {
-      bump(c.overwritten, head - c.tail - cap);
-      c.tail = head - cap;
+    std::uint64_t tail = c.tail.load(std::memory_order_relaxed);  // only this thread stores tail
+    if (head - tail > cap) {
+      bump(c.overwritten, head - tail - cap);
+      tail = head - cap;
     }
     const int off = Space::offset(i), dim = Space::channel_dim(i);
     std::uint64_t taken = 0, late = 0;
-    for (; c.tail < head; ++c.tail) {
-      const slot& s = c.slots[static_cast<std::size_t>(c.tail % cap)];
-      const std::uint64_t want = 2 * (c.tail / cap) + 2;
+    for (; tail < head; ++tail) {
+      const slot& s = c.slots[static_cast<std::size_t>(tail % cap)];
+      const std::uint64_t want = 2 * (tail / cap) + 2;
       const std::uint64_t s1 = s.seq.load(std::memory_order_acquire);
       if (s1 != want) {
         bump(c.overwritten, 1);
@@ -271,6 +285,7 @@ class stream_observer {
       if (started_ && ts <= prev_t_) ++late;
       for (int j = 0; j < dim; ++j) latest_[off + j] = scratch_[j];
     }
+    c.tail.store(tail, std::memory_order_release);
     if (taken > 0) {
       obs_.received[i] = true;
       obs_.delta[i] = 0;
