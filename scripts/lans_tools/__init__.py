@@ -12,4 +12,5 @@ Modules:
     figures    -- Fig. 2, Fig. 3 and robustness plots
     report     -- lans-report: Table 1, figures and report.md from a tree of run directories
     mcap       -- reads the messages of an MCAP file (lans-log2csv)
+    readout    -- the main job's summary: Table 1, the returns across A[omega] and a line reading each
 """

@@ -41,3 +41,5 @@ endfunction()
 # EVAL: the arguments are this directory's values, not those of the top level when the call runs.
 cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL lans_tools_add_program_tests
   [[${LANS_TOOLS_PYTHON}]] [[${_tools_dir}]] [[${PROJECT_SOURCE_DIR}]])")
+add_test(NAME tools_readout COMMAND ${LANS_TOOLS_PYTHON} -B -m unittest -v test_readout WORKING_DIRECTORY ${_tools_dir})
+set_tests_properties(tools_readout PROPERTIES LABELS "tools" TIMEOUT 60)
