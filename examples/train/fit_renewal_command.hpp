@@ -42,6 +42,7 @@ struct fit_renewal_options {
   std::string law = "best";        ///< best | empirical | gamma
   std::string env;                 ///< task whose channel names and `--renewal` parser to check against
   std::string out;                 ///< file for the `--renewal` string; empty: stdout only
+  bool force = false;              ///< overwrite an existing `out`
 };
 
 /// @brief Registers the `fit-renewal` subcommand on `app`, filling `o`; returns it (test `parsed()`).
@@ -61,7 +62,10 @@ inline CLI::App* add_fit_renewal_command(CLI::App& app, fit_renewal_options& o) 
   c->add_option(
       "--env", o.env,
       "check the string with this task's --renewal parser and name channel indices after its channels");
-  c->add_option("--out", o.out, "write the --renewal string to this file (only when everything succeeded)");
+  c->add_option("--out", o.out,
+                "write the --renewal string to this file (only when everything succeeded; an existing file "
+                "is refused without --force)");
+  c->add_flag("--force", o.force, "overwrite an existing --out file");
   return c;
 }
 
@@ -143,6 +147,9 @@ inline std::vector<double> parsed_rates(const std::string& env, const std::strin
 inline int run_fit_renewal(const fit_renewal_options& o) {
   namespace r = lans::renewal;
   try {
+    // Refused before any work, as replay-log refuses its outputs: a fit never replaces a file silently.
+    if (!o.out.empty() && !o.force && std::filesystem::exists(o.out))
+      throw std::invalid_argument("--out " + o.out + " exists; pass --force to overwrite it");
     const std::string ext = std::filesystem::path(o.log).extension().string();
     if (ext == ".db3" || ext == ".bag" || ext == ".mcap")
       throw std::invalid_argument(

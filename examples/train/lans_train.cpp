@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message; --help exits 0 and every usage error 2, as other bad input does (its
+    // own codes, 105-115, would tell a script nothing more).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     if (fit_renewal->parsed()) return lans_train::run_fit_renewal(fopt);

@@ -144,5 +144,29 @@ expect_bad 'channel 0 is an index: pass --env' 'channel,timestamp\na,1.0\na,1.02
 period=0.0 expect_bad '--period = 0.0 must be positive' 'channel,timestamp\na,1.0\n'
 period=1e400 expect_bad '--period = "1e400" is out of range' 'channel,timestamp\na,1.0\n'
 
+# 5. An existing --out is refused (status 2, the file untouched) unless --force; an unknown option is a
+#    usage error, status 2, as every bad input.
+if [ -e "$work/r1.txt" ]; then
+  cp "$work/r1.txt" "$work/r1.before"
+  out=$("$bin" fit-renewal --log "$work/log.csv" --period 0.02 --law empirical --out "$work/r1.txt" 2>&1)
+  rc=$?
+  if [ $rc -eq 2 ] && grep -qF -- "--out $work/r1.txt exists; pass --force to overwrite it" <<< "$out" &&
+     cmp -s "$work/r1.txt" "$work/r1.before"; then echo "ok (2): existing --out refused"; else
+    echo "FAIL: existing --out: status $rc, $out"; fail=1; fi
+  if "$bin" fit-renewal --log "$work/log.csv" --period 0.02 --law empirical --out "$work/r1.txt" --force \
+       > /dev/null 2>&1 && ! cmp -s "$work/r1.txt" "$work/r1.before"; then echo "ok: --force rewrites --out"; else
+    echo "FAIL: --force did not rewrite --out"; fail=1; fi
+else
+  echo "FAIL: no r1.txt to test --out against"; fail=1
+fi
+for bad in "fit-renewal --no-such-option" "--no-such-option" "fit-renewal --period"; do
+  # shellcheck disable=SC2086  # the words are the arguments
+  "$bin" $bad > "$work/usage.out" 2>&1
+  rc=$?
+  if [ $rc -eq 2 ]; then echo "ok (2): usage error '$bad'"; else
+    echo "FAIL: usage error '$bad' exited $rc: $(head -c 200 "$work/usage.out")"; fail=1; fi
+done
+"$bin" --help > /dev/null 2>&1 || { echo "FAIL: --help did not exit 0"; fail=1; }
+
 [ $fail -eq 0 ] && echo "program_fit_renewal: all passed"
 exit $fail
