@@ -154,8 +154,7 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
     if (ext == ".db3" || ext == ".bag" || ext == ".mcap")
       throw std::invalid_argument(
           "--log " + o.log + ": a bag; convert it to CSV first: scripts/lans-log2csv " + o.log + " log.csv");
-    const std::int64_t period = r::seconds_to_ns(o.period, "--period");
-    if (period <= 0) throw std::invalid_argument("--period = " + o.period + " must be positive");
+    const std::int64_t period = r::period_to_ns(o.period);
     r::csv_options copt = csv_options_for(o.time_unit);
     r::law_choice choice = r::law_choice::best;
     if (o.law == "empirical") {
@@ -169,6 +168,7 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
 
     r::sensor_log log = r::read_csv(o.log, copt);
     if (!o.channels.empty()) log = r::map_channels(log, r::parse_channel_map(o.channels));
+    r::check_period(log, period, "--period", o.period);
     const std::int64_t start =
         o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
     const auto steps = r::to_steps(log, {period, start});

@@ -166,8 +166,7 @@ inline std::uint64_t parse_whole(const std::string& option, const std::string& t
 }
 
 inline std::int64_t parse_period(const std::string& text) {
-  const std::int64_t p = lans::renewal::seconds_to_ns(text, "--period");
-  if (p <= 0) throw std::invalid_argument("--period = " + text + " must be positive");
+  const std::int64_t p = lans::renewal::period_to_ns(text);
   return p;
 }
 
@@ -176,6 +175,10 @@ inline std::string number(double v) {
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
+
+/// @brief The most steps one `replay-log` call replays (its outputs, built in memory, then stay below
+/// about a gigabyte).
+inline constexpr std::int64_t max_replay_steps = 10'000'000;
 
 // Throws when `path` exists and --force was not given: outputs are never replaced silently.
 inline void refuse_existing(const fs::path& path, bool force) {
@@ -313,6 +316,7 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
 
   const auto names = channel_names<Task>();
   const r::sensor_log log = r::read_csv(o.log, copt);
+  r::check_period(log, period, "--period", o.period);
   auto feeds = feeds_of<space_t>(log, o.channels, names);
   const std::int64_t start =
       o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
@@ -327,6 +331,15 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
                                 " s): there is no step to replay");
   if (steps > (std::numeric_limits<std::int64_t>::max() - std::max<std::int64_t>(start, 0)) / period)
     throw std::invalid_argument("--steps = " + std::to_string(steps) + " overflows the clock");
+  // The outputs are built in memory and written whole (nothing partial is ever left), so one call
+  // replays a bounded number of steps.
+  if (steps > max_replay_steps) {
+    const std::string what = steps_given > 0 ? "--steps = " + o.steps
+                                             : "the log at --period = " + o.period + " s spans " +
+                                                   std::to_string(steps) + " steps";
+    throw std::invalid_argument(what + ", more than the " + std::to_string(max_replay_steps) +
+                                " steps one replay writes: pass --steps N (or --start) to replay part of it");
+  }
   // Each channel's ring must hold what one tick takes, so that nothing is overwritten in a replay
   // (the first tick takes every reading stamped before the start, too).
   std::size_t capacity = 2;

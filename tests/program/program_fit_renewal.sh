@@ -168,5 +168,19 @@ for bad in "fit-renewal --no-such-option" "--no-such-option" "fit-renewal --peri
 done
 "$bin" --help > /dev/null 2>&1 || { echo "FAIL: --help did not exit 0"; fail=1; }
 
+# 6. Any period, 1e-12 s to 1e6 s, ends at once: a fit (status 0) or a refusal naming --period (status 2);
+#    the cost depends on the readings, never on the period (a hang or a crash fails here).
+for p in 1e-12 1e-10 1e-9 1e-7 1e-6 1e-5 1e-4 1e-3 0.01 0.1 1 10 1e3 1e6; do
+  start_ns=$(date +%s%N)
+  timeout 30 "$bin" fit-renewal --log "$work/log.csv" --period "$p" > "$work/p.out" 2>&1
+  rc=$?
+  ms=$(( ($(date +%s%N) - start_ns) / 1000000 ))
+  if [ $rc -eq 0 ] || { [ $rc -eq 2 ] && grep -qF -- "--period = $p" "$work/p.out"; }; then
+    echo "ok ($rc, $ms ms): --period $p: $(grep -m1 -F -- '--period' "$work/p.out" | head -c 150)"
+  else
+    echo "FAIL: --period $p: status $rc after $ms ms: $(head -c 300 "$work/p.out")"; fail=1
+  fi
+done
+
 [ $fail -eq 0 ] && echo "program_fit_renewal: all passed"
 exit $fail

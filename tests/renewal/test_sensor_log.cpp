@@ -264,3 +264,41 @@ TEST_CASE("sensor_log: channel mappings merge, and refuse unknown and empty chan
   CHECK(empty.find("\"2\" is empty") != std::string::npos);
   CHECK(empty.find("cam*") != std::string::npos);
 }
+
+TEST_CASE("sensor_log: a period far below or above the readings' intervals is refused, naming it") {
+  // Channel a read every 10 ms for 1 s, channel b once at the start and once at the end.
+  sensor_log log;
+  for (int k = 0; k <= 100; ++k) log.add("a", 1'000'000'000LL + k * 10'000'000LL);
+  log.add("b", 1'000'000'000LL);
+  log.add("b", 2'000'000'000LL);
+  CHECK_NOTHROW(check_period(log, 10'000'000, "--period", "0.01"));
+  // b's gap of 1 s at a period of 15,260 ns is 65,530 steps, just inside the bound.
+  CHECK_NOTHROW(check_period(log, 1'000'000'000LL / max_steps_between_readings + 1, "--period", "x"));
+  CHECK_THROWS_WITH_AS(check_period(log, 1'000, "--period", "1e-6"),
+                       doctest::Contains("--period = 1e-6 s puts about 1000000 steps between two readings of "
+                                         "channel \"b\" (1.000000000 s and 2.000000000 s); an AMDP counts at "
+                                         "most 65535 steps without a reading"),
+                       std::invalid_argument);
+  // a's 10 ms gaps are 1,000 steps at 10 us, b's 1 s gap 100,000: b is the one refused.
+  CHECK_THROWS_WITH_AS(check_period(log, 10'000, "--period", "1e-5"),
+                       doctest::Contains("puts about 100000 steps between two readings of channel \"b\""),
+                       std::invalid_argument);
+  CHECK_NOTHROW(check_period(log, 1'000'000'000, "--period", "1"));  // the log is exactly one period long
+  CHECK_THROWS_WITH_AS(
+      check_period(log, 1'500'000'000, "--period", "1.5"),
+      doctest::Contains("--period = 1.5 s is longer than the whole log (1.000000000 s from its "
+                        "first reading to its last)"),
+      std::invalid_argument);
+  sensor_log one;  // a single reading has no span to compare with: other checks speak for it
+  one.add("a", 5);
+  CHECK_NOTHROW(check_period(one, 1'000'000'000, "--period", "1"));
+  CHECK_THROWS_WITH_AS(check_period(log, 0, "--period", "0"), doctest::Contains("must be positive"),
+                       std::invalid_argument);
+  // The text: exact nanoseconds, a positive period that rounds to 0 ns, and a non-positive one.
+  CHECK(period_to_ns("0.02") == 20'000'000);
+  CHECK(period_to_ns("1e-9") == 1);
+  CHECK_THROWS_WITH_AS(period_to_ns("1e-12"), doctest::Contains("--period = 1e-12 s rounds to 0 ns"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(period_to_ns("0"), doctest::Contains("--period = 0 must be positive"),
+                       std::invalid_argument);
+}

@@ -16,6 +16,7 @@
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -518,6 +519,62 @@ struct channel_steps {
     }
   }
   return out;
+}
+
+/// @brief The most control steps a period may put between two successive readings of one channel: what
+/// an AMDP's δ counts (`lans::rollout::max_delta`), and what keeps a fit's and a replay's cost bounded by
+/// the readings rather than by the period.
+inline constexpr std::int64_t max_steps_between_readings = 65'535;
+
+/// @brief Checks that the control period `period_ns` suits `log` (given on the command line as `option`
+/// = `text`): throws `std::invalid_argument` naming both, the channel and the numbers when two successive
+/// readings of a channel lie more than `max_steps_between_readings` steps apart (a period far below the
+/// sensors' intervals), or when the period is longer than the log from its first reading to its last (a
+/// period far above them: every reading would collapse into one or two steps). Linear in the readings,
+/// whatever the period.
+inline void check_period(const sensor_log& log, std::int64_t period_ns, std::string_view option,
+                         std::string_view text) {
+  const std::string what = std::string(option) + " = " + std::string(text) + " s";
+  if (period_ns <= 0) throw std::invalid_argument(what + " must be positive");
+  std::int64_t first = std::numeric_limits<std::int64_t>::max(),
+               last = std::numeric_limits<std::int64_t>::min();
+  for (int c = 0; c < log.channel_count(); ++c) {
+    const auto t = log.times_ns(c);
+    if (t.empty()) continue;
+    first = std::min(first, t.front());
+    last = std::max(last, t.back());
+    for (std::size_t j = 1; j < t.size(); ++j) {
+      // Steps from one reading's step to the next one's: at most ceil(gap / period) + 1, without overflow.
+      const std::int64_t gap = t[j] - t[j - 1];
+      if (gap / period_ns >= max_steps_between_readings)
+        throw std::invalid_argument(
+            what + " puts about " + std::to_string(gap / period_ns) +
+            " steps between two readings of channel \"" + log.channel_names()[static_cast<std::size_t>(c)] +
+            "\" (" + format_seconds(t[j - 1]) + " s and " + format_seconds(t[j]) +
+            " s); an AMDP counts at most " + std::to_string(max_steps_between_readings) +
+            " steps without a reading: use the control loop's period");
+    }
+  }
+  if (first < last && (last - first) / period_ns < 1)
+    throw std::invalid_argument(
+        what + " is longer than the whole log (" + format_seconds(last - first) +
+        " s from its first reading to its last): its readings would collapse into one or "
+        "two steps; use the control loop's period");
+}
+
+/// @brief `--period`'s text as nanoseconds, refusing a non-positive period, and naming the rounding when a
+/// positive text rounds to 0 ns (the clocks count whole nanoseconds).
+[[nodiscard]] inline std::int64_t period_to_ns(std::string_view text, std::string_view option = "--period") {
+  const std::int64_t ns = seconds_to_ns(text, option);
+  if (ns > 0) return ns;
+  const std::string t(text);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (v > 0 && end != t.c_str())
+    throw std::invalid_argument(std::string(option) + " = " + t +
+                                " s rounds to 0 ns; the clocks count whole "
+                                "nanoseconds, so a period is at least 1e-9 s");
+  throw std::invalid_argument(std::string(option) + " = " + t + " must be positive");
 }
 
 /// @brief `to_steps` for every channel of `log`, in channel order.
