@@ -577,6 +577,54 @@ class HeadlineSection(unittest.TestCase):
         self.assertTrue(close(number(m.group(1)), max(means), 2), (m.group(1), max(means)))
 
 
+class BudgetSection(unittest.TestCase):
+    """docs/results.md's "At the paper's budget": every readout's numbers, from the committed metrics."""
+    text = " ".join(section("## At the paper's budget").split())
+    BUDGET = synth.SOURCE / "results" / "halfcheetah-budget"
+
+    def test_readouts(self):
+        readouts = re.findall(r"\*\*Readout at (\d+) rollouts\*\* \(`readout-(\d+)/`\): (.*?)(?=\*\*Readout|$)", self.text)
+        self.assertTrue(readouts or not list(self.BUDGET.glob("readout-*")),
+                        "a committed readout must be read in the section")
+        for at, folder, body in readouts:
+            self.assertEqual(at, folder)
+            m = re.search(r"LANS seed 1 has trained (\d+) of its ([\d,]+) rollouts \(([\d.]+)M learning frames", body)
+            self.assertIsNotNone(m, body[:200])
+            run = self.BUDGET / f"readout-{at}" / "runs" / "async-halfcheetah" / "lans" / "seed-1"
+            rows = metrics(run)
+            config = dict(l.split(" = ", 1) for l in (run / "config.txt").read_text().splitlines() if " = " in l)
+            self.assertEqual(int(m.group(1)), int(rows[-1]["rollouts"]))
+            self.assertEqual(int(m.group(1)), int(at))
+            self.assertEqual(number(m.group(2)), float(config["rollouts"]))
+            self.assertTrue(close(float(m.group(3)), int(rows[-1]["learning_frames"]) / 1e6, 1))
+            evals = [float(r["eval_return_mean"]) for r in rows[1:]]
+            last5 = statistics.fmean(evals[-5:])
+            best = max(evals)
+            best_at = int(rows[1:][evals.index(best)]["rollouts"])
+            said = re.search(r"Its last evaluation is ([\d,.]+), the mean of its last 5 evaluations ([\d,.]+), its "
+                             r"best ([\d,.]+) at rollout (\d+)", body)
+            self.assertIsNotNone(said, body[:300])
+            self.assertTrue(close(number(said.group(1)), evals[-1], 1))
+            self.assertTrue(close(number(said.group(2)), last5, 1))
+            self.assertTrue(close(number(said.group(3)), best, 1))
+            self.assertEqual(int(said.group(4)), best_at)
+            # The same readout in readout.csv, as lans-report wrote it.
+            csv_row = synth.read_csv(self.BUDGET / f"readout-{at}" / "readout.csv")[0]
+            self.assertTrue(close(number(said.group(2)), float(csv_row["last5_mean"]), 1))
+            for level, where in re.findall(r"past ([\d,]+) at rollout (\d+)", body):
+                first = next(int(r["rollouts"]) for r in rows[1:] if float(r["eval_return_mean"]) > number(level)
+                             and int(r["rollouts"]) > 96)
+                self.assertEqual(int(where), first, level)
+            share = re.search(r"last-5 mean is ([\d.]+) of the paper's 4\.9K", body)
+            self.assertIsNotNone(share)
+            self.assertTrue(close(float(share.group(1)), last5 / 4900, 2))
+            # Its first 96 rollouts are the two-seed study's LANS seed 1, digit for digit.
+            if "to the last digit, the two-seed study's LANS seed 1" in body:
+                old = metrics(HC / "lans" / "seed-1")
+                cols = [c for c in old[0] if c != "wall_time_s"]
+                self.assertEqual([[r[c] for c in cols] for r in rows[:len(old)]], [[r[c] for c in cols] for r in old])
+
+
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):
         # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
