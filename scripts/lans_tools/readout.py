@@ -8,7 +8,7 @@ import csv
 import pathlib
 import sys
 
-LABELS = {"lans": "LANS", "gru_sac": "GRU+SAC", "dae": "DAE", "gauss": "GAUSSNOISE"}
+from .paper import METHOD_LABELS as LABELS
 
 
 def signed(x: float) -> str:
