@@ -489,7 +489,7 @@ typename Setup::amdp_type fit_laws(const Setup& setup, const fs::path& csv, doub
   std::printf("\n(b) renewal laws fitted from %s (period %s s):\n", csv.string().c_str(),
               r::format_seconds(setup.period_ns).c_str());
   std::printf("    %-*s %4s %8s %9s %9s %-28s %8s %-8s %s\n", nw, "chan", "Hz", "readings", "collapsed",
-              "requested", "fitted lambda [95% CI]", "lag-1 r", "renewal", "law (lowest AIC)");
+              "requested", "fitted lambda [95% CI]", "lag-1 r", "renewal", "law (chosen by AIC)");
   std::vector<lans::renewal::any_process> laws;
   std::vector<r::rate_estimate> rates;
   double requested_omega = 0;

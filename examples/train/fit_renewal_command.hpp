@@ -39,7 +39,7 @@ struct fit_renewal_options {
   std::string start;               ///< t₀ in decimal seconds; empty: the grid of multiples of Δ
   std::string channels;            ///< mapping pattern=channel,…; empty: every log channel as itself
   std::string time_unit = "auto";  ///< auto (from the header) | s | ns
-  std::string law = "best";        ///< best | empirical | gamma
+  std::string law = "best";        ///< best | bernoulli | gamma | empirical
   std::string env;                 ///< task whose channel names and `--renewal` parser to check against
   std::string out;                 ///< file for the `--renewal` string; empty: stdout only
   bool force = false;              ///< overwrite an existing `out`
@@ -58,7 +58,10 @@ inline CLI::App* add_fit_renewal_command(CLI::App& app, fit_renewal_options& o) 
                 "map log channels to AMDP channels, pattern=channel,... (glob * ?), e.g. imu=0,joint_*=1; "
                 "a log channel no pattern matches is an error");
   c->add_option("--time-unit", o.time_unit, "timestamp unit: auto (from the header), s or ns");
-  c->add_option("--law", o.law, "law written: best (lowest AIC), empirical or gamma");
+  c->add_option(
+      "--law", o.law,
+      "law written: best (the lowest AIC; a law with fewer parameters within 2 of it is preferred), "
+      "bernoulli, gamma or empirical");
   c->add_option(
       "--env", o.env,
       "check the string with this task's --renewal parser and name channel indices after its channels");
@@ -161,8 +164,10 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
       choice = r::law_choice::empirical;
     } else if (o.law == "gamma") {
       choice = r::law_choice::gamma;
+    } else if (o.law == "bernoulli") {
+      choice = r::law_choice::bernoulli;
     } else if (o.law != "best") {
-      throw std::invalid_argument("--law = " + o.law + " must be best, empirical or gamma");
+      throw std::invalid_argument("--law = " + o.law + " must be best, bernoulli, gamma or empirical");
     }
     const auto task_names = detail::task_channels(o.env);
 
@@ -247,9 +252,13 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
                 "parameters");
     for (std::size_t c = 0; c < fits.size(); ++c) {
       const auto& f = fits[c];
-      std::printf("%-16s %-22s %12.2f %12.2f %-16s support 1..%d (GoF: first half vs second)\n",
-                  names[c].c_str(), "empirical", f.empirical.log_likelihood, f.empirical.aic,
-                  detail::p_text(f.empirical.gof).c_str(), f.max_interval);
+      std::printf("%-16s %-22s %12.2f %12.2f %-16s p %.5f [%.5f, %.5f] (geometric intervals)\n",
+                  names[c].c_str(), "bernoulli", f.bernoulli.log_likelihood, f.bernoulli.aic,
+                  detail::p_text(f.bernoulli.gof).c_str(), f.bernoulli.p, f.rate.low, f.rate.high);
+      std::printf(
+          "%-16s %-22s %12.2f %12.2f %-16s support 1..%d, %d parameters (GoF: first half vs second)\n",
+          names[c].c_str(), "empirical", f.empirical.log_likelihood, f.empirical.aic,
+          detail::p_text(f.empirical.gof).c_str(), f.max_interval, f.empirical.parameters);
       for (const auto* g : {&f.gamma_capped, &f.gamma_conditioned}) {
         const char* label = g->mode == r::truncation::cap ? "gamma (capped)" : "gamma (conditioned)";
         if (!g->applicable) {
@@ -261,6 +270,9 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
             names[c].c_str(), label, g->log_likelihood, g->aic, detail::p_text(g->gof).c_str(), g->shape,
             g->shape_se, g->scale, g->scale_se, g->cap, g->note.empty() ? "" : "; ", g->note.c_str());
       }
+      static constexpr const char* law_names[] = {"periodic", "bernoulli", "gamma", "empirical"};
+      std::printf("%-16s chosen by AIC: %s%s\n", names[c].c_str(), law_names[static_cast<int>(f.chosen())],
+                  choice == r::law_choice::best ? "" : " (not written: --law names another)");
     }
     std::printf("\nomega = %.5f [%.5f, %.5f] (mean of %zu channels' lambda; 95%%, channels independent)\n",
                 omega.value, omega.low, omega.high, fits.size());

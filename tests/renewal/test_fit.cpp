@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lans/core/random.hpp"
+#include "lans/renewal/bernoulli.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/renewal/empirical.hpp"
 #include "lans/renewal/from_string.hpp"
@@ -215,7 +216,11 @@ TEST_CASE("fit: intervals of 1 and one-point laws are reported as outside the Ga
   CHECK(r.gamma_capped.reason.find("3 interval(s) of 1 step") != std::string::npos);
   CHECK_FALSE(r.gamma_capped.law.has_value());
   CHECK(r.best_gamma() == nullptr);
-  CHECK(to_spec(r).rfind("empirical(", 0) == 0);
+  // Bernoulli(0.6), AIC 2 − 2(6 log 0.6 + 4 log 0.4) = 15.46, beats the table, 4 − 2ℓ = 16.14.
+  CHECK(r.bernoulli.aic == doctest::Approx(2 - 2 * (6 * std::log(0.6) + 4 * std::log(0.4))));
+  CHECK(r.bernoulli.aic < r.empirical.aic);
+  CHECK(to_spec(r).rfind("bernoulli(", 0) == 0);
+  CHECK(to_spec(r, law_choice::empirical).rfind("empirical(", 0) == 0);
   CHECK_THROWS_AS((void)to_spec(r, law_choice::gamma), std::invalid_argument);
   const std::vector<int> periodic_three(50, 3);
   const fit_report p = fit(periodic_three);
@@ -309,4 +314,86 @@ TEST_CASE("fit: refuses too few intervals and intervals below 1") {
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS((void)fit(std::vector<int>{3, 0}), doctest::Contains("intervals[1] = 0"),
                        std::invalid_argument);
+}
+
+TEST_CASE("fit: the Bernoulli law's likelihood, AIC and spec") {
+  // Intervals 1, 3, 2, 1: Σx = 7, p̂ = 4/7, ℓ = 4 log(4/7) + 3 log(3/7).
+  const std::vector<int> x = {1, 3, 2, 1};
+  const fit_report r = fit(x, {.fit_gamma = false});
+  CHECK(r.bernoulli.p == doctest::Approx(4.0 / 7));
+  const double ll = 4 * std::log(4.0 / 7) + 3 * std::log(3.0 / 7);
+  CHECK(r.bernoulli.log_likelihood == doctest::Approx(ll));
+  CHECK(r.bernoulli.aic == doctest::Approx(2 - 2 * ll));
+  const std::string spec = to_spec(r, law_choice::bernoulli);
+  CHECK(spec.rfind("bernoulli(", 0) == 0);
+  CHECK(from_string(spec).rate() == r.bernoulli.p);  // 17 digits: the same double
+  // Every interval 3: periodic, whatever AIC says of the others (the table has no free parameter).
+  const fit_report p = fit(std::vector<int>{3, 3, 3, 3});
+  CHECK(p.chosen() == fitted_law::periodic);
+  CHECK(to_spec(p) == "periodic(3)");
+}
+
+TEST_CASE("fit: a law with fewer parameters within the AIC margin is chosen") {
+  fit_report r;  // the rule alone, on made-up scores: empirical with 3 parameters, Bernoulli with 1
+  r.empirical.parameters = 3;
+  r.empirical.aic = 100.0;
+  r.bernoulli.aic = 100.0 + aic_margin - 0.5;
+  CHECK(r.chosen() == fitted_law::bernoulli);
+  r.bernoulli.aic = 100.0 + aic_margin + 0.5;
+  CHECK(r.chosen() == fitted_law::empirical);
+  // A Gamma (2 parameters) within the margin of the empirical table, Bernoulli far off: the Gamma.
+  r.gamma_capped.applicable = true;
+  r.gamma_capped.log_likelihood = -49.0;
+  r.gamma_capped.aic = 101.0;
+  r.bernoulli.aic = 150.0;
+  CHECK(r.chosen() == fitted_law::gamma);
+  // The lowest AIC wins outright when no simpler law is within the margin.
+  r.gamma_capped.aic = 103.0;
+  CHECK(r.chosen() == fitted_law::empirical);
+}
+
+TEST_CASE("fit: logs of a Bernoulli sensor are fitted back to Bernoulli, p inside its interval at 95%") {
+  // 200 logs of 1,000 intervals from bernoulli(0.25). The table (about 25 values) gains about χ²₂₃/2 in
+  // log-likelihood for 23 more parameters, so AIC keeps Bernoulli unless χ²₂₃ > 46 (P ≈ 0.003): allow 5
+  // of 200. The interval's coverage count is Binomial(200, 0.95): 4 sd (3.08 each) below 190 is 177.7.
+  // The chi-square test's rejections at 5% are Binomial(200, 0.05): mean 10, 4 sd above is 22.3.
+  const bernoulli truth(0.25);
+  lans::rng g(31);
+  int chosen = 0, covered = 0, rejected = 0;
+  const int reps = 200;
+  for (int i = 0; i < reps; ++i) {
+    const fit_report r = fit(sample(truth, 1000, g));
+    chosen += r.chosen() == fitted_law::bernoulli;
+    covered += r.rate.low <= truth.rate() && truth.rate() <= r.rate.high;
+    REQUIRE(r.bernoulli.gof.available);
+    rejected += r.bernoulli.gof.p_value < 0.05;
+    CHECK_FALSE(r.gamma_capped.applicable);  // intervals of 1: outside the paper's family
+  }
+  CHECK(chosen >= reps - 5);
+  CHECK(covered >= 178);
+  CHECK(rejected <= 22);
+  // The log of the issue's shape (a channel read with probability 0.25, 4,000 intervals): Bernoulli, not a
+  // table with holes and a largest interval.
+  const fit_report big = fit(sample(truth, 4000, g));
+  CHECK(to_spec(big).rfind("bernoulli(", 0) == 0);
+  CHECK(big.bernoulli.aic < big.empirical.aic);
+}
+
+TEST_CASE("fit: logs of the paper's law and of a table are not taken for Bernoulli") {
+  // 40 logs of the paper's law: the table (3 parameters) beats the Gamma (2) by more than the margin only
+  // when twice their log-likelihood gap, about χ²₁, exceeds 4: P ≈ 0.046, so Binomial(40, 0.954) logs
+  // choose the Gamma, mean 38.2, sd 1.3; 4 sd below is 32.9. None may choose Bernoulli.
+  lans::rng g(32);
+  int gamma = 0;
+  for (int i = 0; i < 40; ++i) {
+    const fit_report r = fit(sample(discrete_gamma::paper(), 2000, g));
+    gamma += r.chosen() == fitted_law::gamma;
+    CHECK(r.chosen() != fitted_law::bernoulli);
+    CHECK(r.bernoulli.gof.p_value < 1e-6);
+  }
+  CHECK(gamma >= 33);
+  const empirical table({0.0, 0.2, 0.6, 0.2});
+  const fit_report t = fit(sample(table, 2000, g));
+  CHECK(t.chosen() != fitted_law::bernoulli);
+  CHECK(t.bernoulli.gof.p_value < 1e-6);
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "lans/core/error.hpp"
+#include "lans/renewal/bernoulli.hpp"
 #include "lans/renewal/detail/incomplete_gamma.hpp"
 #include "lans/renewal/detail/nelder_mead.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
@@ -71,6 +72,30 @@ struct gamma_fit {
   std::optional<discrete_gamma> law;  ///< the fitted process, when applicable
 };
 
+/// @brief A channel read with probability p at every step (`bernoulli(p)`): geometric intervals,
+/// P(Δ = k) = (1 − p)^{k−1} p on k ≥ 1, one parameter, p̂ = 1/μ̂ (its interval is λ's).
+struct bernoulli_fit {
+  double p = std::numeric_limits<double>::quiet_NaN();               ///< maximum-likelihood p
+  double log_likelihood = -std::numeric_limits<double>::infinity();  ///< at p̂
+  int parameters = 1;                                                ///< p
+  double aic = std::numeric_limits<double>::infinity();              ///< 2·parameters − 2·log_likelihood
+  /// @brief Pearson chi-square on 1 … max − 1 and the tail Δ ≥ max, df = bins − 1 − 1.
+  goodness_of_fit gof;
+};
+
+/// @brief The candidate laws of `fit`, simplest first.
+enum class fitted_law {
+  periodic,   ///< every interval the same K (the empirical table with 0 free parameters)
+  bernoulli,  ///< geometric intervals, 1 parameter
+  gamma,      ///< the better applicable discrete Gamma, 2 parameters
+  empirical,  ///< the frequency table, distinct values − 1 parameters
+};
+
+/// @brief A candidate law is preferred to a better-scoring one with more parameters when its AIC is
+/// within this margin of the lowest (Burnham and Anderson's rule: such laws are not told apart by the
+/// data, and the simpler one extrapolates better, e.g. to intervals longer than any observed).
+inline constexpr double aic_margin = 2.0;
+
 /// @brief A rate with its standard error and confidence interval.
 struct rate_estimate {
   double value = 0.0;  ///< point estimate
@@ -102,10 +127,17 @@ struct fit_report {
   int max_interval = 0;         ///< largest interval
   std::vector<long> counts;     ///< counts[k − 1] = number of intervals equal to k
   empirical_fit empirical;      ///< the table
+  bernoulli_fit bernoulli;      ///< geometric intervals
   gamma_fit gamma_capped;       ///< discrete Gamma, capped (the paper's)
   gamma_fit gamma_conditioned;  ///< discrete Gamma, conditioned on X < cap
   rate_estimate rate;           ///< λ̂ = 1/μ̂ with its interval
   renewal_check renewal;        ///< lag-1 autocorrelation
+
+  /// @brief The law `to_spec` writes by default: the lowest AIC among periodic (when every interval is
+  /// equal), Bernoulli, the better applicable Gamma and the empirical table, except that a law with fewer
+  /// parameters whose AIC is within `aic_margin` of the lowest is preferred (the fewest parameters, then
+  /// the lower AIC).
+  [[nodiscard]] fitted_law chosen() const noexcept;
 
   /// @brief The applicable Gamma fit with the higher likelihood, or nullptr when neither applies.
   [[nodiscard]] const gamma_fit* best_gamma() const noexcept {
@@ -115,6 +147,29 @@ struct fit_report {
     return best;
   }
 };
+
+inline fitted_law fit_report::chosen() const noexcept {
+  if (empirical.parameters == 0) return fitted_law::periodic;
+  struct candidate {
+    fitted_law law;
+    int parameters;
+    double aic;
+  };
+  std::array<candidate, 3> c{{{fitted_law::bernoulli, bernoulli.parameters, bernoulli.aic},
+                              {fitted_law::gamma, 2, std::numeric_limits<double>::infinity()},
+                              {fitted_law::empirical, empirical.parameters, empirical.aic}}};
+  if (const gamma_fit* g = best_gamma()) c[1].aic = g->aic;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& k : c) lowest = std::min(lowest, k.aic);
+  const candidate* pick = nullptr;
+  for (const auto& k : c) {
+    if (!(k.aic <= lowest + aic_margin)) continue;
+    if (pick == nullptr || k.parameters < pick->parameters ||
+        (k.parameters == pick->parameters && k.aic < pick->aic))
+      pick = &k;
+  }
+  return pick != nullptr ? pick->law : fitted_law::empirical;
+}
 
 namespace detail {
 
@@ -148,6 +203,39 @@ namespace detail {
     }
   }
   return bin;
+}
+
+// Geometric intervals with parameter p against the counts: cells 1 … max − 1 and the tail Δ ≥ max.
+[[nodiscard]] inline goodness_of_fit geometric_gof(const std::vector<long>& counts, double p, double n,
+                                                   double min_expected) {
+  std::vector<double> expected, observed;
+  const int max = static_cast<int>(counts.size());
+  for (int k = 1; k < max; ++k) {
+    expected.push_back(n * p * std::pow(1.0 - p, k - 1));
+    observed.push_back(static_cast<double>(counts[static_cast<std::size_t>(k - 1)]));
+  }
+  expected.push_back(n * std::pow(1.0 - p, max - 1));
+  observed.push_back(static_cast<double>(counts.back()));
+  goodness_of_fit g;
+  const std::vector<int> bin = merge_bins(expected, min_expected, g.bins);
+  std::vector<double> e(static_cast<std::size_t>(g.bins), 0.0), o(e);
+  for (std::size_t i = 0; i < bin.size(); ++i) {
+    e[static_cast<std::size_t>(bin[i])] += expected[i];
+    o[static_cast<std::size_t>(bin[i])] += observed[i];
+  }
+  g.df = g.bins - 1 - 1;
+  if (g.df < 1) {
+    g.note = std::to_string(g.bins) +
+             " bin(s) after merging to expected >= " + lans::detail::format_value(min_expected) +
+             ": no degrees of freedom left for the fitted p";
+    g.df = 0;
+    return g;
+  }
+  g.statistic = 0.0;
+  for (std::size_t b = 0; b < e.size(); ++b) g.statistic += (o[b] - e[b]) * (o[b] - e[b]) / e[b];
+  g.p_value = chi_square_sf(g.statistic, g.df);
+  g.available = true;
+  return g;
 }
 
 [[nodiscard]] inline goodness_of_fit gamma_gof(const std::vector<long>& counts, const discrete_gamma& law,
@@ -354,6 +442,13 @@ namespace detail {
   r.empirical.aic = 2.0 * r.empirical.parameters - 2.0 * ll;
   r.empirical.gof = detail::halves_gof(intervals, r.max_interval, options.min_expected);
 
+  // Bernoulli: ℓ(p) = n log p + (Σx − n) log(1 − p), maximised at p = n / Σx = 1/μ̂.
+  r.bernoulli.p = 1.0 / r.mean_interval;
+  r.bernoulli.log_likelihood =
+      n * std::log(r.bernoulli.p) + (sum > n ? (sum - n) * std::log1p(-r.bernoulli.p) : 0.0);
+  r.bernoulli.aic = 2.0 * r.bernoulli.parameters - 2.0 * r.bernoulli.log_likelihood;
+  r.bernoulli.gof = detail::geometric_gof(r.counts, r.bernoulli.p, n, options.min_expected);
+
   if (options.fit_gamma) {
     r.gamma_capped =
         detail::fit_gamma(r.counts, n, r.mean_interval, r.variance, truncation::cap, options.min_expected);
@@ -405,13 +500,15 @@ namespace detail {
 
 /// @brief Which law `to_spec` writes.
 enum class law_choice {
-  best,       ///< the lowest AIC among the empirical table and the applicable Gamma fits
+  best,       ///< `fit_report::chosen()`: the lowest AIC, a simpler law within `aic_margin` preferred
   empirical,  ///< the empirical table
   gamma,      ///< the better applicable Gamma fit (throws when neither applies)
+  bernoulli,  ///< Bernoulli(p̂), geometric intervals
 };
 
-/// @brief The fitted law as a `from_string` spec: `gamma(k,θ,cap)`, `gamma_conditioned(k,θ,cap)`,
-/// `empirical(p1,…,pK)` or, for a channel whose intervals are all K, `periodic(K)`. Numbers carry 17
+/// @brief The fitted law as a `from_string` spec: `bernoulli(p)`, `gamma(k,θ,cap)`,
+/// `gamma_conditioned(k,θ,cap)`, `empirical(p1,…,pK)` or, for a channel whose intervals are all K,
+/// `periodic(K)`. Numbers carry 17
 /// significant digits, so the spec parses back to the same law. Throws `std::invalid_argument` for
 /// `law_choice::gamma` when no Gamma fit applies.
 [[nodiscard]] inline std::string to_spec(const fit_report& r, law_choice choice = law_choice::best) {
@@ -442,10 +539,21 @@ enum class law_choice {
         throw std::invalid_argument("lans::renewal::to_spec: no discrete Gamma applies: " +
                                     r.gamma_capped.reason);
       return gamma_spec(*g);
+    case law_choice::bernoulli:
+      return "bernoulli(" + num(r.bernoulli.p) + ")";
     case law_choice::best:
       break;
   }
-  return g != nullptr && g->aic <= r.empirical.aic ? gamma_spec(*g) : table_spec();
+  switch (r.chosen()) {
+    case fitted_law::bernoulli:
+      return "bernoulli(" + num(r.bernoulli.p) + ")";
+    case fitted_law::gamma:
+      return gamma_spec(*g);
+    case fitted_law::periodic:
+    case fitted_law::empirical:
+      break;
+  }
+  return table_spec();
 }
 
 }  // namespace lans::renewal
