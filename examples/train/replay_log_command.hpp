@@ -316,8 +316,8 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
 
   const auto names = channel_names<Task>();
   const r::sensor_log log = r::read_csv(o.log, copt);
+  auto feeds = feeds_of<space_t>(log, o.channels, names);  // the log's channels first, then the period
   r::check_period(log, period, "--period", o.period);
-  auto feeds = feeds_of<space_t>(log, o.channels, names);
   const std::int64_t start =
       o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
   const r::step_grid grid{period, start};

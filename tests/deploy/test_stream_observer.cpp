@@ -289,11 +289,10 @@ TEST_CASE_TEMPLATE("stream_observer: late, collapsed, waiting and overwritten re
   o = obs.tick(500);
   CHECK(o.values[2] == T(15));
   CHECK(obs.counters(1).overwritten == 2);
-  CHECK(obs.push(1, 501, one(T(20))) == push_status::accepted);  // the tick freed the ring
-  CHECK(lans::deploy::stored(push_status::accepted_overwrote));
-  CHECK_FALSE(lans::deploy::stored(push_status::out_of_order));
   CHECK(obs.counters(1).collapsed == 2 + 3);
   CHECK(obs.counters(1).consumed + obs.counters(1).overwritten == obs.counters(1).accepted);
+  CHECK(lans::deploy::stored(push_status::accepted_overwrote));
+  CHECK_FALSE(lans::deploy::stored(push_status::out_of_order));
   // A tick not after the previous one is a control-loop bug.
   CHECK_THROWS_AS(obs.tick(500), std::invalid_argument);
   CHECK_THROWS_AS((stream_observer<pm_space, 1, 1>(1)), std::invalid_argument);
@@ -329,7 +328,7 @@ TEST_CASE("stream_observer: sensor threads at different rates, no torn reading, 
       while (!stop.load(std::memory_order_relaxed)) {
         ++n;
         std::fill(v.begin(), v.end(), static_cast<double>(n));
-        if (obs.push(i, now_ns(), std::span<const double>(v)) != push_status::accepted) refused.fetch_add(1);
+        if (!lans::deploy::stored(obs.push(i, now_ns(), std::span<const double>(v)))) refused.fetch_add(1);
         pushed[i] = n;
         // Channel 0 as fast as it can (it laps the ring), 1 and 2 at about 20 kHz and 2 kHz.
         if (i == 1) std::this_thread::sleep_for(std::chrono::microseconds(50));

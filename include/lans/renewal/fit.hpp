@@ -96,6 +96,10 @@ enum class fitted_law {
 /// data, and the simpler one extrapolates better, e.g. to intervals longer than any observed).
 inline constexpr double aic_margin = 2.0;
 
+/// @brief The largest interval, in steps, up to which `fit` fits the discrete Gamma (its cost grows with
+/// the cap); longer intervals leave the Gamma not applicable, with the reason.
+inline constexpr int max_gamma_interval = 4'096;
+
 /// @brief A rate with its standard error and confidence interval.
 struct rate_estimate {
   double value = 0.0;  ///< point estimate
@@ -329,6 +333,16 @@ namespace detail {
     g.reason =
         std::to_string(counts[0]) +
         " interval(s) of 1 step (read at consecutive steps): the discrete Gamma has Δ = 1 + ceil(X) >= 2";
+    return g;
+  }
+  // Each likelihood evaluation builds the law's table up to the cap, so the search costs cap × its
+  // evaluations: beyond this many steps the family is not fitted (a period near the sensors' rates gives
+  // intervals of a few to a few hundred steps).
+  if (max_interval > max_gamma_interval) {
+    g.reason =
+        "the largest interval is " + std::to_string(max_interval) + " steps, more than the " +
+        std::to_string(max_gamma_interval) +
+        " the discrete Gamma is fitted up to (a period near the sensors' rates gives shorter intervals)";
     return g;
   }
   int distinct = 0;
