@@ -544,20 +544,23 @@ inline void check_period(const sensor_log& log, std::int64_t period_ns, std::str
     first = std::min(first, t.front());
     last = std::max(last, t.back());
     for (std::size_t j = 1; j < t.size(); ++j) {
-      // Steps from one reading's step to the next one's: at most ceil(gap / period) + 1, without overflow.
-      const std::int64_t gap = t[j] - t[j - 1];
-      if (gap / period_ns >= max_steps_between_readings)
+      // Steps from one reading's step to the next one's: at most ceil(gap / period) + 1. The difference
+      // of two sorted int64 stamps fits an uint64 even when it does not fit an int64.
+      const std::uint64_t gap = static_cast<std::uint64_t>(t[j]) - static_cast<std::uint64_t>(t[j - 1]);
+      if (gap / static_cast<std::uint64_t>(period_ns) >=
+          static_cast<std::uint64_t>(max_steps_between_readings))
         throw std::invalid_argument(
-            what + " puts about " + std::to_string(gap / period_ns) +
+            what + " puts about " + std::to_string(gap / static_cast<std::uint64_t>(period_ns)) +
             " steps between two readings of channel \"" + log.channel_names()[static_cast<std::size_t>(c)] +
             "\" (" + format_seconds(t[j - 1]) + " s and " + format_seconds(t[j]) +
             " s); an AMDP counts at most " + std::to_string(max_steps_between_readings) +
             " steps without a reading: use the control loop's period");
     }
   }
-  if (first < last && (last - first) / period_ns < 1)
+  const std::uint64_t span = static_cast<std::uint64_t>(last) - static_cast<std::uint64_t>(first);
+  if (first < last && span < static_cast<std::uint64_t>(period_ns))
     throw std::invalid_argument(
-        what + " is longer than the whole log (" + format_seconds(last - first) +
+        what + " is longer than the whole log (" + format_seconds(static_cast<std::int64_t>(span)) +
         " s from its first reading to its last): its readings would collapse into one or "
         "two steps; use the control loop's period");
 }
