@@ -625,6 +625,51 @@ class BudgetSection(unittest.TestCase):
                 self.assertEqual([[r[c] for c in cols] for r in rows[:len(old)]], [[r[c] for c in cols] for r in old])
 
 
+class BudgetCells(unittest.TestCase):
+    """docs/results.md's paragraph on each finished cell of the budget study, from its committed files."""
+    text = " ".join(section("## At the paper's budget").split())
+    RUNS = synth.SOURCE / "results" / "halfcheetah-budget" / "runs" / "async-halfcheetah"
+    LABELS = {"LANS": "lans", "GRU+SAC": "gru_sac"}
+
+    def test_every_finished_cell_is_read(self):
+        done = sorted(p for p in self.RUNS.glob("*/seed-*") if (p / "diagnostics.txt").exists()) \
+            if self.RUNS.exists() else []
+        said = re.findall(r"\*\*(LANS|GRU\+SAC) seed (\d), finished\*\*", self.text)
+        self.assertEqual(sorted((self.LABELS[m], int(k)) for m, k in said),
+                         sorted((p.parent.name, int(p.name.split("-")[1])) for p in done))
+
+    def test_numbers(self):
+        for method, seed, body in re.findall(r"\*\*(LANS|GRU\+SAC) seed (\d), finished\*\* (.*?)(?=\*\*|$)",
+                                             self.text):
+            run = self.RUNS / self.LABELS[method] / f"seed-{seed}"
+            rows = metrics(run)
+            evals = [float(r["eval_return_mean"]) for r in rows[1:]]
+            m = re.search(r"([\d,]+) rollouts, ([\d.]+)M learning frames, trained in (\d+) h (\d+) min\): the mean "
+                          r"of its last 5 evaluations is ([−\d,.]+) \(the last snapshot ([−\d,.]+), the best ([−\d,.]+) "
+                          r"at rollout (\d+)\), ([\d.]+) of the paper's ([\d.]+)K", body)
+            self.assertIsNotNone(m, body[:300])
+            self.assertEqual(number(m.group(1)), int(rows[-1]["rollouts"]))
+            self.assertTrue(close(float(m.group(2)), int(rows[-1]["learning_frames"]) / 1e6, 1))
+            wall = float(rows[-1]["wall_time_s"])
+            self.assertEqual(int(m.group(3)) * 60 + int(m.group(4)), int(wall // 60))
+            self.assertTrue(close(number(m.group(5)), statistics.fmean(evals[-5:]), 1))
+            self.assertTrue(close(number(m.group(6)), evals[-1], 1))
+            self.assertTrue(close(number(m.group(7)), max(evals), 1))
+            self.assertEqual(int(m.group(8)), int(rows[1:][evals.index(max(evals))]["rollouts"]))
+            paper_k = float(m.group(10))
+            self.assertTrue(close(float(m.group(9)), statistics.fmean(evals[-5:]) / (paper_k * 1000), 2))
+            rob = {(r["kind"], r["omega"]): float(r["mean"]) for r in synth.read_csv(run / "robustness.csv")}
+            for omega, value in re.findall(r"ω = ([\d.]+): ([−\d,.]+)", body):
+                self.assertTrue(close(number(value), rob[("omega", omega)], 1), (omega, value))
+            sync = re.search(r"synchronous: ([−\d,.]+)", body)
+            self.assertIsNotNone(sync)
+            self.assertTrue(close(number(sync.group(1)), rob[("sync", "1")], 1))
+            curv = rundir.read_curvature(run / "diagnostics.txt")
+            c = re.search(r"policy curvature ([\d.]+)", body)
+            self.assertIsNotNone(c)
+            self.assertTrue(close(float(c.group(1)), curv["mean"], 2), (c.group(1), curv))
+
+
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):
         # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
