@@ -566,6 +566,26 @@ class HeadlineSection(unittest.TestCase):
             self.assertEqual(number(r[3]), float(ref[(task, "lans")]["paper_mean"]))
             self.assertEqual(number(r[4]), float(ref[(task, "gru_sac")]["paper_mean"]))
 
+    def test_budget_study_sentence(self):
+        text = " ".join(self.text.split())
+        m = re.search(r"LANS seed 1, had a last-5 mean of ([\d,.]+) at (\d+) rollouts, [^:]*: ([\d.]+) of the "
+                      r"paper's 4\.9K \(`results/halfcheetah-budget/readout-(\d+)/`\)", text)
+        if m is None:  # once the cell is finished the README reads its final return instead
+            m = re.search(r"LANS seed 1, ended with a last-5 mean of ([\d,.]+) at (\d+) rollouts, [^:]*: ([\d.]+) "
+                          r"of the paper's 4\.9K", text)
+            self.assertIsNotNone(m, "the README must say where the budget study's first run stands")
+            rows = metrics(synth.SOURCE / "results" / "halfcheetah-budget" / "runs" / "async-halfcheetah" / "lans"
+                           / "seed-1")
+            last5 = statistics.fmean(float(r["eval_return_mean"]) for r in rows[1:][-5:])
+        else:
+            self.assertEqual(m.group(2), m.group(4))
+            row = synth.read_csv(synth.SOURCE / "results" / "halfcheetah-budget" / f"readout-{m.group(4)}"
+                                 / "readout.csv")[0]
+            self.assertEqual(int(row["rollouts_reached"]), int(m.group(2)))
+            last5 = float(row["last5_mean"])
+        self.assertTrue(close(number(m.group(1)), last5, 1))
+        self.assertTrue(close(float(m.group(3)), last5 / 4900, 2))
+
     def test_how_far_the_locomotion_tasks_got(self):
         rows = synth.read_csv(TABLE1 / "overview.csv")
         keys = {(r["task"], r["method"]) for r in rows
