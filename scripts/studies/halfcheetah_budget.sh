@@ -17,11 +17,8 @@ main() {
   cd "$(dirname "$0")/../.."
   root=${1:-../runs-halfcheetah-budget}
   pin_file=results/halfcheetah-budget/binary.txt
-  commit=$(awk '$1 == "commit" {print $2}' "$pin_file")
-  flags=$(sed -n 's/^cmake_flags //p' "$pin_file")
   features=$(sed -n 's/^cpu_features //p' "$pin_file")
-  [ -n "$commit" ] && [ -n "$flags" ] && [ -n "$features" ] ||
-    { echo "halfcheetah_budget.sh: $pin_file names no commit, cmake_flags or cpu_features" >&2; exit 2; }
+  [ -n "$features" ] || { echo "halfcheetah_budget.sh: $pin_file names no cpu_features" >&2; exit 2; }
 
   # The pinned binary's numbers depend on its instruction set: a CPU without one of its features cannot
   # run it, and no other build may finish a cell it started.
@@ -30,7 +27,7 @@ main() {
     grep -qw "$f" /proc/cpuinfo || missing="$missing $f"
   done
   if [ -n "$missing" ]; then
-    echo "halfcheetah_budget.sh: this CPU lacks$missing, which the study's pinned lans-train ($commit, $flags) needs;" >&2
+    echo "halfcheetah_budget.sh: this CPU lacks$missing, which the study's pinned lans-train ($pin_file) needs;" >&2
     echo "  the study's cells can only run on a CPU with: $features" >&2
     exit 3
   fi
@@ -41,21 +38,7 @@ main() {
   fi
   cp "$pin_file" "$root/binary.txt"
 
-  work=${LANS_BUDGET_WORKTREE:-../lans-budget}
-  build="$work/build-budget"
-  train="$build/examples/train/lans-train"
-  [ -e /usr/include/mujoco/mujoco.h ] && command -v cmake >/dev/null || bash scripts/install-deps.sh
-  if [ ! -e "$work/.git" ]; then
-    git worktree prune
-    git worktree add --detach "$work" "$commit"
-  fi
-  have=$(git -C "$work" rev-parse HEAD)
-  [ "$have" = "$commit" ] || { echo "halfcheetah_budget.sh: $work is at $have, the study's binary is $commit" >&2; exit 2; }
-  if [ ! -x "$train" ]; then
-    # shellcheck disable=SC2086  # the flags are several words
-    nice -n 19 cmake -S "$work" -B "$build" $flags
-    nice -n 19 cmake --build "$build" -j "$(nproc)" --target lans-train
-  fi
+  train=$(bash scripts/studies/pinned_lans_train.sh "$pin_file" "${LANS_BUDGET_WORKTREE:-../lans-budget}" build-budget)
 
   export OMP_WAIT_POLICY=passive
   status=0

@@ -18,25 +18,7 @@ main() {
   cd "$(dirname "$0")/../.."
   root=${1:-../runs-table1}
   pin_file=results/table1/binary.txt
-  commit=$(awk '$1 == "commit" {print $2}' "$pin_file")
-  flags=$(sed -n 's/^cmake_flags //p' "$pin_file")
-  [ -n "$commit" ] && [ -n "$flags" ] || { echo "table1.sh: $pin_file names no commit or cmake_flags" >&2; exit 2; }
-  work=${LANS_TABLE1_WORKTREE:-../lans-table1}
-  build="$work/build-table1"
-  train="$build/examples/train/lans-train"
-
-  [ -e /usr/include/mujoco/mujoco.h ] && command -v cmake >/dev/null || bash scripts/install-deps.sh
-  if [ ! -e "$work/.git" ]; then
-    git worktree prune
-    git worktree add --detach "$work" "$commit"
-  fi
-  have=$(git -C "$work" rev-parse HEAD)
-  [ "$have" = "$commit" ] || { echo "table1.sh: $work is at $have, the grid's binary is $commit" >&2; exit 2; }
-  if [ ! -x "$train" ]; then
-    # shellcheck disable=SC2086  # the flags are several words
-    nice -n 19 cmake -S "$work" -B "$build" $flags
-    nice -n 19 cmake --build "$build" -j "$(nproc)" --target lans-train
-  fi
+  train=$(bash scripts/studies/pinned_lans_train.sh "$pin_file" "${LANS_TABLE1_WORKTREE:-../lans-table1}" build-table1)
 
   export OMP_WAIT_POLICY=passive
   status=0

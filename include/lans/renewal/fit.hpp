@@ -209,6 +209,33 @@ namespace detail {
   return bin;
 }
 
+// Pearson's chi-square of `observed` against `expected` cells, merged to expected ≥ min_expected, with
+// df = bins − 1 − `fitted` (the law's parameters estimated from the same counts); `what` names them.
+[[nodiscard]] inline goodness_of_fit pearson(const std::vector<double>& expected,
+                                             const std::vector<double>& observed, int fitted,
+                                             const char* what, double min_expected) {
+  goodness_of_fit g;
+  const std::vector<int> bin = merge_bins(expected, min_expected, g.bins);
+  std::vector<double> e(static_cast<std::size_t>(g.bins), 0.0), o(e);
+  for (std::size_t i = 0; i < bin.size(); ++i) {
+    e[static_cast<std::size_t>(bin[i])] += expected[i];
+    o[static_cast<std::size_t>(bin[i])] += observed[i];
+  }
+  g.df = g.bins - 1 - fitted;
+  if (g.df < 1) {
+    g.note = std::to_string(g.bins) +
+             " bin(s) after merging to expected >= " + lans::detail::format_value(min_expected) +
+             ": no degrees of freedom left for " + what;
+    g.df = 0;
+    return g;
+  }
+  g.statistic = 0.0;
+  for (std::size_t b = 0; b < e.size(); ++b) g.statistic += (o[b] - e[b]) * (o[b] - e[b]) / e[b];
+  g.p_value = chi_square_sf(g.statistic, g.df);
+  g.available = true;
+  return g;
+}
+
 // Geometric intervals with parameter p against the counts: cells 1 … max − 1 and the tail Δ ≥ max.
 [[nodiscard]] inline goodness_of_fit geometric_gof(const std::vector<long>& counts, double p, double n,
                                                    double min_expected) {
@@ -220,26 +247,7 @@ namespace detail {
   }
   expected.push_back(n * std::pow(1.0 - p, max - 1));
   observed.push_back(static_cast<double>(counts.back()));
-  goodness_of_fit g;
-  const std::vector<int> bin = merge_bins(expected, min_expected, g.bins);
-  std::vector<double> e(static_cast<std::size_t>(g.bins), 0.0), o(e);
-  for (std::size_t i = 0; i < bin.size(); ++i) {
-    e[static_cast<std::size_t>(bin[i])] += expected[i];
-    o[static_cast<std::size_t>(bin[i])] += observed[i];
-  }
-  g.df = g.bins - 1 - 1;
-  if (g.df < 1) {
-    g.note = std::to_string(g.bins) +
-             " bin(s) after merging to expected >= " + lans::detail::format_value(min_expected) +
-             ": no degrees of freedom left for the fitted p";
-    g.df = 0;
-    return g;
-  }
-  g.statistic = 0.0;
-  for (std::size_t b = 0; b < e.size(); ++b) g.statistic += (o[b] - e[b]) * (o[b] - e[b]) / e[b];
-  g.p_value = chi_square_sf(g.statistic, g.df);
-  g.available = true;
-  return g;
+  return pearson(expected, observed, 1, "the fitted p", min_expected);
 }
 
 [[nodiscard]] inline goodness_of_fit gamma_gof(const std::vector<long>& counts, const discrete_gamma& law,
@@ -250,26 +258,7 @@ namespace detail {
     expected.push_back(n * law.pmf(k));
     observed.push_back(static_cast<double>(counts[static_cast<std::size_t>(k - 1)]));
   }
-  goodness_of_fit g;
-  const std::vector<int> bin = merge_bins(expected, min_expected, g.bins);
-  std::vector<double> e(static_cast<std::size_t>(g.bins), 0.0), o(e);
-  for (std::size_t i = 0; i < bin.size(); ++i) {
-    e[static_cast<std::size_t>(bin[i])] += expected[i];
-    o[static_cast<std::size_t>(bin[i])] += observed[i];
-  }
-  g.df = g.bins - 1 - 2;
-  if (g.df < 1) {
-    g.note = std::to_string(g.bins) +
-             " bin(s) after merging to expected >= " + lans::detail::format_value(min_expected) +
-             ": no degrees of freedom left for the 2 fitted parameters";
-    g.df = 0;
-    return g;
-  }
-  g.statistic = 0.0;
-  for (std::size_t b = 0; b < e.size(); ++b) g.statistic += (o[b] - e[b]) * (o[b] - e[b]) / e[b];
-  g.p_value = chi_square_sf(g.statistic, g.df);
-  g.available = true;
-  return g;
+  return pearson(expected, observed, 2, "the 2 fitted parameters", min_expected);
 }
 
 [[nodiscard]] inline goodness_of_fit halves_gof(std::span<const int> x, int max_interval,
