@@ -116,6 +116,32 @@ TEST_CASE("controller: on the observer's observations it takes exactly the actio
   CHECK(compared > 60);
 }
 
+TEST_CASE("controller: step is tick, act and record_action in one call") {
+  const lans_test::small_actor actor(enc_t::dim, 1, 17);
+  const lans::encoded_policy pi(actor, enc_t(0.5));
+  auto amdp = target();
+  ctrl_t split(pi, amdp), joined(pi, amdp);
+  observer_t a, b;
+  lans::rng g(6), jit_a(9), jit_b(9);
+  amdp.reset(g);
+  std::int64_t t = 1'000'000'000;
+  for (int k = 0; k < 40; ++k) {
+    REQUIRE(push_readings(a, amdp.observation(), t, jit_a) == 0);
+    REQUIRE(push_readings(b, amdp.observation(), t, jit_b) == 0);
+    const auto u = split.act(a.tick(t));
+    a.record_action(u);
+    const auto v = joined.step(b, t);
+    CHECK(v == u);
+    CHECK(b.observation().actions == a.observation().actions);
+    t += period;
+    if (amdp.step(u).truncated) break;
+  }
+  // The next observation of the joined observer carries the last action in its history, as the split one.
+  REQUIRE(push_readings(a, amdp.observation(), t, jit_a) == 0);
+  REQUIRE(push_readings(b, amdp.observation(), t, jit_b) == 0);
+  CHECK(a.tick(t).actions == b.tick(t).actions);
+}
+
 TEST_CASE("controller: loaded from a run directory it acts as the trained policy; another AMDP is refused") {
   using quick = lans::sac::small_spec;
   using pm_amdp = lans::async_env<env_t>;

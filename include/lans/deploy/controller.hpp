@@ -93,6 +93,16 @@ class controller {
     return u;
   }
 
+  /// @brief One control step on `obs`: closes the step ending at `t_ns` (`obs.tick`), acts on its
+  /// observation and records the action in `obs`'s history for the next observations. The three calls
+  /// a loop must not split or forget; a policy whose action history is not recorded sees another input
+  /// than it was trained on. No allocation.
+  action_type step(stream_observer_for<A>& obs, std::int64_t t_ns) {
+    const action_type u = act(obs.tick(t_ns));
+    obs.record_action(u);
+    return u;
+  }
+
   /// @brief The actor.
   [[nodiscard]] const Actor& actor() const noexcept { return actor_; }
   /// @brief The encoding.
