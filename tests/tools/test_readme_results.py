@@ -685,7 +685,7 @@ class BudgetCells(unittest.TestCase):
             self.assertIsNotNone(sync)
             self.assertTrue(close(number(sync.group(1)), rob[("sync", "1")], 1))
             curv = rundir.read_curvature(run / "diagnostics.txt")
-            c = re.search(r"policy curvature ([\d.]+)", body)
+            c = re.search(r"policy curvature (\d+\.\d+)", body)
             self.assertIsNotNone(c)
             self.assertTrue(close(float(c.group(1)), curv["mean"], 2), (c.group(1), curv))
 
