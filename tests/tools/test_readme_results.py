@@ -571,7 +571,7 @@ class HeadlineSection(unittest.TestCase):
         m = re.search(r"LANS seed 1, had a last-5 mean of ([\d,.]+) at (\d+) rollouts, [^:]*: ([\d.]+) of the "
                       r"paper's 4\.9K \(`results/halfcheetah-budget/readout-(\d+)/`\)", text)
         if m is None:  # once the cell is finished the README reads its final return instead
-            m = re.search(r"LANS seed 1, ended with a last-5 mean of ([\d,.]+) at (\d+) rollouts, [^:]*: ([\d.]+) "
+            m = re.search(r"LANS seed 1, ended with a last-5 mean of ([\d,.]+) at ([\d,]+) rollouts, [^:]*: ([\d.]+) "
                           r"of the paper's 4\.9K", text)
             self.assertIsNotNone(m, "the README must say where the budget study's first run stands")
             rows = metrics(synth.SOURCE / "results" / "halfcheetah-budget" / "runs" / "async-halfcheetah" / "lans"
