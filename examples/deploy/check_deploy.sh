@@ -2,7 +2,7 @@
 # The deploy example end to end, short (--quick, about 30 s in all): the sensor log has each thread's
 # readings at its rate, the fitted rates lie near the requested ones and are those lans-train
 # fit-renewal measures on the same log, the live run refuses and loses no reading and acts at every
-# tick, and a policy saved with --save runs again with --run.
+# tick, and a policy saved with --save (a policy file) runs again with --run.
 #   check_deploy.sh DEPLOY LANS_TRAIN WORK_DIR
 set -uo pipefail
 deploy=$1
@@ -15,7 +15,7 @@ py=/usr/bin/python3
 ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fail=1; }
 
-if ! "$deploy" --quick --out "$work/out" --save "$work/policy" > "$work/run1.out" 2>&1; then
+if ! "$deploy" --quick --out "$work/out" --save "$work/pm.policy" > "$work/run1.out" 2>&1; then
   echo "FAIL: deploy --quick: $(tail -5 "$work/run1.out")"
   exit 1
 fi
@@ -71,19 +71,24 @@ grep -Eq "return: live -?[0-9.]+ .* simulated on the fitted AMDP -?[0-9.]+" "$wo
   ok "live and simulated returns printed" || bad "no return line"
 grep -Eq "tick \+ act: p50 [0-9.]+ us, p99 [0-9.]+ us" "$work/run1.out" && ok "latency percentiles printed" ||
   bad "no latency line"
-[ -f "$work/policy/state.bin" ] || bad "--save wrote no checkpoint"
+# --save wrote a policy file that says what it is: the point mass's layout, its action box, its source.
+if "$train" export-policy --help > /dev/null 2>&1 && [ -f "$work/pm.policy" ]; then
+  head -c 8 "$work/pm.policy" | grep -q "LANSPOLI" && ok "--save wrote a policy file" || bad "--save: not a policy file"
+else
+  bad "--save wrote no policy file"
+fi
 
 # The saved policy again, with --run (no training), and a --save that would overwrite is refused.
-if "$deploy" --quick --measure 5 --episodes 1 --run "$work/policy" --out "$work/out2" > "$work/run2.out" 2>&1; then
-  grep -q "policy loaded from $work/policy" "$work/run2.out" && ! grep -q "training LANS" "$work/run2.out" &&
+if "$deploy" --quick --measure 5 --episodes 1 --run "$work/pm.policy" --out "$work/out2" > "$work/run2.out" 2>&1; then
+  grep -q "policy loaded from $work/pm.policy" "$work/run2.out" && ! grep -q "training LANS" "$work/run2.out" &&
     grep -q "over 100 ticks" "$work/run2.out" && ok "--run: the saved policy runs live" ||
     bad "--run output: $(cat "$work/run2.out")"
 else
   bad "deploy --run: $(tail -5 "$work/run2.out")"
 fi
-out=$("$deploy" --quick --save "$work/policy" --out "$work/out3" 2>&1); rc=$?
-{ [ $rc -eq 2 ] && grep -q "refusing to overwrite" <<< "$out"; } && ok "--save over a checkpoint refused ($rc)" ||
-  bad "--save over a checkpoint: $rc $out"
+out=$("$deploy" --quick --save "$work/pm.policy" --out "$work/out3" 2>&1); rc=$?
+{ [ $rc -eq 2 ] && grep -q "refusing to overwrite" <<< "$out"; } && ok "--save over a policy file refused ($rc)" ||
+  bad "--save over a policy file: $rc $out"
 [ -e "$work/out3" ] && bad "a refused run wrote its log"
 
 [ $fail -eq 0 ] && echo "check_deploy: all passed"

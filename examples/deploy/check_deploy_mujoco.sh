@@ -3,7 +3,8 @@
 # (one random rollout, no gradient step) runs live on the task's plant ticked at its own step, one sensor
 # thread per channel of the task. The channel tables name the task's nine channels with fitted rates
 # near the run's law, both live episodes complete, no reading is refused or overwritten, the latencies
-# are printed, and the log replays through lans-train replay-log. Run directories deploy cannot run
+# are printed, the log replays through lans-train replay-log, and the run's exported policy file runs
+# live the same way. Run directories deploy cannot run
 # (unknown env, no checkpoint) exit 2 naming what is wrong. In a build without MuJoCo the script checks
 # that such a run is refused with exit 2 naming the env, then exits 77 (skipped).
 #   check_deploy_mujoco.sh DEPLOY LANS_TRAIN WORK_DIR HAVE_MUJOCO (1 or 0)
@@ -89,6 +90,16 @@ if "$train" replay-log --run "$work/run" --log "$work/out/sensors.csv" --period 
   ok "lans-train replay-log reads the example's log: $(grep -c . "$work/replay/actions.csv") lines of actions"
 else
   bad "replay-log on the example's log: $(tail -3 "$work/replay.out")"
+fi
+
+# The run's policy exported as a file of its own runs live the same way, the task read from its source.
+if "$train" export-policy --run "$work/run" --out "$work/hc.policy" > "$work/export.out" 2>&1 &&
+  "$deploy" --quick --episodes 1 --run "$work/hc.policy" --out "$work/out-file" > "$work/deploy-file.out" 2>&1; then
+  grep -q "async-halfcheetah from the lans-train run $work/hc.policy, control at 20 Hz" "$work/deploy-file.out" &&
+    grep -q "policy loaded from $work/hc.policy" "$work/deploy-file.out" && grep -q "over 50 ticks" "$work/deploy-file.out" &&
+    ok "an exported policy file runs live on its task" || bad "deploy --run FILE: $(tail -5 "$work/deploy-file.out")"
+else
+  bad "export-policy, then deploy --run FILE: $(tail -3 "$work/export.out") $(tail -3 "$work/deploy-file.out" 2>/dev/null)"
 fi
 
 [ $fail -eq 0 ] && echo "check_deploy_mujoco: all passed"

@@ -16,8 +16,9 @@
 //
 //   deploy                 # ~2 minutes: 20 s of log, about a minute of training, 10 live episodes (20 s)
 //   deploy --quick         # a smoke run of about 15 s (the ctest)
-//   deploy --run DIR       # a policy saved by an earlier `deploy --save DIR`, or a lans-train run
-//                          # on a MuJoCo task (built with MuJoCo only)
+//   deploy --run FILE      # a policy saved by an earlier `deploy --save FILE`, or exported from a
+//                          # lans-train run (`lans-train export-policy`; a MuJoCo task's needs MuJoCo)
+//   deploy --run DIR       # a lans-train run directory on a MuJoCo task (built with MuJoCo only)
 //
 // Exit status: 0; 1 when the live run refused a reading; 2 for bad options or a run directory this
 // program cannot run (unknown env, no checkpoint, a MuJoCo run in a build without MuJoCo); 3 for any
@@ -560,9 +561,7 @@ int run_live(const Setup& setup, const options& o, typename Setup::controller_ty
         obs.reset();
         ctrl.reset();
       } else {
-        const auto& ob = obs.tick(t);
-        const auto u = ctrl.act(ob);
-        obs.record_action(u);
+        const auto u = ctrl.step(obs, t);
         const auto done = clock_type::now();
         typename rig<Setup>::slot_type::command c{j, episode, {}};
         for (int k = 0; k < Setup::action_dim; ++k)
@@ -673,10 +672,8 @@ int run_point_mass(const options& o) {
   const setup_t setup = make_point_mass_setup();
   return session(setup, o, [&](const amdp_t& amdp) {
     if (!o.run.empty()) {
-      const fs::path dir =
-          fs::exists(fs::path(o.run) / "checkpoint") ? fs::path(o.run) / "checkpoint" : fs::path(o.run);
-      std::printf("policy loaded from %s\n", dir.string().c_str());
-      return controller_t::from_run<spec_t>(dir, amdp);
+      std::printf("policy loaded from %s\n", lans::policy_file_of(o.run).string().c_str());
+      return controller_t::load(o.run, amdp);
     }
     auto cfg = lans::sac::train_config::from_spec<spec_t>();
     cfg.rollouts = o.rollouts;
@@ -693,7 +690,13 @@ int run_point_mass(const options& o) {
     std::printf("%.0f s, last evaluation return %.2f\n",
                 std::chrono::duration<double>(clock_type::now() - t0).count(), last);
     if (!o.save.empty()) {
-      lans::sac::save_checkpoint(o.save, tr);
+      lans::saved_policy<setup_t::actor_type> p(tr.learner().actor(), tr.learner().layout());
+      p.set_action_box(amdp.action_low(), amdp.action_high());
+      // The laws are the fitted ones, not a renewal string of lans-train's: only the task is named.
+      p.set_source(
+          "# trained by the deploy example on the renewal laws fitted from its sensor log\nenv = "
+          "point-mass\n");
+      lans::save_policy(o.save, p);
       std::printf("    saved to %s (deploy --run %s uses it)\n", o.save.c_str(), o.save.c_str());
     }
     return controller_t(tr.policy(), amdp);
@@ -713,23 +716,37 @@ bool is_mujoco_env(std::string_view env) {
   return std::find(mujoco_envs.begin(), mujoco_envs.end(), env) != mujoco_envs.end();
 }
 
-// What deploy needs of a lans-train run directory (config.txt and checkpoint/).
+// What deploy needs of a trained policy: where it is (a lans-train run directory, whose config.txt
+// names the task, or a policy file, whose source does) and the run's settings.
 struct run_info {
-  lans::run::run_directory dir;
-  lans::run::run_settings settings;  // env, renewal: lans-train's defaults for keys config.txt lacks
+  std::string origin;                // --run, as given
+  fs::path policy;                   // what controller::load reads
+  lans::run::run_settings settings;  // env, renewal: lans-train's defaults for keys the configuration lacks
   int max_rollout_frames;            // a MuJoCo run's, as lans-train resolves it; 0 for other envs
 };
 
-// The run's config.txt read, or nothing when `run` has none (a policy saved by `deploy --save`).
-// Throws for a config.txt that cannot be read or parsed.
+// The run's configuration read (a run directory's config.txt, a policy file's source), or nothing when
+// `run` has none (a checkpoint directory). Throws for a configuration that cannot be read or parsed,
+// and for a file that is not a policy.
 std::optional<run_info> read_run(const std::string& run) {
-  const lans::run::run_directory dir(run);
-  if (!fs::is_regular_file(dir.config_path())) return std::nullopt;
-  run_info r{dir, lans::run::stored_run_settings(dir), 0};
+  lans::run::config_sources src;
+  run_info r{run, run, {}, 0};
+  if (fs::is_regular_file(run)) {
+    const lans::policy_info info = lans::read_policy_info(run);
+    if (info.source.empty()) return std::nullopt;
+    src.text = info.source;
+    src.text_origin = run + " (its source)";
+    r.settings = lans::run::run_settings_of(info.source, src.text_origin);
+  } else {
+    const lans::run::run_directory dir(run);
+    if (!fs::is_regular_file(dir.config_path())) return std::nullopt;
+    src.file = dir.config_path();
+    r.settings = lans::run::stored_run_settings(dir);
+    r.policy = dir.checkpoint_path();
+  }
   // The learner's keys resolve against the spec of the run's task, which only a MuJoCo run's is here.
   if (is_mujoco_env(r.settings.env))
-    r.max_rollout_frames =
-        lans::run::resolve_config<mujoco_spec>({dir.config_path(), {}, {}}).train.max_rollout_frames;
+    r.max_rollout_frames = lans::run::resolve_config<mujoco_spec>(src).train.max_rollout_frames;
   return r;
 }
 
@@ -740,16 +757,16 @@ void refuse_unrunnable(const run_info& run) {
   if (!is_mujoco_env(env)) {
     std::string known = "point-mass";
     for (const auto n : mujoco_envs) known.append(", ").append(n);
-    throw std::invalid_argument("--run " + run.dir.path().string() + ": its config.txt names env = \"" + env +
+    throw std::invalid_argument("--run " + run.origin + ": its configuration names env = \"" + env +
                                 "\", which deploy does not know; known: " + known);
   }
 #ifndef LANS_DEPLOY_WITH_MUJOCO
   throw std::invalid_argument(
-      "--run " + run.dir.path().string() + " is a lans-train run on " + env +
+      "--run " + run.origin + " is a policy of a lans-train run on " + env +
       ", a MuJoCo task, and this build of deploy has no MuJoCo (configure with -DLANS_BUILD_MUJOCO=ON, "
       "which needs libmujoco-dev)");
 #else
-  lans::run::require_saved_run(run.dir);
+  if (fs::is_directory(run.origin)) lans::run::require_saved_run(lans::run::run_directory(run.origin));
 #endif
 }
 
@@ -789,17 +806,16 @@ int run_mujoco(const options& o, const run_info& run) {
   std::snprintf(title, sizeof title,
                 "lans deploy example: %s from the lans-train run %s, control at %.4g Hz (the task's step, "
                 "%g s x %d frames), %d sensor threads, real clocks",
-                run.settings.env.c_str(), run.dir.path().string().c_str(),
-                1e9 / static_cast<double>(s.period_ns), probe.sim().model()->opt.timestep, probe.frame_skip(),
-                setup_t::n_channels);
+                run.settings.env.c_str(), run.origin.c_str(), 1e9 / static_cast<double>(s.period_ns),
+                probe.sim().model()->opt.timestep, probe.frame_skip(), setup_t::n_channels);
   s.title = title;
   double trained_omega = 0;
   for (const auto& law : laws) trained_omega += law.rate() / setup_t::n_channels;
   // The checkpoint is loaded before anything runs, so that one this build cannot read (corrupt, of an
   // older lans, of another shape) is refused at once; the fitted AMDP has the same shape and bounds.
-  const fs::path dir = run.dir.checkpoint_path();
-  const controller_t loaded = controller_t::template from_run<spec_t>(
-      dir, amdp_t(Task{}, laws, lans::async_options{lans::episode_start::stationary}));
+  const fs::path dir = run.policy;
+  const controller_t loaded =
+      controller_t::load(dir, amdp_t(Task{}, laws, lans::async_options{lans::episode_start::stationary}));
   return session(s, o, [&](const amdp_t& amdp) {
     std::printf("policy loaded from %s (env %s, trained on renewal \"%s\", omega %.4f; fitted omega %.4f)\n",
                 dir.string().c_str(), run.settings.env.c_str(), run.settings.renewal.c_str(), trained_omega,
@@ -833,9 +849,10 @@ int main(int argc, char** argv) {
   app.add_option("--rollouts", o.rollouts, "training rollouts on the fitted AMDP");
   app.add_option("--grad-steps", o.grad_steps, "gradient steps per rollout");
   app.add_option("--run", o.run,
-                 "use the policy saved by an earlier --save DIR instead of training, or run a lans-train run "
-                 "directory on a MuJoCo task (its config.txt names the env)");
-  app.add_option("--save", o.save, "save the trained policy (a checkpoint directory) for --run");
+                 "use a policy instead of training: a file saved by an earlier --save FILE or exported by "
+                 "lans-train export-policy, or a lans-train run directory on a MuJoCo task (its config.txt "
+                 "names the env)");
+  app.add_option("--save", o.save, "save the trained policy as a policy file, for --run");
   app.add_option(
       "--episode-steps", o.episode_steps,
       "a MuJoCo run's live and simulated episodes, in steps (default: the run's max_rollout_frames "
@@ -859,9 +876,8 @@ int main(int argc, char** argv) {
         "deploy: --measure must be at least 1 s, --episodes, --sim-episodes, --rollouts at least 1\n");
     return 2;
   }
-  if (!o.save.empty() && fs::exists(o.save) && !fs::is_empty(o.save)) {
-    std::fprintf(stderr, "deploy: --save %s exists and is not empty; refusing to overwrite it\n",
-                 o.save.c_str());
+  if (!o.save.empty() && fs::exists(o.save)) {
+    std::fprintf(stderr, "deploy: --save %s exists; refusing to overwrite it\n", o.save.c_str());
     return 2;
   }
   // A lans-train run on a MuJoCo task is checked before anything runs; the point mass's (a policy of

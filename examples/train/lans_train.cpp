@@ -1,13 +1,14 @@
 // lans-train: trains LANS or a baseline (Algorithm 1) on an asynchronous environment, writing a run
 // directory with the resolved config, a metrics CSV and incremental checkpoints; a killed or stopped run
 // resumes exactly. Its subcommands evaluate a saved policy across the noise spectrum and diagnose it
-// (curvature, Prop. 2); --estimate projects the paper's budget on this machine. The lifecycle is the
-// library's (lans/run/); this file parses the command line and calls it.
+// (curvature, Prop. 2) and export it as a file of its own; --estimate projects the paper's budget on this
+// machine. The lifecycle is the library's (lans/run/); this file parses the command line and calls it.
 //
 //   lans-train --env point-mass --method lans --seed 1 --out runs/pm-lans
 //   lans-train --env async-halfcheetah --method gru_sac --set lans_c=0.1 --config my.cfg --out runs/hc
 //   lans-train evaluate --run runs/pm-lans --omega 0.3,0.2,0.1 --sync
 //   lans-train diagnose --run runs/pm-lans
+//   lans-train export-policy --run runs/pm-lans --out pm.policy
 #include <CLI/CLI.hpp>
 
 #include <lans/lans.hpp>
@@ -102,10 +103,8 @@ int main(int argc, char** argv) {
       "or "
       "--time-limit after writing a checkpoint: rerun the same command to resume. Threads: 2, or "
       "OMP_NUM_THREADS when it is set (same results).");
-  std::string run_dir;
-  lans_train::evaluate_options eopt;
-  lans::run::diagnose_options dopt;
-  const auto saved = lans_train::add_saved_run_commands(app, run_dir, eopt, dopt);
+  lans_train::saved_run_options sopt;
+  const auto saved = lans_train::add_saved_run_commands(app, sopt);
   lans_train::fit_renewal_options fopt;
   auto* fit_renewal = lans_train::add_fit_renewal_command(app, fopt);
   lans_train::replay_log_options ropt;
@@ -120,7 +119,7 @@ int main(int argc, char** argv) {
   try {
     if (fit_renewal->parsed()) return lans_train::run_fit_renewal(fopt);
     if (replay_log->parsed()) return lans_train::run_replay_log(ropt);
-    if (saved.parsed()) return lans_train::run_saved_run_command(saved, run_dir, eopt, dopt);
+    if (saved.parsed()) return lans_train::run_saved_run_command(saved, sopt);
     if (estimate_only) return lans_train::estimate(o, app.count("--env") > 0);
     if (config_schema) {
       return lans_train::with_task(o.env, [&](auto spec, auto) {

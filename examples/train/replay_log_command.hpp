@@ -58,6 +58,7 @@ namespace lans_train {
 /// @brief The options of `lans-train replay-log`.
 struct replay_log_options {
   std::string run;                 ///< run directory (config.txt, checkpoint/)
+  std::string policy;              ///< a policy file instead of the run's checkpoint; empty: the checkpoint
   std::string log;                 ///< the CSV log (written instead, with --simulate)
   std::string period;              ///< control period Δ in decimal seconds (read exactly)
   std::string start;               ///< t₀ in decimal seconds; empty: the grid of multiples of Δ
@@ -76,6 +77,9 @@ inline CLI::App* add_replay_log_command(CLI::App& app, replay_log_options& o) {
       "replay-log",
       "the actions a trained policy takes on a log of timestamped readings (actions.csv, reads.csv)");
   c->add_option("--run", o.run, "run directory with config.txt and checkpoint/")->required();
+  c->add_option("--policy", o.policy,
+                "a policy file (lans-train export-policy) to act with instead of the run's checkpoint; the "
+                "run gives the task");
   c->add_option("--log", o.log,
                 "CSV log: header channel,timestamp,values... (a channel's values first, then padding 0 or "
                 "nan up to the widest channel)")
@@ -165,11 +169,6 @@ inline std::uint64_t parse_whole(const std::string& option, const std::string& t
   return v;
 }
 
-inline std::int64_t parse_period(const std::string& text) {
-  const std::int64_t p = lans::renewal::period_to_ns(text);
-  return p;
-}
-
 inline std::string number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.17g", v);
@@ -184,6 +183,11 @@ inline constexpr std::int64_t max_replay_steps = 10'000'000;
 inline void refuse_existing(const fs::path& path, bool force) {
   if (!force && fs::exists(path))
     throw std::invalid_argument(path.string() + " exists; pass --force to overwrite it");
+}
+
+// What the controller loads: --policy, or the run's checkpoint.
+inline fs::path policy_path(const replay_log_options& o, const run_info& r) {
+  return o.policy.empty() ? r.dir.checkpoint_path() : fs::path(o.policy);
 }
 
 inline fs::path output_dir(const replay_log_options& o, const run_info& r) {
@@ -302,10 +306,9 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
   namespace r = lans::renewal;
   using amdp_t = lans::async_env<Task, r::any_process>;
   using space_t = typename amdp_t::space_type;
-  using observer_t = lans::deploy::stream_observer<space_t, amdp_t::action_dim, amdp_t::history,
-                                                   typename amdp_t::scalar_type>;
+  using observer_t = lans::deploy::stream_observer_for<amdp_t>;
   using controller_t = lans::deploy::controller<amdp_t, typename lans::sac::agent<Spec>::actor_type>;
-  const std::int64_t period = parse_period(o.period);
+  const std::int64_t period = lans::renewal::period_to_ns(o.period);
   r::csv_options copt = csv_options_for(o.time_unit);
   const std::uint64_t steps_given = o.steps.empty() ? 0 : parse_whole("--steps", o.steps, 1);
   if (steps_given > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
@@ -361,7 +364,7 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
   }
 
   amdp_t amdp = make_amdp(std::move(task), run.settings.renewal);
-  auto ctrl = controller_t::template from_run<Spec>(run.dir.checkpoint_path(), amdp);
+  auto ctrl = controller_t::load(policy_path(o, run), amdp);
   observer_t obs(static_cast<int>(std::min<std::size_t>(capacity, std::numeric_limits<int>::max())));
   std::string actions = action_header(amdp_t::action_dim), reads = "step,t";
   for (const auto& n : names) reads += ",read_" + n;
@@ -382,9 +385,8 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
               "unread one (its rings hold what a tick takes)");
       }
     }
-    const auto& ob = obs.tick(t);
-    const auto u = ctrl.act(ob);
-    obs.record_action(u);
+    const auto u = ctrl.step(obs, t);
+    const auto& ob = obs.observation();
     lo_seen = lo_seen.cwiseMin(u);
     hi_seen = hi_seen.cwiseMax(u);
     actions += action_row(k - 1, t, u);
@@ -433,7 +435,7 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
   using space_t = typename amdp_t::space_type;
   using controller_t = lans::deploy::controller<amdp_t, typename lans::sac::agent<Spec>::actor_type>;
   static_assert(amdp_t::history >= 1, "the actions taken are read from the observations' action history");
-  const std::int64_t period = parse_period(o.period);
+  const std::int64_t period = lans::renewal::period_to_ns(o.period);
   if (period < 4)
     throw std::invalid_argument("--period = " + o.period + " must be at least 4 ns with --simulate");
   const std::uint64_t seed = parse_whole("--seed", o.seed, 0);
@@ -444,7 +446,7 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
 
   const auto cfg = train_settings<Spec>(run);
   amdp_t amdp = make_amdp(std::move(task), run.settings.renewal);
-  const auto ctrl = controller_t::template from_run<Spec>(run.dir.checkpoint_path(), amdp);
+  const auto ctrl = controller_t::load(policy_path(o, run), amdp);
   const lans::encoded_policy policy(ctrl.actor(), ctrl.encoding());
   std::vector<typename amdp_t::observation_type> seen;
   lans::rng g(seed);

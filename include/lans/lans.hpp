@@ -3,7 +3,8 @@
 ///
 /// The include graph follows the data: `space/`, `env/`, `renewal/` → `data/` (observations, batches,
 /// the input encoding) → `amdp/` (async_env, AsyncMdp, A[ω]) → `noise/` (batch noise policies) →
-/// `acting/` (collection, evaluation) → `nn/` → `sac/` (replay, agent, trainer, checkpoints) →
+/// `acting/` (collection, evaluation) → `nn/` → `policy/` (a trained policy as a file of its own) →
+/// `sac/` (replay, agent, trainer, checkpoints) and `deploy/` (a policy on live readings; never `sac/`) →
 /// `analysis/` (curvature, Prop. 2) → `run/` (a training run's lifecycle in its directory).
 #pragma once
 
@@ -22,6 +23,7 @@
 #include "lans/env/step_result.hpp"
 #include "lans/nn/nn.hpp"
 #include "lans/noise/noise.hpp"
+#include "lans/policy/policy.hpp"
 #include "lans/renewal/renewal.hpp"
 #include "lans/run/run.hpp"
 #include "lans/sac/sac.hpp"

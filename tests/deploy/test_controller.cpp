@@ -21,6 +21,7 @@
 #include "lans/noise/noise.hpp"
 #include "lans/renewal/bernoulli.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
+#include "lans/sac/checkpoint.hpp"
 #include "lans/sac/presets.hpp"
 #include "lans/sac/trainer.hpp"
 
@@ -142,7 +143,9 @@ TEST_CASE("controller: step is tick, act and record_action in one call") {
   CHECK(a.tick(t).actions == b.tick(t).actions);
 }
 
-TEST_CASE("controller: loaded from a run directory it acts as the trained policy; another AMDP is refused") {
+TEST_CASE(
+    "controller: loaded from a checkpoint, a run directory or a policy file it acts as the trained policy; "
+    "another AMDP is refused") {
   using quick = lans::sac::small_spec;
   using pm_amdp = lans::async_env<env_t>;
   using tr_t = lans::sac::trainer<pm_amdp, lans::no_noise, quick>;
@@ -164,7 +167,7 @@ TEST_CASE("controller: loaded from a run directory it acts as the trained policy
   lans::sac::save_checkpoint(dir, tr);
   using pm_ctrl = lans::deploy::controller<pm_amdp, lans::sac::agent<quick>::actor_type>;
   auto amdp = pm();
-  auto ctrl = pm_ctrl::from_run<quick>(dir, amdp);
+  auto ctrl = pm_ctrl::load(dir, amdp);
   CHECK(ctrl.actor().params() == tr.learner().actor().params());
   CHECK(ctrl.encoding().delta_scale() == 0.5);
   // Same actions as the trainer's policy through evaluate's per-step definition.
@@ -183,15 +186,39 @@ TEST_CASE("controller: loaded from a run directory it acts as the trained policy
   using k2_amdp = lans::async_env<env_t, lans::renewal::discrete_gamma, 2>;
   const k2_amdp k2(env_t(30), lans::renewal::discrete_gamma::paper());
   CHECK_THROWS_WITH_AS(
-      (lans::deploy::controller<k2_amdp, lans::sac::agent<quick>::actor_type>::from_run<quick>(dir, k2)),
+      (lans::deploy::controller<k2_amdp, lans::sac::agent<quick>::actor_type>::load(dir, k2)),
       doctest::Contains("the policy reads the last 1 actions (k), the AMDP's observation 2"),
-      lans::record_error);
-  CHECK_THROWS_AS((pm_ctrl::from_run<quick>(dir / "missing", amdp)), lans::record_error);
+      std::invalid_argument);
+  CHECK_THROWS_WITH_AS((pm_ctrl::load(dir / "missing", amdp)), doctest::Contains("missing\" does not exist"),
+                       std::invalid_argument);
+  // Networks of other sizes than the controller's actor are refused naming the file and the shapes.
+  CHECK_THROWS_WITH_AS((lans::deploy::controller<pm_amdp>::load(dir, amdp)),
+                       doctest::Contains("state.bin: record AGNT: field actor.network: shape mismatch"),
+                       lans::record_error);
   // A lans-train run directory, whose checkpoint is in checkpoint/, loads the same actor.
   const auto run = std::filesystem::temp_directory_path() / "lans_test_deploy_controller" / "run-dir";
   std::filesystem::remove_all(run);
   lans::sac::save_checkpoint(run / "checkpoint", tr);
-  CHECK(pm_ctrl::from_run<quick>(run, amdp).actor().params() == tr.learner().actor().params());
+  CHECK(pm_ctrl::load(run, amdp).actor().params() == tr.learner().actor().params());
+  // A policy file with the AMDP's box acts as the checkpoint does; one of another box is refused.
+  auto saved = lans::load_policy<lans::sac::agent<quick>::actor_type>(run);
+  saved.set_action_box(amdp.action_low(), amdp.action_high());
+  lans::save_policy(run / "policy.lans", saved);
+  auto from_file = pm_ctrl::load(run / "policy.lans", amdp);
+  auto from_ckpt = pm_ctrl::load(run, amdp);
+  amdp.reset(g);
+  for (int k = 0; k < 25; ++k) {
+    const auto u = from_file.act(amdp.observation());
+    CHECK(u == from_ckpt.act(amdp.observation()));
+    if (amdp.step(u).truncated) break;
+  }
+  pm_amdp::action_type wider = amdp.action_high();
+  wider[0] *= 2;
+  saved.set_action_box(amdp.action_low(), wider);
+  lans::save_policy(run / "wider.lans", saved);
+  CHECK_THROWS_WITH_AS((pm_ctrl::load(run / "wider.lans", amdp)),
+                       doctest::Contains("action 0 is in [-1, 2] for the policy, in [-1, 1] for the AMDP"),
+                       std::invalid_argument);
 }
 
 TEST_CASE("controller: tick and act allocate nothing after construction") {

@@ -24,3 +24,8 @@ set_tests_properties(headers_umbrella PROPERTIES LABELS "compile" TIMEOUT 120)
 add_test(NAME headers_test_mirror
   COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DTESTS_DIR=${PROJECT_SOURCE_DIR}/tests
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.cmake)
+
+# The include graph runs one way: each folder on a floor, includes only to lower floors (deploy/ never
+# reaches sac/).
+add_test(NAME headers_layers
+  COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)

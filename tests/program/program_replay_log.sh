@@ -3,7 +3,8 @@
 # through lans::deploy::stream_observer and controller tick by tick, gives exactly the actions that
 # lans-train evaluate takes in that episode; the read flags are the log's read steps computed here
 # independently (Python, integer nanoseconds); channel mappings, merged channels and epoch timestamps
-# give the same actions; outputs are never overwritten without --force; every bad input exits 2 naming
+# give the same actions; the run's policy exported as a file of its own (export-policy) acts and
+# evaluates as its checkpoint does; outputs are never overwritten without --force; every bad input exits 2 naming
 # the value, with nothing written.
 set -uo pipefail
 bin=$1
@@ -45,6 +46,39 @@ if out=$("$bin" replay-log --run "$work/run" --log "$work/sim.csv" --period 0.02
 else
   bad "replay --steps 100: $out"
 fi
+
+# 2b. The run's policy exported as a file of its own drives the controller to the same actions, and
+# evaluate --policy gives the checkpoint's returns; an existing file is not overwritten without --force.
+if out=$("$bin" export-policy --run "$work/run" --out "$work/pm.policy" 2>&1); then
+  grep -q "export-policy: wrote $work/pm.policy" <<< "$out" && grep -q "actions in \[-1, 1\]" <<< "$out" &&
+    ok "export-policy: $out" || bad "export-policy output: $out"
+else
+  bad "export-policy: $out"
+fi
+if "$bin" replay-log --run "$work/run" --policy "$work/pm.policy" --log "$work/sim.csv" --period 0.02 --steps 100 \
+  --out "$work/from-file" > "$work/from-file.out" 2>&1; then
+  cmp -s "$rd/evaluate_actions.csv" "$work/from-file/actions.csv" &&
+    ok "the exported policy's replayed actions = evaluate's (100 steps)" ||
+    bad "exported policy: actions differ: $(diff "$rd/evaluate_actions.csv" "$work/from-file/actions.csv" | head -4)"
+else
+  bad "replay-log --policy: $(tail -3 "$work/from-file.out")"
+fi
+cp "$work/run/robustness.csv" "$work/robustness-checkpoint.csv"
+if "$bin" evaluate --run "$work/run" --policy "$work/pm.policy" --episodes 1 --seed 5 > "$work/eval-file.out" 2>&1; then
+  cmp -s "$work/run/robustness.csv" "$work/robustness-checkpoint.csv" &&
+    ok "evaluate --policy: the same returns as the checkpoint's" ||
+    bad "evaluate --policy differs: $(diff "$work/run/robustness.csv" "$work/robustness-checkpoint.csv")"
+else
+  bad "evaluate --policy: $(cat "$work/eval-file.out")"
+fi
+out=$("$bin" export-policy --run "$work/run" --out "$work/pm.policy" 2>&1); rc=$?
+{ [ $rc -eq 2 ] && grep -q "pm.policy exists; pass --force" <<< "$out"; } && ok "export-policy over a file refused ($rc)" ||
+  bad "export-policy over an existing file: $rc $out"
+"$bin" export-policy --run "$work/run" --out "$work/pm.policy" --force > /dev/null 2>&1 || bad "export-policy --force"
+printf 'not a policy' > "$work/junk.policy"
+out=$("$bin" evaluate --run "$work/run" --policy "$work/junk.policy" 2>&1); rc=$?
+{ [ $rc -eq 3 ] && grep -q "junk.policy: truncated\|junk.policy: neither a lans policy file" <<< "$out"; } &&
+  ok "a file that is no policy is refused naming it ($rc)" || bad "evaluate --policy junk: $rc $out"
 
 # 3. The read flags are the log's read steps: step k (from 0) closes (k*0.02, (k+1)*0.02] s.
 "$py" - "$work/sim.csv" "$rd/reads.csv" <<'EOF' && ok "reads.csv = the log's read steps" || bad "reads.csv differs from the log's read steps"

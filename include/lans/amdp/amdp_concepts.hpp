@@ -22,7 +22,7 @@ namespace lans {
 /// and `step(action)`, `observation()`, `omega()`, `start_mode()` (what channels show at t = 0),
 /// `sample_interval(i, g)` (an interval of channel i's renewal process), `action_low()` and
 /// `action_high()`: what producing observations needs. How observations become network inputs is the
-/// policy's (`encoding_for<A>`, kept by the agent). Nothing else: a user type with these members can be
+/// policy's (`encoding_for<A>`, data/input_encoding.hpp, kept by the agent). Nothing else: a user type with these members can be
 /// trained and evaluated. Satisfied by every `lans::async_env`, including the thinned A[ω] that
 /// `lans::at_omega` returns.
 template <class A>
@@ -53,9 +53,5 @@ concept AsyncMdp = requires {
   { ca.action_high() } -> std::convertible_to<typename A::action_type>;
 };
 // clang-format on
-
-/// @brief The network-input encoding a policy acting on AMDP `A` uses (its space, action size and k).
-template <AsyncMdp A>
-using encoding_for = input_encoding<typename A::space_type, A::action_dim, A::history>;
 
 }  // namespace lans

@@ -217,4 +217,27 @@ inline std::uint64_t skip_record(std::istream& is, const record_header& h, std::
   return stored;
 }
 
+/// @brief The 8-byte magic of a lans file, then its u32 version: what a `RecordSink`'s `file_header`
+/// writes.
+using file_magic = std::array<char, 8>;
+
+/// @brief Reads and checks the magic and version at the start of `is` (a `kind` such as "checkpoint
+/// state"), leaving the stream just past them; throws `record_error` (naming no file: the caller adds
+/// it) when the file is shorter, of another kind, or of another version, saying which.
+inline void check_file_header(std::istream& is, const file_magic& magic, std::uint32_t version,
+                              std::string_view kind) {
+  file_magic m{};
+  std::uint32_t v = 0;
+  is.read(m.data(), m.size());
+  is.read(reinterpret_cast<char*>(&v), sizeof v);
+  if (!is) throw record_error("truncated (shorter than its header)");
+  if (m != magic) throw record_error("bad magic: not a lans " + std::string(kind));
+  if (v != version) {
+    throw record_error("a version-" + std::to_string(v) + " " + std::string(kind) + " of " +
+                       (v < version ? "an earlier" : "a later") + " lans; this build reads version " +
+                       std::to_string(version) +
+                       ": retrain, or resume it with the lans version that wrote it");
+  }
+}
+
 }  // namespace lans

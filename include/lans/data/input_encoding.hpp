@@ -163,4 +163,10 @@ class input_encoding {
   double scale_;
 };
 
+/// @brief The network-input encoding of a policy acting on AMDP `A` (any type with a `space_type`, an
+/// `action_dim` and a `history`, as every `AsyncMdp` has): its space, action size and k.
+template <class A>
+requires SignaledSpace<typename A::space_type>
+using encoding_for = input_encoding<typename A::space_type, A::action_dim, A::history>;
+
 }  // namespace lans

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lans/core/archive.hpp"
 #include "lans/core/error.hpp"
 
 namespace lans {
@@ -72,5 +73,12 @@ struct input_layout {
   /// @brief Equal in every field.
   friend bool operator==(const input_layout&, const input_layout&) = default;
 };
+
+/// @brief The fields of an input layout (the head of every saved policy): channel sizes, |A|, k, δ scale.
+template <Archive Ar>
+void serialize(Ar& ar, input_layout& l) {
+  ar(field("channel_dims", l.channel_dims), field("action_dim", l.action_dim), field("history", l.history),
+     field("delta_scale", l.delta_scale));
+}
 
 }  // namespace lans

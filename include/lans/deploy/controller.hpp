@@ -1,6 +1,7 @@
 /// @file controller.hpp
 /// @brief A trained policy acting on live observations: the actor, its input encoding, the GRU state
-/// and the action bounds, loaded from a run directory or given in memory (docs/deploy.md).
+/// and the action bounds, loaded from a policy file, a checkpoint or a run directory, or given in memory
+/// (docs/deploy.md). Needs nothing of the trainer (`sac/`).
 #pragma once
 
 #include <concepts>
@@ -14,10 +15,11 @@
 #include "lans/acting/encoded_policy.hpp"
 #include "lans/acting/policy_concepts.hpp"
 #include "lans/amdp/amdp_concepts.hpp"
+#include "lans/data/input_encoding.hpp"
 #include "lans/deploy/stream_observer.hpp"
-#include "lans/sac/agent.hpp"
-#include "lans/sac/checkpoint.hpp"
-#include "lans/sac/sac_spec.hpp"
+#include "lans/nn/actor.hpp"
+#include "lans/policy/policy_file.hpp"
+#include "lans/policy/saved_policy.hpp"
 
 namespace lans::deploy {
 
@@ -28,14 +30,18 @@ namespace lans::deploy {
 /// Owns a copy of the actor, the policy's `encoding_for<A>`, the carried GRU state, the input column
 /// and the action bounds. The action history is the observation's (the observer's `record_action`),
 /// so `act` reads it from its argument. Every buffer is allocated by the constructor: `reset` and
-/// `act` do not allocate.
+/// `act` do not allocate. `Actor` defaults to the paper's networks (App. B) as `lans-train` trains them
+/// for the MuJoCo tasks; a policy of other sizes names its own (e.g. `sac::agent<Spec>::actor_type`).
+template <AsyncMdp A, DeterministicPolicy Actor = nn::actor<float>>
+class controller;
+
 /// @brief The `stream_observer` that builds `A`'s observations: its space, action width, action history
 /// and scalar, so that a robot program names the AMDP once.
 template <AsyncMdp A>
 using stream_observer_for =
     stream_observer<typename A::space_type, A::action_dim, A::history, typename A::scalar_type>;
 
-template <AsyncMdp A, DeterministicPolicy Actor = typename sac::agent<sac::default_spec>::actor_type>
+template <AsyncMdp A, DeterministicPolicy Actor>
 class controller {
  public:
   using amdp_type = A;                                    ///< the AMDP the policy was trained for
@@ -59,22 +65,22 @@ class controller {
   controller(const encoded_policy<Actor, encoding_type>& p, const A& amdp)
       : controller(p.actor(), p.encoding(), amdp.action_low(), amdp.action_high()) {}
 
-  /// @brief The actor of the checkpoint of `run` (a `lans-train` run directory, whose `checkpoint/` is
-  /// read, or a checkpoint directory or state file itself), loaded with `sac::load_agent` (the replay is
-  /// not read), for `amdp`; its encoding is rebuilt from the saved layout. Throws `lans::record_error`
-  /// naming the difference when the policy was trained for an AMDP of another shape (and on a missing or
-  /// corrupt file).
-  template <class Spec = sac::default_spec>
-  requires std::same_as<Actor, typename sac::agent<Spec>::actor_type>
-  [[nodiscard]] static controller from_run(const std::filesystem::path& run, const A& amdp) {
-    sac::agent<Spec> ag(encoding_type().layout(), 0, sac::train_config::template from_spec<Spec>());
-    // A run directory holds its checkpoint in checkpoint/; a checkpoint directory holds state.bin.
-    const bool run_dir =
-        std::filesystem::is_directory(run / "checkpoint") && !std::filesystem::exists(run / "state.bin");
-    sac::load_agent(run_dir ? run / "checkpoint" : run, ag);
-    return controller(ag.actor(),
-                      encoding_type::from_layout(ag.layout(), "lans::deploy::controller::from_run"),
-                      amdp.action_low(), amdp.action_high());
+  /// @brief The saved policy `p` (its actor copied, its encoding rebuilt from its layout) acting in
+  /// `amdp`'s action box. Throws `std::invalid_argument` naming the difference when the policy reads
+  /// another shape of input than `amdp` gives or, knowing its box, acts in another one.
+  template <SavableActor Saved>
+  requires std::same_as<Saved, Actor> controller(const saved_policy<Saved>& p, const A& amdp)
+      : controller(p.actor(), encoding_type::from_layout(p.layout(), "lans::deploy::controller"),
+                   checked_low(p, amdp), amdp.action_high()) {}
+
+  /// @brief The policy at `path` (`lans::load_policy`: a policy file, a checkpoint's state file, a
+  /// checkpoint directory or a `lans-train` run directory, whose `checkpoint/` is read; never the
+  /// replay), for `amdp`. Throws `std::invalid_argument` for a path that holds no policy or a policy
+  /// trained for an AMDP of another shape or box, `lans::record_error` naming the file for one that
+  /// cannot be read (corrupt, of another version, of other network sizes than `Actor`'s).
+  [[nodiscard]] static controller load(const std::filesystem::path& path,
+                                       const A& amdp) requires SavableActor<Actor> {
+    return controller(load_policy<Actor>(path), amdp);
   }
 
   /// @brief Zeroes the GRU state (start of an episode).
@@ -116,6 +122,13 @@ class controller {
   }
 
  private:
+  // The box check runs before the members are built: a policy of another box never acts.
+  template <class Saved>
+  static action_type checked_low(const saved_policy<Saved>& p, const A& amdp) {
+    p.require_action_box(amdp.action_low(), amdp.action_high(), "lans::deploy::controller");
+    return amdp.action_low();
+  }
+
   Actor actor_;
   encoding_type encoding_;
   typename Actor::step_state state_;

@@ -97,8 +97,8 @@ template <class Spec = sac::default_spec>
 using run_config = basic_run_config<run_settings, Spec>;
 
 /// @brief Where a run's configuration comes from, weakest first after the spec's defaults: a config
-/// file of `key = value` lines, `key=value` overrides, then flags (each with the label errors use,
-/// e.g. "--rollouts").
+/// file of `key = value` lines (or such lines already in memory, e.g. a saved policy's source),
+/// `key=value` overrides, then flags (each with the label errors use, e.g. "--rollouts").
 struct config_sources {
   /// @brief One explicit flag: the key it sets, its value and its label.
   struct flag {
@@ -107,6 +107,8 @@ struct config_sources {
   std::filesystem::path file;     ///< empty: none
   std::vector<std::string> sets;  ///< "key=value"
   std::vector<flag> flags;        ///< applied last, in order
+  std::string text{};             ///< `key = value` lines applied after the file; empty: none
+  std::string text_origin = "configuration text";  ///< what errors call `text` (e.g. the policy file)
 };
 
 /// @brief The configuration of spec `Spec` (its App. B values) with `base`'s run settings, then the
@@ -135,6 +137,9 @@ template <class Spec, class Settings = run_settings>
     for (const auto& e : parse_key_values(text, src.file.string()))
       apply(e.key, e.value, src.file.string() + ":" + std::to_string(e.line));
   }
+  if (!src.text.empty())
+    for (const auto& e : parse_key_values(src.text, src.text_origin))
+      apply(e.key, e.value, src.text_origin + ":" + std::to_string(e.line));
   for (const auto& s : src.sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("--set " + s + ": expected key=value");
@@ -150,6 +155,7 @@ template <class Spec, class Settings = run_settings>
   } catch (const std::invalid_argument& e) {
     std::string from = "the spec";
     if (!src.file.empty()) from += ", " + src.file.string();
+    if (!src.text.empty()) from += ", " + src.text_origin;
     if (!src.sets.empty()) from += ", --set";
     for (const auto& f : src.flags) from += ", " + f.label;
     throw std::invalid_argument("the configuration from " + from + ": " + e.what());

@@ -24,6 +24,8 @@
 #include "lans/core/error.hpp"
 #include "lans/core/file_system.hpp"
 #include "lans/core/random.hpp"
+#include "lans/policy/policy_file.hpp"
+#include "lans/policy/saved_policy.hpp"
 #include "lans/run/run_config.hpp"
 #include "lans/run/run_directory.hpp"
 #include "lans/sac/agent.hpp"
@@ -61,24 +63,29 @@ inline void require_checkpoint(const run_directory& dir) {
   throw std::invalid_argument(dir.config_path().string() + " has no key \"" + std::string(key) + "\"");
 }
 
-/// @brief The run-level settings (`env`, `seed`, `renewal`) stored in the run's `config.txt`, each
-/// absent key at `Settings{}`'s default (lans-train's), the other keys skipped; throws
-/// `std::invalid_argument` when there is no `config.txt`, or naming `file:line` and the key of a bad
-/// value.
+/// @brief The run-level settings (`env`, `seed`, `renewal`) of a run's configuration `text` (its
+/// config.txt, or a saved policy's source), each absent key at `Settings{}`'s default (lans-train's),
+/// the other keys skipped; throws `std::invalid_argument` naming `origin:line` and the key of a bad value.
 template <class Settings = run_settings>
-[[nodiscard]] Settings stored_run_settings(const run_directory& dir) {
+[[nodiscard]] Settings run_settings_of(std::string_view text, const std::string& origin) {
   Settings s{};
-  for (const auto& e : detail::stored_entries(dir)) {
+  for (const auto& e : parse_key_values(text, origin)) {
     // The noise policy's and the learner's keys need the run's spec: resolve_config reads those.
     if (!config_table<Settings>::has(e.key)) continue;
     try {
       config_table<Settings>::set(s, e.key, e.value);
     } catch (const std::invalid_argument& x) {
-      throw std::invalid_argument(dir.config_path().string() + ":" + std::to_string(e.line) + ": " +
-                                  x.what());
+      throw std::invalid_argument(origin + ":" + std::to_string(e.line) + ": " + x.what());
     }
   }
   return s;
+}
+
+/// @brief `run_settings_of` the run's `config.txt`; throws `std::invalid_argument` when there is none.
+template <class Settings = run_settings>
+[[nodiscard]] Settings stored_run_settings(const run_directory& dir) {
+  detail::require_config(dir);
+  return run_settings_of<Settings>(read_file(dir.config_path()), dir.config_path().string());
 }
 
 /// @brief Throws `std::invalid_argument` unless `dir` holds a saved run, naming what it lacks: its
@@ -97,6 +104,19 @@ template <class Spec, class Amdp>
   sac::agent<Spec> a(encoding_for<Amdp>(train.delta_scale).layout(), seed, train);
   sac::load_agent(dir.checkpoint_path(), a);
   return a;
+}
+
+/// @brief The policy of the run in `dir` (its checkpoint's actor and input layout; neither the critics
+/// nor the replay are read), with the run's `config.txt` as its source. The action box is the caller's
+/// to set (the run's AMDP knows it). Throws `std::invalid_argument` when `dir` lacks its config.txt or
+/// checkpoint, `record_error` naming the file when the checkpoint cannot be read or holds networks of
+/// other sizes than `Actor`'s.
+template <SavableActor Actor = nn::actor<float>>
+[[nodiscard]] saved_policy<Actor> load_run_policy(const run_directory& dir) {
+  require_saved_run(dir);
+  saved_policy<Actor> p = load_policy<Actor>(dir.checkpoint_path());
+  p.set_source(read_file(dir.config_path()));
+  return p;
 }
 
 /// @brief One row of a robustness table: a deterministic evaluation on one AMDP.

@@ -18,19 +18,9 @@
 #include "lans/core/record_io.hpp"
 #include "lans/data/input_layout.hpp"
 #include "lans/nn/nn.hpp"
+#include "lans/policy/checkpoint_head.hpp"
 #include "lans/sac/critic_memory.hpp"
 #include "lans/sac/sac_spec.hpp"
-
-namespace lans {
-
-/// @brief The fields of an input layout (the head of the AGNT record): channel sizes, |A|, k, δ scale.
-template <Archive Ar>
-void serialize(Ar& ar, input_layout& l) {
-  ar(field("channel_dims", l.channel_dims), field("action_dim", l.action_dim), field("history", l.history),
-     field("delta_scale", l.delta_scale));
-}
-
-}  // namespace lans
 
 namespace lans::sac {
 
@@ -197,37 +187,37 @@ class agent {
     return {};
   }
 
-  /// @brief Version of the AGNT record (4: the archive's fields, no inner framing; 3: the input layout
-  /// first, then a LANSNET record per network). A record of another version is refused naming its version.
-  static constexpr std::uint32_t record_version = 4;
+  /// @brief Version of the AGNT record (`lans::agent_record_version`, policy/checkpoint_head.hpp).
+  static constexpr std::uint32_t record_version = agent_record_version;
 
-  /// @brief The fields of the AGNT record (core/archive.hpp): the input layout, every network with its
-  /// optimiser, the targets, log α and its optimiser. A read refuses a layout whose shape (channels, their
-  /// sizes, |A|, k) differs from this agent's, naming the difference; the δ scale, the policy's own, is
-  /// taken from the record. Reading fills this agent as far as it gets: load() reads into a copy.
+  /// @brief The fields of the AGNT record (core/archive.hpp): its head (policy/checkpoint_head.hpp: the
+  /// input layout, the actor with its optimiser), then the critics with theirs, the targets, log α and
+  /// its optimiser. A read refuses a layout whose shape (channels, their sizes, |A|, k) differs from this
+  /// agent's, naming the difference; the δ scale, the policy's own, is taken from the record. Reading
+  /// fills this agent as far as it gets: load() reads into a copy.
   template <lans::Archive Ar>
   void serialize(Ar& ar) {
     const input_layout expected = layout_;
-    ar(field("layout", layout_));
-    if constexpr (Ar::is_reading) {
-      if (const std::string diff = layout_.mismatch(expected); !diff.empty())
-        ar.fail("the saved policy does not fit this agent's input: " + diff);
-      if (!(layout_.delta_scale > 0.0) || !std::isfinite(layout_.delta_scale))
-        ar.fail("delta_scale = " + std::to_string(layout_.delta_scale) + " (corrupt)");
-    }
-    ar(field("actor", nn::with_adam(actor_, actor_opt_)), field("critic 1", nn::with_adam(q1_, q1_opt_)),
-       field("critic 2", nn::with_adam(q2_, q2_opt_)), field("target critic 1", q1_target_),
-       field("target critic 2", q2_target_), field("log alpha", same_shape(log_alpha_)),
-       field("alpha optimiser", alpha_opt_));
+    lans::detail::agent_record_head(ar, layout_, actor_, actor_opt_, [&] {
+      if constexpr (Ar::is_reading) {
+        if (const std::string diff = layout_.mismatch(expected); !diff.empty())
+          ar.fail("the saved policy does not fit this agent's input: " + diff);
+        if (!(layout_.delta_scale > 0.0) || !std::isfinite(layout_.delta_scale))
+          ar.fail("delta_scale = " + std::to_string(layout_.delta_scale) + " (corrupt)");
+      }
+    });
+    ar(field("critic 1", nn::with_adam(q1_, q1_opt_)), field("critic 2", nn::with_adam(q2_, q2_opt_)),
+       field("target critic 1", q1_target_), field("target critic 2", q2_target_),
+       field("log alpha", same_shape(log_alpha_)), field("alpha optimiser", alpha_opt_));
   }
 
   /// @brief Writes the agent as one AGNT record (for checkpoints).
-  void save(std::ostream& os) const { write_archive_record(os, make_tag("AGNT"), record_version, *this); }
+  void save(std::ostream& os) const { write_archive_record(os, agent_record_tag, record_version, *this); }
   /// @brief Restores what save() wrote; throws `record_error` naming the field on a mismatch, a corrupt
   /// or a short record, and then leaves the agent unchanged.
   void load(std::istream& is) {
     agent next = *this;
-    read_archive_record(is, make_tag("AGNT"), record_version, "lans::sac::agent::load", next);
+    read_archive_record(is, agent_record_tag, record_version, "lans::sac::agent::load", next);
     *this = std::move(next);
   }
 

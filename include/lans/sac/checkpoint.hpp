@@ -43,14 +43,14 @@
 #include "lans/core/checksum.hpp"
 #include "lans/core/file_system.hpp"
 #include "lans/core/record_io.hpp"
+#include "lans/policy/checkpoint_head.hpp"
 #include "lans/sac/agent.hpp"
 
 namespace lans::sac {
 
-/// @brief Version of the state file (4: every record an archive of one serialize; 3: records written
-/// field by field, with a LANSNET record per network inside AGNT; 2: one file, checkpoint.bin, holding
-/// everything). A file of any other version is refused naming its version.
-inline constexpr std::uint32_t checkpoint_version = 4;
+/// @brief Version of the state file (`lans::checkpoint_state_version`, policy/checkpoint_head.hpp, where
+/// a policy reader finds it too).
+inline constexpr std::uint32_t checkpoint_version = checkpoint_state_version;
 /// @brief Version of the segment files (2: archived ROLL records).
 inline constexpr std::uint32_t segment_version = 2;
 
@@ -102,7 +102,7 @@ inline constexpr std::uint32_t segs_version = 2, segh_version = 2, end_version =
 
 /// @brief The state file inside a checkpoint directory.
 [[nodiscard]] inline std::filesystem::path state_path(const std::filesystem::path& dir) {
-  return dir / "state.bin";
+  return checkpoint_state_path(dir);
 }
 /// @brief The file of segment `n` inside a checkpoint directory.
 [[nodiscard]] inline std::filesystem::path segment_path(const std::filesystem::path& dir, std::uint64_t n) {
@@ -117,8 +117,8 @@ inline constexpr std::uint32_t segs_version = 2, segh_version = 2, end_version =
 
 namespace detail {
 
-inline constexpr std::array<char, 8> checkpoint_magic = {'L', 'A', 'N', 'S', 'C', 'K', 'P', 'T'};
-inline constexpr std::array<char, 8> segment_magic = {'L', 'A', 'N', 'S', 'S', 'E', 'G', 'M'};
+inline constexpr file_magic checkpoint_magic = checkpoint_state_magic;
+inline constexpr file_magic segment_magic = {'L', 'A', 'N', 'S', 'S', 'E', 'G', 'M'};
 
 // The END record closing each file: no fields.
 struct end_record {
@@ -135,20 +135,11 @@ inline void require_file(const std::filesystem::path& path) {
 
 // Checks the magic and version at the start of `f`, leaving its stream just past them.
 template <FileSystem FS>
-void check_lans_file(input_file<FS>& f, const std::array<char, 8>& magic, std::uint32_t version,
-                     const char* kind) {
-  std::istream& is = f.stream();
-  std::array<char, 8> m{};
-  std::uint32_t v = 0;
-  is.read(m.data(), m.size());
-  is.read(reinterpret_cast<char*>(&v), sizeof v);
-  if (!is) throw record_error(f.path(), "truncated (shorter than its header)");
-  if (m != magic) throw record_error(f.path(), std::string("bad magic: not a lans ") + kind);
-  if (v != version) {
-    throw record_error(f.path(), "a version-" + std::to_string(v) + " " + kind + " of " +
-                                     (v < version ? "an earlier" : "a later") +
-                                     " lans; this build reads version " + std::to_string(version) +
-                                     ": retrain, or resume it with the lans version that wrote it");
+void check_lans_file(input_file<FS>& f, const file_magic& magic, std::uint32_t version, const char* kind) {
+  try {
+    check_file_header(f.stream(), magic, version, kind);
+  } catch (const record_error& e) {
+    throw record_error(f.path(), e.what());
   }
 }
 
