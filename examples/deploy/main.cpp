@@ -839,7 +839,7 @@ int run_lans_train_run(const options& o, const run_info& run) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
+  lans::nn::use_network_level_threading_unless_omp_num_threads(2);
   lans::nn::pin_product_blocking();  // the numbers lans-train's evaluation gives, on any machine
   CLI::App app{"lans deploy example: sensor threads, a log, fitted laws, a policy run live"};
   options o;

@@ -50,14 +50,15 @@ int train(const lans_train::options& o, Task task) {
                 rc.train.grad_steps_per_rollout);
   lans_train::progress bar(o.quiet, rc.train.rollouts, dir.path().string(), banner);
   run::install_stop_handlers();
-  const auto out = run::train_in(dir, plan, resolved, tr, {o.checkpoint_every, limit, process_start}, bar);
+  const auto out =
+      run::train_in_directory(dir, plan, resolved, tr, {o.checkpoint_every, limit, process_start}, bar);
   if (out.status != run::run_status::finished) {
     std::fprintf(stderr, "\nlans-train: %s\n", out.message.c_str());
   } else {
     lans_train::print_summary(dir.metrics_path());
     std::printf("run directory: %s (config.txt, metrics.csv, checkpoint/)\n", dir.path().string().c_str());
   }
-  return run::code(run::exit_status_of(out.status));
+  return run::exit_code(run::exit_status_of(out.status));
 }
 
 }  // namespace
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
   // Two-core work is split per network (lans::nn), not inside Eigen's GEMMs; see nn.hpp. OMP_NUM_THREADS,
   // when set, wins over the default of 2, so that a sweep can run cells side by side on one core each
   // (the results do not depend on the thread count).
-  lans::nn::use_network_level_threading(std::getenv("OMP_NUM_THREADS") != nullptr ? 0 : 2);
+  lans::nn::use_network_level_threading_unless_omp_num_threads(2);
   lans::nn::keep_freed_memory();
   // Same seed, same numbers on any machine: Eigen's product blocking otherwise follows the CPU's L1.
   lans::nn::pin_product_blocking();
@@ -132,11 +133,11 @@ int main(int argc, char** argv) {
       return train<typename decltype(spec)::type>(o, std::move(task));
     });
   } catch (const std::exception& e) {
-    const auto f = run::classify(e);
+    const auto f = run::failure_of(e);
     std::string text = f.message;
     for (auto nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', nl + 1))
       text.insert(nl + 1, "lans-train: ");
     std::fprintf(stderr, "lans-train: %s\n", text.c_str());
-    return run::code(f.status);
+    return run::exit_code(f.status);
   }
 }

@@ -1,4 +1,4 @@
-// lans-train's output while a run trains (the events of lans::run::train_in) and the closing
+// lans-train's output while a run trains (the events of lans::run::train_in_directory) and the closing
 // learning-curve summary. The run directory itself is the library's (lans/run/run_directory.hpp).
 #pragma once
 

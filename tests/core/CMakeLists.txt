@@ -1,3 +1,3 @@
-foreach(t random error config record_io archive checksum file_system fault_injection)
+foreach(t random error config record_io archive checksum file_system)
   lans_add_test(test_core_${t} SOURCES test_${t}.cpp)
 endforeach()

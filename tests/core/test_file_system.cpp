@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "lans/core/fault_injection.hpp"
+#include "lans/testing/fault_injection.hpp"
 
 namespace fs = std::filesystem;
 

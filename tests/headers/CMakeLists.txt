@@ -16,7 +16,7 @@ add_test(NAME headers_umbrella
     -DINCLUDES=${PROJECT_SOURCE_DIR}/include$<SEMICOLON>${_eigen_inc}
     -DUMBRELLA=lans/lans.hpp
     # Test tooling, not for programs: a process-wide plan that makes file calls fail.
-    -DNOT_IN_UMBRELLA=lans/core/fault_injection.hpp
+    -DNOT_IN_UMBRELLA=lans/testing/fault_injection.hpp
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrella.cmake)
 set_tests_properties(headers_umbrella PROPERTIES LABELS "compile" TIMEOUT 120)
 

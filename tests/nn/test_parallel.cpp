@@ -1,5 +1,7 @@
 #include "lans/nn/parallel.hpp"
 
+#include <cstdlib>
+#include <stdexcept>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -26,5 +28,20 @@ TEST_CASE("parallel_cols covers every column exactly once, split on a multiple o
 
 TEST_CASE("use_network_level_threading turns Eigen's GEMM threading off") {
   lans::nn::use_network_level_threading(2);
+  CHECK(Eigen::nbThreads() == 1);
+}
+
+TEST_CASE("use_network_level_threading refuses fewer than one thread; OMP_NUM_THREADS wins when set") {
+  CHECK_THROWS_WITH_AS(lans::nn::use_network_level_threading(0),
+                       doctest::Contains("threads = 0 must be at least 1"), std::invalid_argument);
+#ifdef _OPENMP
+  ::setenv("OMP_NUM_THREADS", "1", 1);
+  omp_set_num_threads(1);
+  lans::nn::use_network_level_threading_unless_omp_num_threads(2);
+  CHECK(omp_get_max_threads() == 1);  // the environment's count, not 2
+  ::unsetenv("OMP_NUM_THREADS");
+  lans::nn::use_network_level_threading_unless_omp_num_threads(2);
+  CHECK(omp_get_max_threads() == 2);
+#endif
   CHECK(Eigen::nbThreads() == 1);
 }

@@ -17,7 +17,7 @@ TEST_CASE_TEMPLATE("dae_masking: zeroes a fraction ν of value coordinates, time
   const auto ep = lans_test::record_episode(amdp, g);
   const auto recorded = lans_test::cut_batch(ep, 32, 64, g);
   auto batch = recorded;
-  lans::dae_masking(0.5, lans::dae_mode::independent).apply(batch, g);
+  lans::dae_masking(0.5, lans::dae_selection::independent).apply(batch, g);
   // δ and the received mask are untouched (docs/paper-readings.md §7).
   CHECK((batch.delta == recorded.delta).all());
   CHECK((batch.received == recorded.received).all());
@@ -50,7 +50,7 @@ TEST_CASE_TEMPLATE("dae_masking: the fixed mode masks exactly round(ν·d) coord
   for (double nu : {0.5, 0.34, 1.0}) {
     CAPTURE(nu);
     const lans::dae_masking dae(nu);
-    CHECK(dae.mode() == lans::dae_mode::fixed);
+    CHECK(dae.mode() == lans::dae_selection::fixed);
     const int k = dae.masked_count(3);
     CHECK(k == static_cast<int>(std::lround(nu * 3)));
     auto batch = recorded;
@@ -71,9 +71,9 @@ TEST_CASE_TEMPLATE("dae_masking: the fixed mode masks exactly round(ν·d) coord
     for (long m : per_coordinate) CHECK(std::abs(m / n - p) <= 5 * std::sqrt(p * (1 - p) / n) + 1e-12);
     CHECK((batch.delta == recorded.delta).all());
   }
-  lans::dae_mode m{};
+  lans::dae_selection m{};
   lans::parse_config_value("independent", m);
-  CHECK(m == lans::dae_mode::independent);
+  CHECK(m == lans::dae_selection::independent);
   CHECK(lans::to_string(m) == "independent");
   CHECK_THROWS_WITH_AS(lans::parse_config_value("all", m), doctest::Contains("dae_mode = \"all\" is unknown"),
                        std::invalid_argument);

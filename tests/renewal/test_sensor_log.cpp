@@ -13,11 +13,16 @@
 #include "lans/amdp/async_env.hpp"
 #include "lans/amdp/per_channel.hpp"
 #include "lans/core/random.hpp"
+#include "lans/data/rollout.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/renewal/bernoulli.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 
 using namespace lans::renewal;
+
+// A period the log check accepts never puts more steps between readings than a rollout's δ can hold.
+static_assert(max_steps_between_readings == lans::rollout<1, 1, 1, 1>::max_delta,
+              "check_period's bound is the replay's 16-bit delta");
 
 namespace {
 

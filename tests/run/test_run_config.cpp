@@ -65,6 +65,23 @@ TEST_CASE("resolve_config: the file < --set < flags, each over the base settings
   CHECK(rc.run.renewal == "bernoulli(0.5)");
 }
 
+TEST_CASE("resolve_config: configuration text in memory comes after the file and names its origin") {
+  const auto file = write_config("lans_run_config_text.cfg", "lans_c = 0.2\nrollouts = 5\n");
+  config_sources src{file, {"batch=7"}, {}};
+  src.text = "# a policy's source\nrollouts = 6\nseed = 3\n";
+  src.text_origin = "pm.policy (its source)";
+  const auto rc = resolve_config<lans::sac::small_spec>(src);
+  CHECK(rc.noise.lans_c == 0.2);  // the file
+  CHECK(rc.train.rollouts == 6);  // the text over the file
+  CHECK(rc.run.seed == 3);
+  CHECK(rc.train.batch == 7);  // --set over both
+  config_sources bad;
+  bad.text = "rollouts = 5\nbatch = many\n";
+  bad.text_origin = "pm.policy (its source)";
+  const auto e = error_of(bad);
+  CHECK(e.find("pm.policy (its source):2") != std::string::npos);
+}
+
 TEST_CASE("resolve_config names where each bad entry came from") {
   const auto file = write_config("lans_run_config_bad.cfg", "batch = 4\nlans_d = 0.1\n");
   const auto e1 = error_of({file, {}, {}});

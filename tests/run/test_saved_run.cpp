@@ -25,7 +25,7 @@ const run_directory& trained() {
     const run_directory dir(scratch("lans_saved_run", "run"));
     const auto rc = tiny_run();
     auto tr = trainer_for(rc);
-    const auto out = lans::run::train_in(dir, dir.plan(rc.text(), 4), rc.text(), tr);
+    const auto out = lans::run::train_in_directory(dir, dir.plan(rc.text(), 4), rc.text(), tr);
     REQUIRE(out.status == lans::run::run_status::finished);
     return dir;
   }();
@@ -51,6 +51,27 @@ TEST_CASE("stored_setting reads the run's config.txt and names what is missing")
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS((void)(lans::run::load_run_agent<quick, amdp_t>(empty, tiny_run().train, 1)),
                        doctest::Contains("has no checkpoint"), std::invalid_argument);
+}
+
+TEST_CASE("load_run_policy reads the run's actor without building an agent, its config.txt the source") {
+  const auto agent = lans::run::load_run_agent<quick, amdp_t>(trained(), tiny_run().train, 1);
+  const auto p = lans::run::load_run_policy<lans::sac::agent<quick>::actor_type>(trained());
+  CHECK(p.actor().params() == agent.actor().params());
+  CHECK(p.layout() == agent.layout());
+  CHECK(p.source() == lans::read_file(trained().config_path()));
+  CHECK_FALSE(p.has_action_box());
+  const run_directory empty(scratch("lans_saved_run", "empty_policy"));
+  CHECK_THROWS_WITH_AS((void)lans::run::load_run_policy(empty), doctest::Contains("has no config.txt"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("run_settings_of reads the run settings of configuration text and names a bad line") {
+  const auto s = lans::run::run_settings_of("env = point-mass\nlans_c = 0.1\nseed = 8\n", "src");
+  CHECK(s.env == "point-mass");
+  CHECK(s.seed == 8);
+  CHECK(s.renewal == "gamma");  // absent: the default
+  CHECK_THROWS_WITH_AS((void)lans::run::run_settings_of("seed = 8\nseed = x\n", "pm.policy"),
+                       doctest::Contains("pm.policy:2"), std::invalid_argument);
 }
 
 TEST_CASE("stored_run_settings gives lans-train's defaults for absent keys and refuses a bad value by file") {

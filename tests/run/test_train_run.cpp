@@ -51,7 +51,7 @@ lans::run::run_outcome run_in(const run_directory& d, const lans::run::run_confi
                               const lans::run::run_options& o = {}) {
   const auto plan = d.plan(rc.text(), rc.train.rollouts);
   auto tr = trainer_for(rc);
-  return lans::run::train_in(d, plan, rc.text(), tr, o, ev);
+  return lans::run::train_in_directory(d, plan, rc.text(), tr, o, ev);
 }
 
 }  // namespace
@@ -123,7 +123,7 @@ TEST_CASE("a diverging run saves nothing after the divergence and says so") {
   CHECK_FALSE(d.has_checkpoint());
 }
 
-TEST_CASE("train_in refuses checkpoint_every below 1 before touching the directory") {
+TEST_CASE("train_in_directory refuses checkpoint_every below 1 before touching the directory") {
   const auto root = scratch("lans_train_run", "every");
   const run_directory d(root / "run");
   recorder ev;

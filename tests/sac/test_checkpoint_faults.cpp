@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "checkpoint_fixture.hpp"
-#include "lans/core/fault_injection.hpp"
 #include "lans/sac/checkpoint.hpp"
+#include "lans/testing/fault_injection.hpp"
 
 namespace fs = std::filesystem;
 using namespace checkpoint_fixture;

@@ -29,7 +29,9 @@ enum class collect_mode {
 /// @brief Runs one episode of at most `max_frames` steps from `amdp.reset(g)` and records it.
 ///
 /// Every random draw (reset, policy noise, random actions) comes from `g`, in that order per step, so
-/// the same seed records the same rollout. The observations are encoded with the policy's encoding.
+/// the same seed records the same rollout. The policy acts on its own encoding of each observation; the
+/// rollout records the observations as the AMDP gave them (the action history raw, as
+/// `rollout::store_history` keeps it), so recorded data do not depend on the policy's encoding.
 /// The stored actions are the policy's [−1, 1] actions; the environment receives `to_env_action` of
 /// them. Ends early on termination or truncation, and records whether the last transition is absorbing.
 template <AsyncMdp A, PolicyFor<A> P>
@@ -54,7 +56,7 @@ requires StochasticPolicy<typename P::actor_type>
     r.imputed.col(f) = o.imputed.template cast<float>();
     r.received.col(f) = o.received;
     r.store_delta(f, o.delta);
-    enc.encode_history(o, r.history.col(f));
+    r.store_history(f, o.actions);
   };
   record(0, amdp.reset(g));
   auto st = actor.make_step_state();

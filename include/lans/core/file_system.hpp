@@ -3,7 +3,7 @@
 /// durable file operations of every checkpoint and run directory: atomic replacement, reading, appending.
 ///
 /// Every call goes through a `FileSystem` type given as a template parameter (default
-/// `posix_file_system`), so a test can substitute `faulty_file_system` (core/fault_injection.hpp) and make
+/// `posix_file_system`), so a test can substitute `faulty_file_system` (testing/fault_injection.hpp) and make
 /// any one call fail or stop the process after it, while production code calls the system directly: no
 /// virtual call, no branch.
 #pragma once

@@ -27,14 +27,17 @@ struct rollout {
   /// @brief The largest δ a rollout stores: 65,535 steps without a reading of a channel.
   static constexpr int max_delta = std::numeric_limits<delta_type>::max();
 
-  Eigen::Matrix<float, StateDim, Eigen::Dynamic> imputed;              ///< hold-last values per observation
-  Eigen::Array<bool, Channels, Eigen::Dynamic> received;               ///< readings per observation (1 byte)
-  Eigen::Array<delta_type, Channels, Eigen::Dynamic> delta;            ///< δ per observation
-  Eigen::Matrix<float, HistoryK * ActionDim, Eigen::Dynamic> history;  ///< action history per observation
-  Eigen::Matrix<float, ActionDim, Eigen::Dynamic> actions;             ///< a_t, network space
-  Eigen::Matrix<float, 1, Eigen::Dynamic> rewards;                     ///< r_t, unscaled
-  bool terminated = false;                                             ///< the last transition is absorbing
-  episode_start start = episode_start::all_read;                       ///< what channels showed at t = 0
+  Eigen::Matrix<float, StateDim, Eigen::Dynamic> imputed;    ///< hold-last values per observation
+  Eigen::Array<bool, Channels, Eigen::Dynamic> received;     ///< readings per observation (1 byte)
+  Eigen::Array<delta_type, Channels, Eigen::Dynamic> delta;  ///< δ per observation
+  /// Per observation, its last K actions as the AMDP recorded them (`async_observation::actions`, oldest
+  /// first: action j of slot c at row c·|A| + j), not a policy's encoding of them: a policy's encoding
+  /// reads them when a batch is built (`input_encoding::encode` of a batch).
+  Eigen::Matrix<float, HistoryK * ActionDim, Eigen::Dynamic> history;
+  Eigen::Matrix<float, ActionDim, Eigen::Dynamic> actions;  ///< a_t, network space
+  Eigen::Matrix<float, 1, Eigen::Dynamic> rewards;          ///< r_t, unscaled
+  bool terminated = false;                                  ///< the last transition is absorbing
+  episode_start start = episode_start::all_read;            ///< what channels showed at t = 0
 
   /// @brief Number of transitions T.
   [[nodiscard]] int transitions() const noexcept { return static_cast<int>(actions.cols()); }
@@ -54,6 +57,17 @@ struct rollout {
       }
       delta(i, frame) = static_cast<delta_type>(v);
     }
+  }
+
+  /// @brief Stores the action history of observation `frame` (an `async_observation`'s `actions`, |A| × K,
+  /// oldest column first) as floats, slot after slot.
+  template <class Derived>
+  void store_history(int frame, const Eigen::DenseBase<Derived>& actions_k) {
+    static_assert(Derived::RowsAtCompileTime == ActionDim && Derived::ColsAtCompileTime == HistoryK,
+                  "lans::rollout::store_history: the history is |A| x K, as an observation holds it");
+    for (int c = 0; c < HistoryK; ++c)
+      for (int a = 0; a < ActionDim; ++a)
+        history(c * ActionDim + a, frame) = static_cast<float>(actions_k(a, c));
   }
 
   /// @brief Bytes one observation with its transition occupies in memory (and in a replay segment).

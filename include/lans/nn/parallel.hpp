@@ -2,6 +2,9 @@
 /// @brief Runs two independent tasks on two threads when OpenMP is enabled, else one after the other.
 #pragma once
 
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <Eigen/Core>
@@ -20,14 +23,27 @@ namespace lans::nn {
 /// parallel_cols).
 /// Eigen's internal GEMM threading synchronises its blocks by spin-waiting and slows down by 10-40x
 /// when another process takes one of the cores, so a binary built with OpenMP should call this
-/// once at start-up. Without OpenMP it only sets Eigen to one thread (its default there).
+/// once at start-up. Without OpenMP it only sets Eigen to one thread (its default there). `threads`
+/// must be at least 1 (`std::invalid_argument` otherwise).
 inline void use_network_level_threading(int threads = 2) {
+  if (threads < 1)
+    throw std::invalid_argument("lans::nn::use_network_level_threading: threads = " +
+                                std::to_string(threads) + " must be at least 1");
   Eigen::setNbThreads(1);
 #ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
-#else
-  (void)threads;
+  omp_set_num_threads(threads);
 #endif
+}
+
+/// @brief `use_network_level_threading(threads)`, except that OMP_NUM_THREADS, when the environment
+/// sets it, gives the thread count instead (OpenMP reads it itself): what a program does so that a sweep
+/// can run its cells side by side on one core each.
+inline void use_network_level_threading_unless_omp_num_threads(int threads = 2) {
+  if (std::getenv("OMP_NUM_THREADS") != nullptr) {
+    Eigen::setNbThreads(1);
+  } else {
+    use_network_level_threading(threads);
+  }
 }
 
 /// @brief Calls f() and g() concurrently under OpenMP (e.g. the passes of the twin critics), serially

@@ -53,7 +53,7 @@ class any_noise {
   cfg.validate();
   if (cfg.method == lans_masking::name) return lans_masking(cfg.lans_c);
   if (cfg.method == no_noise::name) return no_noise{};
-  if (cfg.method == dae_masking::name) return dae_masking(cfg.dae_nu, cfg.dae_choice);
+  if (cfg.method == dae_masking::name) return dae_masking(cfg.dae_nu, cfg.dae_mode);
   return gaussian_noise(cfg.gauss_sigma);
 }
 

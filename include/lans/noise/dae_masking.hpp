@@ -17,27 +17,29 @@
 namespace lans {
 
 /// @brief How `dae_masking` chooses the coordinates it masks.
-enum class dae_mode {
+enum class dae_selection {
   fixed,        ///< exactly round(ν·d) of the d value coordinates per step, uniformly without replacement
   independent,  ///< each value coordinate independently with probability ν
 };
 
 /// @brief Name of a DAE mode (`fixed`, `independent`), as config files spell it.
-[[nodiscard]] inline std::string_view to_string(dae_mode m) noexcept {
-  return m == dae_mode::fixed ? "fixed" : "independent";
+[[nodiscard]] inline std::string_view to_string(dae_selection m) noexcept {
+  return m == dae_selection::fixed ? "fixed" : "independent";
 }
 
 /// @brief The DAE modes as config files spell them, for `config_table::schema`.
-[[nodiscard]] constexpr std::string_view config_choices(dae_mode) noexcept { return "fixed, independent"; }
+[[nodiscard]] constexpr std::string_view config_choices(dae_selection) noexcept {
+  return "fixed, independent";
+}
 
 /// @brief Parses a DAE mode; throws `std::invalid_argument` naming an unknown one.
-inline void parse_config_value(std::string_view text, dae_mode& out) {
+inline void parse_config_value(std::string_view text, dae_selection& out) {
   if (text == "fixed") {
-    out = dae_mode::fixed;
+    out = dae_selection::fixed;
   } else if (text == "independent") {
-    out = dae_mode::independent;
+    out = dae_selection::independent;
   } else {
-    throw std::invalid_argument("lans::dae_mode: dae_mode = \"" + std::string(text) +
+    throw std::invalid_argument("lans::dae_masking: dae_mode = \"" + std::string(text) +
                                 "\" is unknown; known: fixed, independent");
   }
 }
@@ -47,13 +49,14 @@ inline void parse_config_value(std::string_view text, dae_mode& out) {
 ///
 /// The paper masks "a fixed percentage ν of input coordinates at every gradient step": by default
 /// exactly round(ν·d) of the d value coordinates of every step of every window, chosen uniformly without
-/// replacement (`dae_mode::fixed`); `dae_mode::independent` masks each coordinate with probability ν.
+/// replacement (`dae_selection::fixed`); `dae_selection::independent` masks each coordinate with probability
+/// ν.
 class dae_masking {
  public:
   static constexpr std::string_view name = "dae";  ///< method name
 
   /// @brief ν ∈ [0, 1], the fraction of masked coordinates (paper: 0.5), and how they are chosen.
-  explicit dae_masking(double nu = 0.5, dae_mode mode = dae_mode::fixed) : nu_(nu), mode_(mode) {
+  explicit dae_masking(double nu = 0.5, dae_selection mode = dae_selection::fixed) : nu_(nu), mode_(mode) {
     require_in_closed("lans::dae_masking", "nu", nu, 0.0, 1.0);
   }
 
@@ -62,7 +65,7 @@ class dae_masking {
   void apply(sequence_batch<Scalar, Space>& batch, rng& g, const H& /*history*/ = {}) const {
     if (nu_ == 0.0) return;
     constexpr int d = Space::dim;
-    if (mode_ == dae_mode::independent) {
+    if (mode_ == dae_selection::independent) {
       for (Eigen::Index c = 0; c < batch.imputed.cols(); ++c)
         for (Eigen::Index r = 0; r < d; ++r)
           if (random::bernoulli(g, nu_)) batch.imputed(r, c) = Scalar(0);
@@ -86,11 +89,11 @@ class dae_masking {
   /// @brief ν.
   [[nodiscard]] double nu() const noexcept { return nu_; }
   /// @brief How the coordinates are chosen.
-  [[nodiscard]] dae_mode mode() const noexcept { return mode_; }
+  [[nodiscard]] dae_selection mode() const noexcept { return mode_; }
 
  private:
   double nu_;
-  dae_mode mode_;
+  dae_selection mode_;
 };
 
 }  // namespace lans

@@ -27,7 +27,7 @@ struct noise_config {
   double lans_c = default_noise_spec::lans_c;            ///< see default_noise_spec
   double dae_nu = default_noise_spec::dae_nu;            ///< see default_noise_spec
   double gauss_sigma = default_noise_spec::gauss_sigma;  ///< see default_noise_spec
-  dae_mode dae_choice = dae_mode::fixed;                 ///< how DAE picks its coordinates
+  dae_selection dae_mode = dae_selection::fixed;         ///< how DAE picks its coordinates
 
   /// @brief Prefix of error messages.
   static constexpr std::string_view where = "lans::noise_config";
@@ -52,7 +52,7 @@ struct noise_config {
       field("method", &c::method, [](auto) { return std::string("lans"); }, "noise policy: lans, gru_sac, dae or gauss"),
       field("lans_c", &c::lans_c, [](auto s) { return decltype(s)::type::lans_c; }, "LANS: omega_b ~ U[c omega, omega] (Eq. 6)", 0, b::open, 1, b::closed),
       field("dae_nu", &c::dae_nu, [](auto s) { return decltype(s)::type::dae_nu; }, "DAE: fraction of value coordinates masked", 0, b::closed, 1, b::closed),
-      field("dae_mode", &c::dae_choice, [](auto) { return dae_mode::fixed; }, "DAE: fixed (exactly round(nu d) per step) or independent"),
+      field("dae_mode", &c::dae_mode, [](auto) { return dae_selection::fixed; }, "DAE: fixed (exactly round(nu d) per step) or independent"),
       field("gauss_sigma", &c::gauss_sigma, [](auto s) { return decltype(s)::type::gauss_sigma; }, "GAUSSNOISE: standard deviation of the shifts", 0, b::closed),
     };
     // clang-format on

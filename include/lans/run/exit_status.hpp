@@ -16,16 +16,16 @@ namespace lans::run {
 
 /// @brief A program's exit statuses (sysexits' 74 and 75 where they fit).
 enum class exit_status : int {
-  ok = 0,              ///< done
-  usage = 2,           ///< bad input, named
-  bad_checkpoint = 3,  ///< a checkpoint or record that cannot be read, or another error
-  diverged = 4,        ///< non-finite loss or parameter; the last finite checkpoint is kept
+  ok = 0,        ///< done
+  usage = 2,     ///< bad input, named
+  error = 3,     ///< any other failure: a checkpoint or record that cannot be read, a bug, a crash of a part
+  diverged = 4,  ///< non-finite loss or parameter; the last finite checkpoint is kept
   storage = 74,  ///< a failing device (full, read-only, I/O error, quota); the last checkpoint is intact
   stopped = 75,  ///< stopped cleanly after a checkpoint: rerun the same command to resume
 };
 
 /// @brief The status as an `int` for `main`.
-[[nodiscard]] constexpr int code(exit_status s) noexcept { return static_cast<int>(s); }
+[[nodiscard]] constexpr int exit_code(exit_status s) noexcept { return static_cast<int>(s); }
 
 /// @brief The status of a run that ended as `s`.
 [[nodiscard]] constexpr exit_status exit_status_of(run_status s) noexcept {
@@ -37,7 +37,7 @@ enum class exit_status : int {
     case run_status::diverged:
       return exit_status::diverged;
   }
-  return exit_status::bad_checkpoint;
+  return exit_status::error;
 }
 
 /// @brief A failure's status and the message for people (with what to do for a storage failure).
@@ -49,7 +49,7 @@ struct failure {
 /// @brief Classifies an exception that ended a program: `std::invalid_argument` is bad input,
 /// `storage_error` a failing device, `sac::divergence_error` a diverged run, anything else (a
 /// `record_error` included) an unreadable checkpoint or another error.
-[[nodiscard]] inline failure classify(const std::exception& e) {
+[[nodiscard]] inline failure failure_of(const std::exception& e) {
   if (const auto* s = dynamic_cast<const storage_error*>(&e))
     return {exit_status::storage,
             "storage error: " + std::string(s->what()) +
@@ -57,7 +57,7 @@ struct failure {
                 "command; a training run resumes from its last checkpoint"};
   if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) return {exit_status::usage, e.what()};
   if (dynamic_cast<const sac::divergence_error*>(&e) != nullptr) return {exit_status::diverged, e.what()};
-  return {exit_status::bad_checkpoint, "error: " + std::string(e.what())};
+  return {exit_status::error, "error: " + std::string(e.what())};
 }
 
 }  // namespace lans::run

@@ -8,8 +8,8 @@
 ///     {"lans_c=0.1"}}); lans::run::run_directory dir("runs/hc"); const auto plan = dir.plan(rc.text(),
 ///     rc.train.rollouts); lans::sac::trainer<Amdp, lans::any_noise> tr(amdp, amdp,
 ///     lans::make_noise(rc.noise), rc.train, rc.run.seed); lans::run::install_stop_handlers(); const auto out
-///     = lans::run::train_in(dir, plan, rc.text(), tr, {.time_limit_s = 3600}); return
-///     lans::run::code(lans::run::exit_status_of(out.status));
+///     = lans::run::train_in_directory(dir, plan, rc.text(), tr, {.time_limit_s = 3600}); return
+///     lans::run::exit_code(lans::run::exit_status_of(out.status));
 ///
 /// It sits on top of the include graph: nothing else in lans includes it.
 #pragma once

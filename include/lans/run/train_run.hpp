@@ -33,7 +33,7 @@ enum class run_status {
   diverged,  ///< a non-finite loss or parameter: nothing saved after it
 };
 
-/// @brief What `train_in` reports: the status, a message for people and where the run stands.
+/// @brief What `train_in_directory` reports: the status, a message for people and where the run stands.
 struct run_outcome {
   run_status status = run_status::finished;  ///< see run_status
   std::string message;                       ///< what happened and what to do next
@@ -68,8 +68,8 @@ void warn(E& ev, const std::string& text) {
 /// Storage failures propagate as `storage_error` with the last checkpoint intact; an unreadable
 /// checkpoint as `record_error`; bad configurations as `std::invalid_argument`.
 template <class Trainer, class Events = no_events>
-run_outcome train_in(const run_directory& dir, const run_plan& plan, const std::string& resolved, Trainer& tr,
-                     const run_options& o = {}, Events&& ev = {}) {
+run_outcome train_in_directory(const run_directory& dir, const run_plan& plan, const std::string& resolved,
+                               Trainer& tr, const run_options& o = {}, Events&& ev = {}) {
   if (o.checkpoint_every < 1)
     throw std::invalid_argument("--checkpoint-every = " + std::to_string(o.checkpoint_every) +
                                 " must be at least 1");

@@ -70,10 +70,10 @@ struct rollout_record {
 /// @brief A sampled training batch: L_w = burn_in + L + 1 observation steps per window, time-major.
 template <class Space, int ActionDim, int HistoryK>
 struct replay_batch {
-  sequence_batch<float, Space> obs;                   ///< o_{s} … o_{s+L_w−1}, noise policies act on it
-  Eigen::MatrixXf history;                            ///< action history rows of the network input
-  Eigen::MatrixXf actions;                            ///< a_t per column (0 where padded)
-  Eigen::Array<float, 1, Eigen::Dynamic> rewards;     ///< r_t per column
+  sequence_batch<float, Space> obs;                ///< o_{s} … o_{s+L_w−1}, noise policies act on it
+  Eigen::MatrixXf history;                         ///< the windows' raw action histories (rollout::history)
+  Eigen::MatrixXf actions;                         ///< a_t per column (0 where padded)
+  Eigen::Array<float, 1, Eigen::Dynamic> rewards;  ///< r_t per column
   Eigen::Array<float, 1, Eigen::Dynamic> terminated;  ///< 1 where the transition at t is absorbing
   Eigen::Array<float, 1, Eigen::Dynamic> mask;        ///< 1 where a transition t → t+1 is in the loss
   /// The rollout each window was cut from: pointers into the replay, valid until it next changes.

@@ -4,6 +4,7 @@
 
 #include "lans/sac/agent.hpp"
 #include "lans/sac/checkpoint.hpp"
+#include "lans/sac/checkpoint_format.hpp"
 #include "lans/sac/presets.hpp"
 #include "lans/sac/replay.hpp"
 #include "lans/sac/sac_spec.hpp"

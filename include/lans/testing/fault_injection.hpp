@@ -3,8 +3,9 @@
 /// or is the last before a crash; for testing what storage failures do to checkpoints (SQLite's
 /// I/O-error and crash tests, on lans's own durable-write layer).
 ///
-/// The plan is process-wide (`fault_injection()`), as the `FileSystem` seam is a set of static calls;
-/// tests that use it run one at a time in their process.
+/// Test support (`lans/testing/`): installed with the library for a program's own storage tests, never
+/// included by `lans/lans.hpp`. The plan is process-wide (`fault_injection()`), as the `FileSystem` seam
+/// is a set of static calls; tests that use it run one at a time in their process.
 #pragma once
 
 #include <cerrno>

@@ -1,4 +1,4 @@
-#include "lans/core/fault_injection.hpp"
+#include "lans/testing/fault_injection.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,0 +1,1 @@
+lans_add_test(test_testing_fault_injection SOURCES test_fault_injection.cpp)
