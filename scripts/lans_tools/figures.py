@@ -13,11 +13,13 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from . import schema  # noqa: E402
 from .paper import method_label, task_label  # noqa: E402
 from .rundir import DONE, LAST_K  # noqa: E402
 
 COLORS = {"lans": "tab:blue", "gru_sac": "tab:orange", "dae": "tab:green", "gauss": "tab:red"}
-METHOD_ORDER = ["lans", "gru_sac", "dae", "gauss"]
+# lans-train's order of its methods (lans::noise_methods): Table 1's columns.
+METHOD_ORDER = [m["name"] for m in schema.methods()]
 
 
 def method_sort_key(method: str):

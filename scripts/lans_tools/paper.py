@@ -5,8 +5,11 @@ from __future__ import annotations
 import csv
 import pathlib
 
+from . import schema
+
 DATA = pathlib.Path(__file__).with_name("paper_table1.csv")
-METHOD_LABELS = {"lans": "LANS", "gru_sac": "GRU+SAC", "dae": "DAE", "gauss": "GAUSSNOISE"}
+# The paper's names of lans-train's methods, as the program lists them (lans::noise_methods).
+METHOD_LABELS = {m["name"]: m["label"] for m in schema.methods()}
 TASK_LABELS = {"async-halfcheetah": "Async-HalfCheetah", "async-hopper": "Async-Hopper",
                "async-walker2d": "Async-Walker2d", "async-ant": "Async-Ant", "async-reacher": "Async-Reacher",
                "point-mass": "point mass"}

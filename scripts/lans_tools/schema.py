@@ -1,6 +1,7 @@
 """Every key of a lans-train run, as `lans-train --config-schema` prints it (config_schema.json beside
 this file, kept equal to the program's output by the `tools_config_schema` test): the tools read the
-tasks, methods and hyperparameters from it instead of listing them."""
+tasks, the methods (names, labels, each one's own setting) and hyperparameters from it instead of
+listing them."""
 
 from __future__ import annotations
 
@@ -17,6 +18,13 @@ def fields() -> dict[str, dict]:
     """key -> its schema entry (type, default, min/max, choices, help), every group together."""
     data = json.loads(SCHEMA.read_text())
     return {f["key"]: dict(f, group=group) for group in ("run", "noise", "train") for f in data[group]}
+
+
+@functools.cache
+def methods() -> tuple[dict, ...]:
+    """The noise methods in lans-train's order (`lans::noise_methods`): each a dict of name (the `method`
+    value), label (the paper's), parameter (the key of its own setting, "" for GRU+SAC) and symbol."""
+    return tuple(json.loads(SCHEMA.read_text())["methods"])
 
 
 def choices(key: str) -> tuple[str, ...]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from . import paper, rundir, stats, verdicts
+from . import paper, rundir, schema, stats, verdicts
 
 LAST_K = rundir.LAST_K
 # The three ways a run's return is read: the mean of its last LAST_K evaluations (what the verdicts
@@ -14,10 +14,12 @@ LAST_K = rundir.LAST_K
 MEASURES = ("last5", "final", "best")
 MEASURE_LABELS = {"last5": f"last-{LAST_K} mean", "final": "last snapshot", "best": "best"}
 VERDICT_MEASURE = "last5"
-# The methods the paper calls the competing regularisers (Sec. 5.2), in its order.
-REGULARISERS = ("dae", "gauss")
-# The hyperparameter of each method's own (config.txt key, symbol); GRU+SAC has none.
-METHOD_SETTINGS = {"lans": ("lans_c", "c"), "dae": ("dae_nu", "ν"), "gauss": ("gauss_sigma", "σ")}
+# The hyperparameter of each method's own (config.txt key, symbol), as lans-train lists them
+# (lans::noise_methods); GRU+SAC has none.
+METHOD_SETTINGS = {m["name"]: (m["parameter"], m["symbol"]) for m in schema.methods() if m["parameter"]}
+# The methods the paper calls the competing regularisers (Sec. 5.2), in its order: every one but LANS and
+# the baseline it regularises.
+REGULARISERS = tuple(m["name"] for m in schema.methods() if m["name"] not in ("lans", "gru_sac"))
 
 TABLE_COLUMNS = ["task", "method", "setting", "seeds", "seeds_planned", "seed_list", "last_k",
                  "last5_mean", "last5_std", "last5_t_ci95_low", "last5_t_ci95_high", "last5_bootstrap_ci95_low",

@@ -49,3 +49,31 @@ TEST_CASE("noise_config: bad names and values are errors naming them, and change
                        std::invalid_argument);
   CHECK(c.to_string() == lans::noise_config{}.to_string());
 }
+
+static_assert(lans::detail::lists_noise_methods("lans, gru_sac, dae, gauss"));
+static_assert(!lans::detail::lists_noise_methods("lans, gru_sac, dae"), "a method left out");
+static_assert(!lans::detail::lists_noise_methods("lans,gru_sac, dae, gauss"), "another separator");
+
+TEST_CASE("noise_methods: every method is a choice of `method`, and its parameter a key of the table") {
+  lans::noise_config c;
+  for (const auto& m : lans::noise_methods) {
+    CAPTURE(m.name);
+    CHECK_NOTHROW(c.set("method", m.name));
+    CHECK(c.method == m.name);
+    CHECK_FALSE(m.label.empty());
+    if (m.parameter.empty()) {
+      CHECK(m.symbol.empty());
+      continue;
+    }
+    CHECK_FALSE(m.symbol.empty());
+    // The parameter is one of the table's keys: setting it to its own printed value succeeds.
+    const std::string text = c.to_string();
+    const std::string key = std::string(m.parameter) + " = ";
+    const auto at = text.find(key);
+    REQUIRE(at != std::string::npos);
+    const std::string value = text.substr(at + key.size(), text.find('\n', at) - at - key.size());
+    CHECK_NOTHROW(c.set(m.parameter, value));
+  }
+  CHECK(lans::noise_methods[1].name == "gru_sac");
+  CHECK(lans::noise_methods[1].parameter.empty());
+}

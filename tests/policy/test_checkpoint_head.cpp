@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "../sac/checkpoint_fixture.hpp"
 #include "lans/amdp/async_env.hpp"
 #include "lans/core/archive.hpp"
 #include "lans/env/point_mass.hpp"
@@ -61,22 +62,13 @@ TEST_CASE("checkpoint head: an agent's AGNT record starts with its layout and it
 }
 
 TEST_CASE("checkpoint head: a trainer's checkpoint loads as a policy equal to its actor") {
-  auto make = [] { return amdp_t(env_t(20), lans::renewal::discrete_gamma::paper()); };
-  auto cfg = lans::sac::train_config::from_spec<spec_t>();
-  cfg.rollouts = 2;
-  cfg.random_rollouts = 1;
-  cfg.grad_steps_per_rollout = 2;
-  cfg.batch = 2;
-  cfg.seq_len = 4;
-  cfg.eval_every = 100;
-  cfg.eval_episodes = 1;
-  lans::sac::trainer<amdp_t, lans::no_noise, spec_t> tr(make(), make(), lans::no_noise{}, cfg, 5);
+  namespace cf = checkpoint_fixture;
+  cf::tr_t tr(cf::target(), cf::target(), lans::no_noise{}, cf::tiny(), 5);
   tr.run_rollout();
   tr.run_rollout();
-  const auto dir = std::filesystem::temp_directory_path() / "lans_test_checkpoint_head";
-  std::filesystem::remove_all(dir);
+  const auto dir = cf::scratch("lans_test_checkpoint_head", "ck");
   lans::sac::save_checkpoint(dir, tr);
-  const auto p = lans::load_policy<agent_t::actor_type>(dir);
+  const auto p = lans::load_policy<cf::tr_t::agent_type::actor_type>(dir);
   CHECK(p.actor().params() == tr.learner().actor().params());
   CHECK(p.layout() == tr.learner().layout());
 }

@@ -60,6 +60,23 @@ class ConfigSchema(unittest.TestCase):
         self.assertIn("not one of replayed, sampled", schema.problem("critic_memory", "both"))
         self.assertIn("is not a lans-train key; known: env, seed, renewal", schema.problem("lans_k", 1))
 
+    def test_methods_are_the_programs_with_labels_and_their_own_setting(self):
+        names = [m["name"] for m in schema.methods()]
+        self.assertEqual(tuple(names), schema.choices("method"))
+        for m in schema.methods():
+            if m["parameter"]:
+                self.assertIn(m["parameter"], schema.keys("noise"), m)
+                self.assertTrue(m["symbol"], m)
+            else:
+                self.assertEqual(m["symbol"], "", m)
+        self.assertEqual({m["name"]: m["label"] for m in schema.methods()}["gru_sac"], "GRU+SAC")
+        # The tools' own tables are the schema's.
+        from lans_tools import figures, paper, tables
+        self.assertEqual(figures.METHOD_ORDER, names)
+        self.assertEqual(list(paper.METHOD_LABELS), names)
+        self.assertEqual(tables.METHOD_SETTINGS["dae"], ("dae_nu", "ν"))
+        self.assertEqual(tables.REGULARISERS, ("dae", "gauss"))
+
     def test_sweep_file_set_is_checked_before_any_cell_runs(self):
         with tempfile.TemporaryDirectory() as tmp:
             path = pathlib.Path(tmp) / "s.toml"

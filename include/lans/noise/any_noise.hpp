@@ -47,6 +47,10 @@ class any_noise {
   variant_type v_;
 };
 
+static_assert(noise_methods[0].name == lans_masking::name && noise_methods[1].name == no_noise::name &&
+                  noise_methods[2].name == dae_masking::name && noise_methods[3].name == gaussian_noise::name,
+              "lans::noise_methods names the policies make_noise makes, in its order");
+
 /// @brief The policy `cfg` names, with its parameter; throws `std::invalid_argument` naming an unknown
 /// method or a parameter out of range.
 [[nodiscard]] inline any_noise make_noise(const noise_config& cfg) {

@@ -3,6 +3,8 @@
 /// fields like `sac::train_config`.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -20,6 +22,42 @@ struct default_noise_spec {
   static constexpr double gauss_sigma = 0.1;  ///< GAUSSNOISE σ (not given by the paper)
 };
 
+/// @brief One noise method as programs and tools name it: its `method` value, its label in tables and
+/// figures (the paper's), and the key of its own parameter with that parameter's symbol (both empty for
+/// `gru_sac`, which has none).
+struct noise_method {
+  std::string_view name;       ///< the `method` value, the policy type's `name`
+  std::string_view label;      ///< the paper's name (Table 1)
+  std::string_view parameter;  ///< the key of its parameter, or empty
+  std::string_view symbol;     ///< the parameter's symbol in the paper, or empty
+};
+
+/// @brief Every method, in the order `make_noise` documents them: the one list lans-train's
+/// `--config-schema` prints and the tools read (scripts/lans_tools/schema.py).
+inline constexpr std::array<noise_method, 4> noise_methods = {{
+    {"lans", "LANS", "lans_c", "c"},
+    {"gru_sac", "GRU+SAC", "", ""},
+    {"dae", "DAE", "dae_nu", "\u03bd"},
+    {"gauss", "GAUSSNOISE", "gauss_sigma", "\u03c3"},
+}};
+
+namespace detail {
+// True when `joined` is the names of `noise_methods` separated by ", ".
+constexpr bool lists_noise_methods(std::string_view joined) {
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < noise_methods.size(); ++k) {
+    const std::string_view n = noise_methods[k].name;
+    if (k > 0) {
+      if (joined.substr(at, 2) != ", ") return false;
+      at += 2;
+    }
+    if (joined.substr(at, n.size()) != n) return false;
+    at += n.size();
+  }
+  return at == joined.size();
+}
+}  // namespace detail
+
 /// @brief Which noise policy trains the agent and with which parameter: `method` is `lans` (c =
 /// `lans_c`), `gru_sac` (none), `dae` (ν = `dae_nu`) or `gauss` (σ = `gauss_sigma`).
 struct noise_config {
@@ -33,8 +71,9 @@ struct noise_config {
   static constexpr std::string_view where = "lans::noise_config";
   /// @brief What a key is called in error messages.
   static constexpr std::string_view key_kind = "noise parameter";
-  /// @brief The known methods, in the order `make_noise` documents them.
+  /// @brief The known methods, in the order `make_noise` documents them (`noise_methods`' names).
   static constexpr std::string_view methods = "lans, gru_sac, dae, gauss";
+  static_assert(detail::lists_noise_methods(methods), "lans::noise_config::methods must list noise_methods");
 
   /// @brief The values a string field accepts (`method`: the methods); `set` and `validate` refuse others.
   static constexpr bool closed_choices = true;

@@ -3,6 +3,7 @@
 /// its resolution from a spec, a config file, `key=value` overrides and explicit flags.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -82,13 +83,22 @@ struct basic_run_config {
     }
   }
 
-  /// @brief The JSON schema of every key: `{"run": [...], "noise": [...], "train": [...]}`, each
-  /// default the spec's.
+  /// @brief The JSON schema of every key: `{"run": [...], "noise": [...], "train": [...], "methods":
+  /// [...]}`, each default the spec's; `methods` is `noise_methods` (name, label, parameter, symbol).
   [[nodiscard]] static std::string schema() {
+    std::string methods = "[\n";
+    for (std::size_t k = 0; k < noise_methods.size(); ++k) {
+      const noise_method& m = noise_methods[k];
+      methods += std::string(k ? ",\n" : "") + " {\"name\": " + lans::detail::json_string(m.name) +
+                 ", \"label\": " + lans::detail::json_string(m.label) +
+                 ", \"parameter\": " + lans::detail::json_string(m.parameter) +
+                 ", \"symbol\": " + lans::detail::json_string(m.symbol) + "}";
+    }
+    methods += "\n]";
     return "{\"run\": " + config_table<Settings>::schema() +
            ",\n\"noise\": " + config_table<noise_config>::schema() +
            ",\n\"train\": " + config_table<sac::train_config>::schema(sac::train_config::from_spec<Spec>()) +
-           "}\n";
+           ",\n\"methods\": " + methods + "}\n";
   }
 };
 
