@@ -131,15 +131,9 @@ inline std::vector<double> parsed_rates(const std::string& env, const std::strin
   }
 #endif
   if (!env.empty() || names.size() == 1) return {lans::renewal::from_string(spec).rate()};
-  // No task: each `name=process` entry through from_string, the parser every task's entries use.
+  // No task: the log's channels by name, through the parser every task's entries use.
   std::vector<double> r;
-  std::string_view rest = spec;
-  while (!rest.empty()) {
-    const std::size_t semi = rest.find(';');
-    const std::string_view entry = rest.substr(0, semi);
-    rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
-    r.push_back(lans::renewal::from_string(entry.substr(entry.find('=') + 1)).rate());
-  }
+  for (const auto& p : lans::renewal::per_channel_from_string(spec, names)) r.push_back(p.rate());
   return r;
 }
 

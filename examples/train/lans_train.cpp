@@ -82,8 +82,10 @@ int main(int argc, char** argv) {
   app.add_option("--set", o.sets, "override a hyperparameter, key=value (repeatable), e.g. --set lans_c=0.1");
   app.add_option("--config", o.config_file, "file of key = value lines (# comments)");
   app.add_option("--checkpoint-every", o.checkpoint_every, "rollouts between checkpoints");
-  app.add_option("--renewal", o.renewal,
-                 "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma)");
+  app.add_option(
+      "--renewal", o.renewal,
+      "channel renewal process, e.g. gamma, bernoulli(0.5), thinned(0.5,gamma), or per channel by name or "
+      "index: \"gamma; rootz=always\", \"gamma; 1=always\"");
   app.add_flag("--quiet", o.quiet, "no progress output");
   app.add_option(
       "--time-limit", o.time_limit,

@@ -2,6 +2,7 @@
 // makes of it. What lans-train and its subcommands build from a run's config.txt.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -19,16 +20,20 @@
 
 namespace lans_train {
 
-// One spec for every channel, or (MuJoCo tasks) per-channel entries such as "gamma; rootz=always".
+// Each channel's process from `spec` (lans::renewal::per_channel_from_string): one process for every
+// channel, or per-channel entries such as "gamma; rootz=always" (a MuJoCo task's channels by name, the
+// point mass's by index: "gamma; 1=always").
 template <class Task>
 lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std::string& spec) {
+  constexpr auto n = static_cast<std::size_t>(Task::space_type::n_channels);
 #ifdef LANS_TRAIN_WITH_MUJOCO
   if constexpr (requires { Task::channel_names; }) {
     return {std::move(task), lans_mujoco::channel_renewals<Task>(spec)};
   } else
 #endif
   {
-    return {std::move(task), lans::renewal::from_string(spec)};
+    return {std::move(task),
+            lans::renewal::per_channel_from_string<n>(spec, lans::renewal::index_names<n>())};
   }
 }
 

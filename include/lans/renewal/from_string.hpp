@@ -1,13 +1,17 @@
 /// @file from_string.hpp
-/// @brief Builds a renewal process from a short text, for choosing channel processes by name at run time.
+/// @brief Builds a renewal process from a short text, for choosing channel processes by name at run time,
+/// and each channel's process from a `;`-separated list of such texts.
 #pragma once
 
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "lans/renewal/always.hpp"
@@ -139,6 +143,84 @@ class spec_parser {
 /// `thinned(c,<spec>)`.
 [[nodiscard]] inline any_process from_string(std::string_view text) {
   return detail::spec_parser(text).parse_all();
+}
+
+namespace detail {
+inline std::string_view trim_blanks(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+}  // namespace detail
+
+/// @brief The process of each channel called `names[i]` from a run-time spec of `;`-separated entries,
+/// each either a process for every channel (`from_string`'s text, e.g. `gamma(1,1,4)`) or
+/// `channel=process` for one (e.g. `rootz=always`), the channel named or given by its index (`1=always`).
+/// Later entries override earlier ones; a channel no entry reaches gets `gamma`, the paper's law.
+/// Throws `std::invalid_argument` quoting the spec and naming an unknown channel with the known ones, or
+/// a bad process.
+[[nodiscard]] inline std::vector<any_process> per_channel_from_string(std::string_view spec,
+                                                                      const std::vector<std::string>& names) {
+  std::vector<any_process> out(names.size(), from_string("gamma"));
+  const std::string whole(spec);
+  std::string_view rest = spec;
+  while (!rest.empty()) {
+    const std::size_t semi = rest.find(';');
+    const std::string_view entry = detail::trim_blanks(rest.substr(0, semi));
+    rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
+    if (entry.empty()) continue;
+    const std::size_t eq = entry.find('=');
+    if (eq == std::string_view::npos) {
+      const any_process p = from_string(entry);
+      for (auto& r : out) r = p;
+      continue;
+    }
+    const std::string_view channel = detail::trim_blanks(entry.substr(0, eq));
+    std::size_t i = 0;
+    while (i < names.size() && names[i] != channel) ++i;
+    if (i == names.size()) {
+      std::size_t k = 0;
+      const auto [end, ec] = std::from_chars(channel.data(), channel.data() + channel.size(), k);
+      if (ec == std::errc{} && end == channel.data() + channel.size() && !channel.empty() && k < names.size())
+        i = k;
+    }
+    if (i == names.size()) {
+      std::string known;
+      bool by_index = true;  // names that are their indices need no "(or their indices ...)"
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        known.append(k ? ", " : "").append(names[k]);
+        by_index = by_index && names[k] == std::to_string(k);
+      }
+      throw std::invalid_argument(
+          "lans::renewal::per_channel_from_string: renewal spec \"" + whole + "\": channel \"" +
+          std::string(channel) + "\" is unknown; the channels: " + known +
+          (by_index ? std::string() : " (or their indices 0 to " + std::to_string(names.size() - 1) + ")"));
+    }
+    out[i] = from_string(detail::trim_blanks(entry.substr(eq + 1)));
+  }
+  return out;
+}
+
+/// @brief `per_channel_from_string` for the N channels of an AMDP, as the array `async_env` takes;
+/// `names` has N entries (e.g. a task's `channel_names`, or the indices "0", "1", ... of a task without).
+template <std::size_t N, class Names>
+[[nodiscard]] std::array<any_process, N> per_channel_from_string(std::string_view spec, const Names& names) {
+  std::vector<std::string> list;
+  for (const auto& n : names) list.emplace_back(n);
+  if (list.size() != N)
+    throw std::invalid_argument("lans::renewal::per_channel_from_string: " + std::to_string(list.size()) +
+                                " channel names for " + std::to_string(N) + " channels");
+  const std::vector<any_process> v = per_channel_from_string(spec, list);
+  return [&]<std::size_t... I>(std::index_sequence<I...>) { return std::array<any_process, N>{v[I]...}; }
+  (std::make_index_sequence<N>{});
+}
+
+/// @brief The names "0", "1", ..., "N − 1": how channels of a task without names are called.
+template <std::size_t N>
+[[nodiscard]] std::array<std::string, N> index_names() {
+  std::array<std::string, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = std::to_string(i);
+  return out;
 }
 
 }  // namespace lans::renewal

@@ -83,40 +83,16 @@ template <class Task>
                               " has no channel \"" + std::string(name) + "\"; its channels are: " + valid);
 }
 
-/// @brief Per-channel processes from a run-time spec: `;`-separated entries, each either a process
-/// (the default for every channel, e.g. `gamma(1,1,4)`) or `channel=process` (e.g. `rootz=always`).
-///
-/// Later entries override earlier ones; an empty spec is the paper's default. Process syntax is
-/// `lans::renewal::from_string`'s. Throws `std::invalid_argument` naming a bad channel or process.
+/// @brief Per-channel processes from a run-time spec (`lans::renewal::per_channel_from_string` over the
+/// task's `channel_names`): `;`-separated entries, each either a process (the default for every
+/// channel, e.g. `gamma(1,1,4)`) or `channel=process` (e.g. `rootz=always`). Later entries override
+/// earlier ones; an empty spec is the paper's default. Throws `std::invalid_argument` naming a bad
+/// channel (with the task's channels) or process.
 template <class Task>
 [[nodiscard]] std::array<lans::renewal::any_process, static_cast<std::size_t>(Task::space_type::n_channels)>
 channel_renewals(std::string_view spec) {
-  constexpr std::size_t n = static_cast<std::size_t>(Task::space_type::n_channels);
-  auto trim = [](std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-  };
-  const lans::renewal::any_process paper(default_renewal(), "gamma(1,1,4)");
-  auto out = [&]<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<lans::renewal::any_process, n>{((void)I, paper)...};
-  }
-  (std::make_index_sequence<n>{});
-  while (!spec.empty()) {
-    const std::size_t semi = spec.find(';');
-    const std::string_view entry = trim(spec.substr(0, semi));
-    spec = semi == std::string_view::npos ? std::string_view{} : spec.substr(semi + 1);
-    if (entry.empty()) continue;
-    const std::size_t eq = entry.find('=');
-    if (eq == std::string_view::npos) {
-      const auto p = lans::renewal::from_string(entry);
-      for (auto& r : out) r = p;
-    } else {
-      const int i = channel_index<Task>(trim(entry.substr(0, eq)));
-      out[static_cast<std::size_t>(i)] = lans::renewal::from_string(trim(entry.substr(eq + 1)));
-    }
-  }
-  return out;
+  return lans::renewal::per_channel_from_string<static_cast<std::size_t>(Task::space_type::n_channels)>(
+      spec, Task::channel_names);
 }
 
 /// @brief A task wrapped with per-channel processes parsed from `spec` (see `channel_renewals`).
