@@ -74,8 +74,11 @@ def welch(xs, ys, level=0.95) -> dict:
 def bootstrap_ci(xs, level=0.95, resamples=BOOTSTRAP_RESAMPLES, seed=BOOTSTRAP_SEED) -> tuple[float, float]:
     """Percentile bootstrap interval of the mean: resample the seeds with replacement `resamples`
     times (numpy's default_rng(seed)), take the (1 - level)/2 and (1 + level)/2 quantiles (linear
-    interpolation) of the resampled means."""
+    interpolation) of the resampled means. Fewer than two seeds give no interval (nan, nan): a single
+    value resampled says nothing of the spread."""
     xs = np.asarray(xs, dtype=float)
+    if len(xs) < 2:
+        return math.nan, math.nan
     rng = np.random.default_rng(seed)
     means = xs[rng.integers(0, len(xs), size=(resamples, len(xs)))].mean(axis=1)
     lo, hi = np.quantile(means, [(1 - level) / 2, (1 + level) / 2])
@@ -92,8 +95,11 @@ def iqm(xs) -> float:
 
 def difference_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMPLES, seed=BOOTSTRAP_SEED) -> tuple[float, float, float]:
     """mean(xs) - mean(ys) and its percentile bootstrap interval: each group's seeds are resampled with
-    replacement on their own (a stratified bootstrap, as rliable does), `resamples` times."""
+    replacement on their own (a stratified bootstrap, as rliable does), `resamples` times. With fewer
+    than two seeds in a group the interval is (nan, nan): resampling one run is no estimate of its spread."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    if min(len(xs), len(ys)) < 2:
+        return float(xs.mean() - ys.mean()), math.nan, math.nan
     rng = np.random.default_rng(seed)
     dx = xs[rng.integers(0, len(xs), size=(resamples, len(xs)))].mean(axis=1)
     dy = ys[rng.integers(0, len(ys), size=(resamples, len(ys)))].mean(axis=1)
@@ -113,8 +119,11 @@ def probability_of_improvement(xs, ys) -> float:
 def probability_of_improvement_ci(xs, ys, level=0.95, resamples=BOOTSTRAP_RESAMPLES,
                                   seed=BOOTSTRAP_SEED) -> tuple[float, float]:
     """Percentile bootstrap interval of probability_of_improvement, resampling each group's seeds on their
-    own (rliable's stratified bootstrap). With three seeds a side it can take only a few values."""
+    own (rliable's stratified bootstrap). With three seeds a side it can take only a few values; with
+    fewer than two seeds in a group there is no interval (nan, nan)."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    if min(len(xs), len(ys)) < 2:
+        return math.nan, math.nan
     rng = np.random.default_rng(seed)
     bx = xs[rng.integers(0, len(xs), size=(resamples, len(xs)))]
     by = ys[rng.integers(0, len(ys), size=(resamples, len(ys)))]

@@ -28,7 +28,7 @@ def sign_verdict(same: bool | None, low: float, high: float, leader: str) -> tup
     tie). Without an interval (fewer than two seeds a side) nothing is decided."""
     head = "the paper has a tie" if same is None else "agrees on the sign" if same else "the opposite sign"
     if math.isnan(low) or math.isnan(high):
-        return False, f"{head}; too few seeds for a Welch interval (it needs two a side)"
+        return False, f"{head}; too few seeds for a Welch interval (it needs two a side): nothing is decided"
     if low > 0 or high < 0:
         point = f"these seeds put {leader} ahead" if same is None else "the sign these seeds point to"
         return True, f"{head}; the Welch interval leaves out 0: {point}"

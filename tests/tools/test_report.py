@@ -392,7 +392,7 @@ class SyntheticReport(unittest.TestCase):
                  ((4.0, 1.0, 7.0, 2, 1, 1, 3), True, f"agrees on the sign; {point}; DAE left the untrained return in 1 of 2 runs"),
                  # One seed on a side: no interval, nothing decided.
                  ((4.0, nan, nan, 1, 1, 1, 3), False,
-                  "agrees on the sign; too few seeds for a Welch interval (it needs two a side); DAE left the "
+                  "agrees on the sign; too few seeds for a Welch interval (it needs two a side): nothing is decided; DAE left the "
                   "untrained return in 1 of 1 runs"),
                  ((-4.0, -7.0, -1.0, 3, 0, 3, 3), True,
                   "the paper has a tie; the Welch interval leaves out 0: these seeds put DAE ahead; DAE left the "
@@ -426,7 +426,7 @@ class SyntheticReport(unittest.TestCase):
                  (row("a", 3, 2.0, 0.5, 5.0, boot=(-1.0, 3.5)), "same", True, f"agrees on the sign; {point}"),
                  # One seed a side: no Welch interval.
                  (row("a", 1, -4.0, nan, nan), "opposite", False,
-                  "the opposite sign; too few seeds for a Welch interval (it needs two a side)"),
+                  "the opposite sign; too few seeds for a Welch interval (it needs two a side): nothing is decided"),
                  (row("t", 3, 4.0, 1.0, 7.0), "paper_tie", True,
                   "the paper has a tie; the Welch interval leaves out 0: these seeds put LANS ahead"),
                  (row("t", 3, -4.0, -7.0, 1.0), "paper_tie", False, f"the paper has a tie; {apart}"),
@@ -805,6 +805,16 @@ class SyntheticReport(unittest.TestCase):
         self.assertAlmostEqual(hi - 17.0, T975[2] * statistics.stdev(xs) / math.sqrt(3), delta=1e-8)
         self.assertLess(lo, 10.0 - 20)
         self.assertGreater(hi, 30.0 + 10)
+        # One seed resampled is no spread: no bootstrap interval at all, of a mean, of a difference or of
+        # P(X > Y), where it would otherwise be the point itself ([x, x]).
+        self.assertTrue(all(math.isnan(v) for v in stats.bootstrap_ci([4.0])))
+        d, lo, hi = stats.difference_ci([5.0], [1.0, 2.0, 3.0])
+        self.assertEqual(d, 3.0)
+        self.assertTrue(math.isnan(lo) and math.isnan(hi))
+        self.assertTrue(all(math.isnan(v) for v in stats.probability_of_improvement_ci([5.0], [1.0])))
+        self.assertEqual(stats.probability_of_improvement([5.0], [1.0]), 1.0)
+        d, lo, hi = stats.difference_ci([5.0, 7.0], [1.0, 2.0])
+        self.assertFalse(math.isnan(lo) or math.isnan(hi))
 
     def test_welch_by_hand(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
