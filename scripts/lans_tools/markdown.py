@@ -192,6 +192,13 @@ def summary_line(rows: list[dict], what: str) -> str:
     """The counts of tables.summary in a sentence."""
     s = tables.summary(rows)
     ties = s["comparisons"] - s["paper_signed"]
+    if s["comparisons"] == 1:
+        # One task or comparison: its own sign and interval, not counts of a set.
+        what = what[:-1] if what.endswith("s") else what
+        text = (f"The one {what} {'has' if s['same_sign'] else 'does not have'} the paper's sign"
+                + (" (the paper has a tie)" if ties else "")
+                + f"; {'the Welch interval leaves out 0' if s['decided'] else 'its seeds do not decide it'}")
+        return text + "."
     text = (f"Of the {s['comparisons']} {what}, {s['same_sign']} have the paper's sign"
             + (f" (not counting {ties} where the paper has a tie)" if ties else "")
             + f"; the Welch interval leaves out 0 in {s['decided']}")

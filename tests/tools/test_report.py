@@ -816,6 +816,21 @@ class SyntheticReport(unittest.TestCase):
         d, lo, hi = stats.difference_ci([5.0, 7.0], [1.0, 2.0])
         self.assertFalse(math.isnan(lo) or math.isnan(hi))
 
+    def test_summary_line_of_one_comparison_names_it_rather_than_counting(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import markdown
+
+        undecided = [{"sign": "same", "decided": False}]
+        self.assertEqual(markdown.summary_line(undecided, "tasks"),
+                         "The one task has the paper's sign; its seeds do not decide it.")
+        decided = [{"sign": "opposite", "decided": True}]
+        self.assertEqual(markdown.summary_line(decided, "comparisons"),
+                         "The one comparison does not have the paper's sign; the Welch interval leaves out 0.")
+        two = [{"sign": "same", "decided": True}, {"sign": "opposite", "decided": False}]
+        self.assertEqual(markdown.summary_line(two, "tasks"),
+                         "Of the 2 tasks, 1 have the paper's sign; the Welch interval leaves out 0 in 1, 1 of them "
+                         "with the paper's sign.")
+
     def test_welch_by_hand(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
         from lans_tools import stats
