@@ -220,7 +220,10 @@ def how_to_read(comparison: list[dict], regularisers: list[dict]) -> str:
     text = ("## How to read these tables\n\n"
             f"What the seed counts here can decide. The exact permutation test's p cannot go below {floors}, "
             "whatever the returns: below five seeds a side no difference can reach p < 0.05 by it (the paper's "
-            f"five a side could reach 0.008). A t interval of a mean is {t_words(ns)}.")
+            "five a side could reach 0.008). "
+            + (f"A t interval of a mean is {t_words(ns)}." if t_words(ns) else
+               "A t interval of a mean needs two seeds: with one a side there is none, and no difference here "
+               "is more than the difference between two runs."))
     if dfs:
         lo, hi = min(dfs), max(dfs)
         tq = [f"±{rundir.t_quantile(0.975, d):.2f}" for d in (hi, lo)]

@@ -831,6 +831,15 @@ class SyntheticReport(unittest.TestCase):
                          "Of the 2 tasks, 1 have the paper's sign; the Welch interval leaves out 0 in 1, 1 of them "
                          "with the paper's sign.")
 
+    def test_how_to_read_with_one_seed_a_side_says_there_is_no_interval(self):
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import markdown
+
+        row = {"measure": "last5", "lans_seeds": 1, "gru_sac_seeds": 1, "welch_df": math.nan}
+        text = markdown.how_to_read([row], [])
+        self.assertIn("A t interval of a mean needs two seeds: with one a side there is none", text)
+        self.assertNotIn("is .", text)
+
     def test_welch_by_hand(self):
         sys.path.insert(0, str(synth.SOURCE / "scripts"))
         from lans_tools import stats
