@@ -7,7 +7,9 @@
 //   2  a checkpoint's state.bin beside a valid segment, for load_checkpoint
 //   3  a checkpoint's replay-000000.seg beside a valid state.bin, for load_checkpoint
 //   4  a state.bin for load_agent
-// For 1, 2 and 4 the harness rewrites every record checksum it can find to match before loading, so
+//   5  a policy file for load_policy and read_policy_info
+//   6  a state.bin for load_policy and read_policy_info (the policy of a checkpoint)
+// For 1, 2, 4, 5 and 6 the harness rewrites every record checksum it can find to match before loading, so
 // that mutations reach the payload parsers instead of stopping at the first checksum.
 #pragma once
 
@@ -25,6 +27,7 @@
 #include "lans/core/config.hpp"
 #include "lans/env/point_mass.hpp"
 #include "lans/noise/noise.hpp"
+#include "lans/policy/policy_file.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/sac/checkpoint.hpp"
 #include "lans/sac/trainer.hpp"
@@ -64,7 +67,7 @@ inline fs::path scratch() {
 
 // The valid checkpoint every file mode starts from: two rollouts, one gradient step each.
 struct reference {
-  std::string roll, state, segment;
+  std::string roll, state, segment, policy;
   reference() {
     trainer_t tr = make_trainer(1);
     while (!tr.done()) tr.run_rollout();
@@ -76,6 +79,12 @@ struct reference {
     lans::sac::save_checkpoint(d, tr);
     state = lans::read_file(lans::sac::state_path(d));
     segment = lans::read_file(lans::sac::segment_path(d, 0));
+    auto p = lans::load_policy<trainer_t::agent_type::actor_type>(d);
+    const amdp_t a = target();
+    p.set_action_box(a.action_low(), a.action_high());
+    p.set_source("env = point-mass\n");
+    lans::save_policy(d / "p.policy", p);
+    policy = lans::read_file(d / "p.policy");
     fs::remove_all(d);
   }
 };
@@ -105,7 +114,7 @@ inline void put(const fs::path& p, const std::string& b) {
 // crash, a sanitizer report, another exception) is a finding.
 inline int run_one(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const int mode = data[0] % 5;
+  const int mode = data[0] % 7;
   std::string in(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
     switch (mode) {
@@ -141,6 +150,17 @@ inline int run_one(const std::uint8_t* data, std::size_t size) {
         lans::sac::load_checkpoint(d, tr);
         break;
       }
+      case 5:
+      case 6: {
+        const fs::path d = scratch() / "policy";
+        fs::create_directories(d);
+        fix_checksums(in, 12);
+        const fs::path f = d / (mode == 5 ? "p.policy" : "state.bin");
+        put(f, in);
+        (void)lans::read_policy_info(f);
+        (void)lans::load_policy<trainer_t::agent_type::actor_type>(f);
+        break;
+      }
       default: {
         const fs::path d = scratch() / "agent";
         fs::create_directories(d);
@@ -168,6 +188,8 @@ inline std::vector<std::pair<std::string, std::string>> seeds() {
       {"state", with(2, r.state)},
       {"segment", with(3, r.segment)},
       {"agent", with(4, r.state)},
+      {"policy", with(5, r.policy)},
+      {"policy_checkpoint", with(6, r.state)},
   };
 }
 
