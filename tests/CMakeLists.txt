@@ -39,7 +39,7 @@ function(lans_add_compile_test name source mode)
 endfunction()
 
 # One folder per include domain; each folder's CMakeLists.txt registers its own tests.
-foreach(dir core testing space env renewal data amdp noise acting nn policy sac analysis run deploy mujoco headers compile_fail consumer readme tools fuzz format)
+foreach(dir core testing space env renewal logs data amdp noise acting nn policy sac analysis run deploy mujoco headers compile_fail consumer readme tools fuzz format)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,5 +1,5 @@
 // `lans-train fit-renewal`: measures each sensor channel's renewal law from a log of timestamped
-// readings (lans/renewal/sensor_log.hpp, lans/renewal/fit.hpp) and writes the `--renewal` string that
+// readings (lans/logs/sensor_log.hpp, lans/renewal/fit.hpp) and writes the `--renewal` string that
 // trains on it, so that "measure my sensors, then train on them" is two commands:
 //
 //   lans-train fit-renewal --log sensors.csv --period 0.01 --env async-halfcheetah --out renewal.txt
@@ -10,9 +10,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <lans/env/channel_names.hpp>
+#include <lans/logs/sensor_log.hpp>
 #include <lans/renewal/fit.hpp>
 #include <lans/renewal/from_string.hpp>
-#include <lans/renewal/sensor_log.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -26,9 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#ifdef LANS_TRAIN_WITH_MUJOCO
-#include <lans_mujoco/tasks.hpp>
-#endif
+#include "task_amdp.hpp"
 
 namespace lans_train {
 
@@ -73,19 +72,19 @@ inline CLI::App* add_fit_renewal_command(CLI::App& app, fit_renewal_options& o) 
 }
 
 // The CSV reader's options for --time-unit (auto: from the header, s or ns); throws naming a bad one.
-inline lans::renewal::csv_options csv_options_for(const std::string& time_unit) {
-  lans::renewal::csv_options copt;
+inline lans::logs::csv_options csv_options_for(const std::string& time_unit) {
+  lans::logs::csv_options copt;
   if (time_unit == "s") {
-    copt.unit = lans::renewal::time_unit::seconds;
+    copt.unit = lans::logs::time_unit::seconds;
   } else if (time_unit == "ns") {
-    copt.unit = lans::renewal::time_unit::nanoseconds;
+    copt.unit = lans::logs::time_unit::nanoseconds;
   } else if (time_unit != "auto") {
     throw std::invalid_argument("--time-unit = " + time_unit + " must be auto, s or ns");
   }
   return copt;
 }
 
-namespace detail {
+namespace fit {
 
 inline bool is_index(std::string_view s) {
   return !s.empty() && s.size() < 6 &&
@@ -99,60 +98,57 @@ inline std::string p_text(const lans::renewal::goodness_of_fit& g) {
   return b;
 }
 
-// The task's channel names (empty for point-mass, which takes one process for every channel), or
-// nullopt when no task was named. Throws std::invalid_argument for an unknown task.
+// The task's channel names (the point mass's are its indices), or nullopt when no task was named.
+// Throws std::invalid_argument for an unknown task.
 inline std::optional<std::vector<std::string>> task_channels(const std::string& env) {
   if (env.empty()) return std::nullopt;
-  if (env == "point-mass") return std::vector<std::string>{};
-#ifdef LANS_TRAIN_WITH_MUJOCO
-  return lans_mujoco::with_task(env, [](auto t) {
-    using task = typename decltype(t)::type;
-    return std::vector<std::string>(task::channel_names.begin(), task::channel_names.end());
+  return with_task(env, [](auto, auto task) {
+    const auto names = lans::channel_names_of<decltype(task)>();
+    return std::optional<std::vector<std::string>>(std::in_place, names.begin(), names.end());
   });
-#else
-  throw std::invalid_argument("--env = \"" + env + "\" is unknown to this build (point-mass only)");
-#endif
 }
 
 // Parses `spec` exactly as `lans-train --env env --renewal spec` does and returns the rate of each of
 // `names` (the channels the log fitted) under it.
 inline std::vector<double> parsed_rates(const std::string& env, const std::string& spec,
                                         const std::vector<std::string>& names) {
-#ifdef LANS_TRAIN_WITH_MUJOCO
-  if (!env.empty() && env != "point-mass") {
-    return lans_mujoco::with_task(env, [&](auto t) {
-      using task = typename decltype(t)::type;
-      const auto processes = lans_mujoco::channel_renewals<task>(spec);
-      std::vector<double> r;
-      for (const auto& n : names)
-        r.push_back(processes[static_cast<std::size_t>(lans_mujoco::channel_index<task>(n))].rate());
-      return r;
-    });
+  // One fitted channel: one process for every channel, whatever the log called it.
+  if (names.size() == 1) return {lans::renewal::from_string(spec).rate()};
+  if (env.empty()) {
+    // No task: the log's channels by name, through the parser every task's entries use.
+    std::vector<double> r;
+    for (const auto& p : lans::renewal::per_channel_from_string(spec, names)) r.push_back(p.rate());
+    return r;
   }
-#endif
-  if (!env.empty() || names.size() == 1) return {lans::renewal::from_string(spec).rate()};
-  // No task: the log's channels by name, through the parser every task's entries use.
-  std::vector<double> r;
-  for (const auto& p : lans::renewal::per_channel_from_string(spec, names)) r.push_back(p.rate());
-  return r;
+  return with_task(env, [&](auto, auto task) {
+    using task_t = decltype(task);
+    const auto own = lans::channel_names_of<task_t>();
+    const auto processes = channel_processes<task_t>(spec);
+    std::vector<double> r;
+    for (const auto& n : names) {
+      const int i = lans::channel_index(n, own);
+      if (i < 0)
+        throw std::invalid_argument("channel " + lans::quoted(n) + " is not a channel of " + env +
+                                    "; its channels: " + lans::joined_names(own));
+      r.push_back(processes[static_cast<std::size_t>(i)].rate());
+    }
+    return r;
+  });
 }
 
-}  // namespace detail
+}  // namespace fit
 
 /// @brief Runs `fit-renewal`: prints the per-channel table and ω, writes the `--renewal` string. Returns
 /// 0, or 2 for a bad log or option (the error names the file and line; nothing is written).
 inline int run_fit_renewal(const fit_renewal_options& o) {
   namespace r = lans::renewal;
+  namespace lg = lans::logs;
   try {
     // Refused before any work, as replay-log refuses its outputs: a fit never replaces a file silently.
     if (!o.out.empty() && !o.force && std::filesystem::exists(o.out))
       throw std::invalid_argument("--out " + o.out + " exists; pass --force to overwrite it");
-    const std::string ext = std::filesystem::path(o.log).extension().string();
-    if (ext == ".db3" || ext == ".bag" || ext == ".mcap")
-      throw std::invalid_argument(
-          "--log " + o.log + ": a bag; convert it to CSV first: scripts/lans-log2csv " + o.log + " log.csv");
-    const std::int64_t period = r::period_to_ns(o.period);
-    r::csv_options copt = csv_options_for(o.time_unit);
+    const std::int64_t period = lg::period_to_ns(o.period);
+    lg::csv_options copt = csv_options_for(o.time_unit);
     r::law_choice choice = r::law_choice::best;
     if (o.law == "empirical") {
       choice = r::law_choice::empirical;
@@ -163,35 +159,29 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
     } else if (o.law != "best") {
       throw std::invalid_argument("--law = " + o.law + " must be best, bernoulli, gamma or empirical");
     }
-    const auto task_names = detail::task_channels(o.env);
+    const auto task_names = fit::task_channels(o.env);
 
-    r::sensor_log log = r::read_csv(o.log, copt);
-    if (!o.channels.empty()) log = r::map_channels(log, r::parse_channel_map(o.channels));
-    r::check_period(log, period, "--period", o.period);
+    lg::sensor_log log = lg::read_csv(o.log, copt);
+    if (!o.channels.empty()) log = lg::map_channels(log, lg::parse_channel_map(o.channels));
+    lg::check_period(log, period, "--period", o.period);
     const std::int64_t start =
-        o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
-    const auto steps = r::to_steps(log, {period, start});
+        o.start.empty() ? lg::default_start_ns(log, period) : lg::seconds_to_ns(o.start, "--start");
+    const auto steps = lg::to_steps(log, {period, start});
 
     // Channel names of the string: the log's (or the mapping's), indices resolved through the task.
     std::vector<std::string> names = log.channel_names();
     for (auto& n : names) {
-      if (!detail::is_index(n)) continue;
-      if (!task_names || task_names->empty()) {
-        if (task_names && log.channel_count() == 1) continue;  // point-mass: one process for all
+      if (!fit::is_index(n)) continue;
+      if (!task_names)
         throw std::invalid_argument("channel " + n +
                                     " is an index: pass --env TASK to name it after the task's channels, or "
                                     "map to names (e.g. imu=rootz)");
-      }
       const std::size_t i = std::stoul(n);
       if (i >= task_names->size())
         throw std::invalid_argument("channel index " + n + " is out of range: " + o.env + " has " +
                                     std::to_string(task_names->size()) + " channels");
       n = (*task_names)[i];
     }
-    if (task_names && task_names->empty() && log.channel_count() > 1)
-      throw std::invalid_argument("--env point-mass takes one process for every channel, the log has " +
-                                  std::to_string(log.channel_count()) +
-                                  " channels: map them to one (e.g. --channels '*=0')");
 
     std::vector<r::fit_report> fits;
     std::vector<r::rate_estimate> rates;
@@ -220,14 +210,14 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
       expected.push_back(r::from_string(p).rate());
     }
     // The string read back the way lans-train reads it must give the fitted rates.
-    const std::vector<double> got = detail::parsed_rates(o.env, spec, names);
+    const std::vector<double> got = fit::parsed_rates(o.env, spec, names);
     for (std::size_t c = 0; c < got.size(); ++c) {
       if (std::abs(got[c] - expected[c]) > 1e-12 * expected[c])
         throw std::runtime_error("the --renewal string does not read back to the fitted rate of " + names[c]);
     }
 
     std::printf("fit-renewal: %s, period %s s, start %s s, %d channel(s), %zu readings\n", o.log.c_str(),
-                r::format_seconds(period).c_str(), r::format_seconds(start).c_str(), log.channel_count(),
+                lg::format_seconds(period).c_str(), lg::format_seconds(start).c_str(), log.channel_count(),
                 log.size());
     std::printf("%-16s %9s %9s %7s %9s %8s %-19s %8s %6s %s\n", "channel", "readings", "collapsed", "before",
                 "intervals", "lambda", "95% CI", "lag-1 r", "SE", "renewal");
@@ -248,11 +238,11 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
       const auto& f = fits[c];
       std::printf("%-16s %-22s %12.2f %12.2f %-16s p %.5f [%.5f, %.5f] (geometric intervals)\n",
                   names[c].c_str(), "bernoulli", f.bernoulli.log_likelihood, f.bernoulli.aic,
-                  detail::p_text(f.bernoulli.gof).c_str(), f.bernoulli.p, f.rate.low, f.rate.high);
+                  fit::p_text(f.bernoulli.gof).c_str(), f.bernoulli.p, f.rate.low, f.rate.high);
       std::printf(
           "%-16s %-22s %12.2f %12.2f %-16s support 1..%d, %d parameters (GoF: first half vs second)\n",
           names[c].c_str(), "empirical", f.empirical.log_likelihood, f.empirical.aic,
-          detail::p_text(f.empirical.gof).c_str(), f.max_interval, f.empirical.parameters);
+          fit::p_text(f.empirical.gof).c_str(), f.max_interval, f.empirical.parameters);
       for (const auto* g : {&f.gamma_capped, &f.gamma_conditioned}) {
         const char* label = g->mode == r::truncation::cap ? "gamma (capped)" : "gamma (conditioned)";
         if (!g->applicable) {
@@ -261,7 +251,7 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
         }
         std::printf(
             "%-16s %-22s %12.2f %12.2f %-16s shape %.4g (SE %.2g), scale %.4g (SE %.2g), cap %d%s%s\n",
-            names[c].c_str(), label, g->log_likelihood, g->aic, detail::p_text(g->gof).c_str(), g->shape,
+            names[c].c_str(), label, g->log_likelihood, g->aic, fit::p_text(g->gof).c_str(), g->shape,
             g->shape_se, g->scale, g->scale_se, g->cap, g->note.empty() ? "" : "; ", g->note.c_str());
       }
       static constexpr const char* law_names[] = {"periodic", "bernoulli", "gamma", "empirical"};
@@ -270,7 +260,7 @@ inline int run_fit_renewal(const fit_renewal_options& o) {
     }
     std::printf("\nomega = %.5f [%.5f, %.5f] (mean of %zu channels' lambda; 95%%, channels independent)\n",
                 omega.value, omega.low, omega.high, fits.size());
-    if (task_names && !task_names->empty() && fits.size() > 1) {
+    if (task_names && fits.size() > 1) {
       std::string missing;
       for (const auto& n : *task_names)
         if (std::find(names.begin(), names.end(), n) == names.end())

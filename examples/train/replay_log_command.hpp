@@ -19,10 +19,12 @@
 #include <lans/core/random.hpp>
 #include <lans/core/record_io.hpp>
 #include <lans/deploy/deploy.hpp>
+#include <lans/env/channel_names.hpp>
 #include <lans/env/point_mass.hpp>
+#include <lans/logs/channel_feeds.hpp>
+#include <lans/logs/sensor_log.hpp>
 #include <lans/renewal/any_process.hpp>
 #include <lans/renewal/from_string.hpp>
-#include <lans/renewal/sensor_log.hpp>
 #include <lans/run/run_config.hpp>
 #include <lans/run/run_directory.hpp>
 #include <lans/run/saved_run.hpp>
@@ -101,60 +103,23 @@ inline CLI::App* add_replay_log_command(CLI::App& app, replay_log_options& o) {
   return c;
 }
 
-namespace replay_detail {
+namespace replay_log {
 
 namespace fs = std::filesystem;
 
 // What replay-log needs of a run: where it is, its task and channel processes.
-struct run_info {
-  lans::run::run_directory dir;
-  run_settings settings;  // env, renewal: lans-train's defaults for keys config.txt lacks
-};
+using run_info = lans::run::saved_run_info<run_settings>;
 
 inline run_info read_run(const std::string& run) {
-  if (run.empty() || !fs::is_directory(run))
-    throw std::invalid_argument("--run = \"" + run + "\" is not a directory");
-  const lans::run::run_directory dir(run);
-  lans::run::require_saved_run(dir);
-  return {dir, lans::run::stored_run_settings<run_settings>(dir)};
+  run_info r = lans::run::open_saved_run<run_settings>(run);
+  lans::run::require_saved_run(r.dir);
+  return r;
 }
 
 // The run's learner settings: its spec's, overridden by its config.txt, as lans-train resolves them.
 template <class Spec>
 lans::sac::train_config train_settings(const run_info& r) {
   return lans::run::resolve_config<Spec>({r.dir.config_path(), {}, {}}, run_settings{}).train;
-}
-
-// Channel names: the task's, or the indices for a task without names (point-mass: "0", "1").
-template <class Task>
-std::vector<std::string> channel_names() {
-  std::vector<std::string> names;
-  if constexpr (requires { Task::channel_names; }) {
-    for (const auto n : Task::channel_names) names.emplace_back(n);
-  } else {
-    for (int i = 0; i < Task::space_type::n_channels; ++i) names.push_back(std::to_string(i));
-  }
-  return names;
-}
-
-// "name" (qualified: std::quoted would win by argument-dependent lookup on a std::string).
-inline std::string in_quotes(std::string_view s) { return lans::renewal::detail::quoted(s); }
-
-inline std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s.append(s.empty() ? "" : ", ").append(x);
-  return s;
-}
-
-// The AMDP channel called `target` (a name, or an index), or −1.
-inline int channel_index(const std::string& target, const std::vector<std::string>& names) {
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == target) return static_cast<int>(i);
-  std::size_t i = 0;
-  const auto [ptr, ec] = std::from_chars(target.data(), target.data() + target.size(), i);
-  if (ec == std::errc{} && ptr == target.data() + target.size() && !target.empty() && i < names.size())
-    return static_cast<int>(i);
-  return -1;
 }
 
 // A whole number ≥ lowest from an option's text; throws std::invalid_argument naming the option.
@@ -205,110 +170,21 @@ template <class Action>
 std::string action_row(std::int64_t step, std::int64_t t_ns, const Action& u) {
   // Appended, not `"," + number(…)`: GCC 12 warns falsely (-Wrestrict) on that form here.
   std::string row = std::to_string(step);
-  row.append(",").append(lans::renewal::format_seconds(t_ns));
+  row.append(",").append(lans::logs::format_seconds(t_ns));
   for (Eigen::Index j = 0; j < u.size(); ++j) row.append(",").append(number(static_cast<double>(u[j])));
   row.push_back('\n');
   return row;
 }
 
-// One AMDP channel's readings gathered from the log channels mapped onto it, in stamp order.
-struct channel_feed {
-  std::vector<std::string> sources;  // log channels
-  std::vector<std::int64_t> times;   // ns, non-decreasing
-  std::vector<double> values;        // the channel's dimension per reading
-  std::size_t before_start = 0;      // stamped at or before t0 (the first step takes the latest)
-  std::size_t after_end = 0;         // stamped after the last step: never pushed
-};
-
-// The log's readings per AMDP channel, every value checked: the channel's own values finite, the
-// columns after them padding (0 or nan). Throws std::invalid_argument naming the file and line.
-template <class Space>
-std::vector<channel_feed> feeds_of(const lans::renewal::sensor_log& log, const std::string& mapping,
-                                   const std::vector<std::string>& names) {
-  std::vector<lans::renewal::channel_rule> rules;
-  if (!mapping.empty()) rules = lans::renewal::parse_channel_map(mapping);
-  std::vector<channel_feed> feeds(static_cast<std::size_t>(Space::n_channels));
-  struct entry {
-    std::int64_t t;
-    int log_channel;
-    std::size_t reading;
-  };
-  std::vector<std::vector<entry>> merged(feeds.size());
-  for (int c = 0; c < log.channel_count(); ++c) {
-    const std::string& name = log.channel_names()[static_cast<std::size_t>(c)];
-    const std::string where = log.where(log.lines(c).front());
-    std::string target = name;
-    if (!rules.empty()) {
-      const auto rule = std::find_if(rules.begin(), rules.end(), [&](const auto& r) {
-        return lans::renewal::glob_match(r.pattern, name);
-      });
-      if (rule == rules.end()) {
-        std::string patterns;
-        for (const auto& r : rules) patterns.append(patterns.empty() ? "" : ", ").append(r.pattern);
-        throw std::invalid_argument(where + ": channel = " + in_quotes(name) +
-                                    " is unknown: it matches none of the patterns " + patterns);
-      }
-      target = rule->target;
-    }
-    const int i = channel_index(target, names);
-    if (i < 0)
-      throw std::invalid_argument(where + ": channel = " + in_quotes(target) +
-                                  (target == name ? "" : " (log channel " + in_quotes(name) + ")") +
-                                  " is not a channel of the run's task; its channels: " + joined(names) +
-                                  (mapping.empty() ? " (map others with --channels)" : ""));
-    const auto width = log.value_width(c);
-    const int dim = Space::channel_dim(i);
-    if (width == 0)
-      throw std::invalid_argument(log.where(0) +
-                                  ": the log has no value columns: replay-log needs each "
-                                  "reading's values (header channel,timestamp,v1,...)");
-    if (width < static_cast<std::size_t>(dim))
-      throw std::invalid_argument(
-          log.where(0) + ": channel " + in_quotes(names[static_cast<std::size_t>(i)]) + " has " +
-          std::to_string(dim) + " values, the log only " + std::to_string(width) + " value column(s)");
-    const auto values = log.values(c);
-    for (std::size_t r = 0; r < log.times_ns(c).size(); ++r) {
-      for (std::size_t j = 0; j < width; ++j) {
-        const double v = values[r * width + j];
-        const bool own = j < static_cast<std::size_t>(dim);
-        if (own ? std::isfinite(v) : (v == 0.0 || std::isnan(v))) continue;
-        const std::string at = log.where(log.lines(c)[r]) + ": value " + std::to_string(j + 1) +
-                               " of channel " + in_quotes(name) + " = " + number(v);
-        throw std::invalid_argument(at +
-                                    (own ? " is not finite"
-                                         : " is not padding: the channel has " + std::to_string(dim) +
-                                               " value(s), and the columns after them must be 0 or nan"));
-      }
-      merged[static_cast<std::size_t>(i)].push_back({log.times_ns(c)[r], c, r});
-    }
-    feeds[static_cast<std::size_t>(i)].sources.push_back(name);
-  }
-  for (std::size_t i = 0; i < feeds.size(); ++i) {
-    if (merged[i].empty())
-      throw std::invalid_argument(log.where(0) + ": channel " + in_quotes(names[i]) +
-                                  " of the run's task receives no reading from the log");
-    // Stable: readings of one log channel keep their order, also at equal stamps.
-    std::stable_sort(merged[i].begin(), merged[i].end(),
-                     [](const entry& a, const entry& b) { return a.t < b.t; });
-    const int dim = Space::channel_dim(static_cast<int>(i));
-    for (const auto& e : merged[i]) {
-      feeds[i].times.push_back(e.t);
-      const auto w = log.value_width(e.log_channel);
-      for (int j = 0; j < dim; ++j) feeds[i].values.push_back(log.values(e.log_channel)[e.reading * w + j]);
-    }
-  }
-  return feeds;
-}
-
 // Replays the log through the observer and the controller, tick by tick, and writes the outputs.
 template <class Spec, class Task>
 int replay(const replay_log_options& o, const run_info& run, Task task) {
-  namespace r = lans::renewal;
-  using amdp_t = lans::async_env<Task, r::any_process>;
+  namespace r = lans::logs;
+  using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
   using space_t = typename amdp_t::space_type;
   using observer_t = lans::deploy::stream_observer_for<amdp_t>;
   using controller_t = lans::deploy::controller<amdp_t, typename lans::sac::agent<Spec>::actor_type>;
-  const std::int64_t period = lans::renewal::period_to_ns(o.period);
+  const std::int64_t period = r::period_to_ns(o.period);
   r::csv_options copt = csv_options_for(o.time_unit);
   const std::uint64_t steps_given = o.steps.empty() ? 0 : parse_whole("--steps", o.steps, 1);
   if (steps_given > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
@@ -317,15 +193,18 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
   refuse_existing(out / "actions.csv", o.force);
   refuse_existing(out / "reads.csv", o.force);
 
-  const auto names = channel_names<Task>();
+  const auto names = lans::channel_names_of<Task>();
   const r::sensor_log log = r::read_csv(o.log, copt);
-  auto feeds = feeds_of<space_t>(log, o.channels, names);  // the log's channels first, then the period
+  // The log's channels are checked first, then the period.
+  std::vector<r::channel_rule> rules;
+  if (!o.channels.empty()) rules = r::parse_channel_map(o.channels);
+  auto feeds = r::feeds_of<space_t>(log, rules, names);
   r::check_period(log, period, "--period", o.period);
   const std::int64_t start =
       o.start.empty() ? r::default_start_ns(log, period) : r::seconds_to_ns(o.start, "--start");
   const r::step_grid grid{period, start};
   std::int64_t last = std::numeric_limits<std::int64_t>::min();
-  for (const auto& f : feeds) last = std::max(last, f.times.back());
+  for (const auto& f : feeds) last = std::max(last, f.times_ns.back());
   const std::int64_t steps =
       steps_given > 0 ? static_cast<std::int64_t>(steps_given) : r::step_of(last, grid);
   if (steps < 1)
@@ -343,48 +222,18 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
     throw std::invalid_argument(what + ", more than the " + std::to_string(max_replay_steps) +
                                 " steps one replay writes: pass --steps N (or --start) to replay part of it");
   }
-  // Each channel's ring must hold what one tick takes, so that nothing is overwritten in a replay
-  // (the first tick takes every reading stamped before the start, too).
-  std::size_t capacity = 2;
-  for (auto& f : feeds) {
-    std::size_t run_len = 0;
-    std::int64_t prev = 0;
-    for (const std::int64_t t : f.times) {
-      const std::int64_t k = r::step_of(t, grid);
-      if (k > steps) {
-        ++f.after_end;
-        continue;
-      }
-      if (k <= 0) ++f.before_start;
-      const std::int64_t step = std::max<std::int64_t>(k, 1);
-      run_len = step == prev ? run_len + 1 : 1;
-      prev = step;
-      capacity = std::max(capacity, run_len);
-    }
-  }
+  lans::deploy::log_replay<space_t> feed_clock(std::move(feeds), grid, steps);
 
   amdp_t amdp = make_amdp(std::move(task), run.settings.renewal);
   auto ctrl = controller_t::load(policy_path(o, run), amdp);
-  observer_t obs(static_cast<int>(std::min<std::size_t>(capacity, std::numeric_limits<int>::max())));
+  observer_t obs(feed_clock.capacity());
   std::string actions = action_header(amdp_t::action_dim), reads = "step,t";
   for (const auto& n : names) reads += ",read_" + n;
   reads += "\n";
-  std::vector<std::size_t> next(feeds.size(), 0);
   auto lo_seen = amdp.action_high(), hi_seen = amdp.action_low();  // the range of the actions taken
   for (std::int64_t k = 1; k <= steps; ++k) {
-    const std::int64_t t = start + k * period;
-    for (std::size_t i = 0; i < feeds.size(); ++i) {
-      const auto& f = feeds[i];
-      const int dim = space_t::channel_dim(static_cast<int>(i));
-      for (; next[i] < f.times.size() && f.times[next[i]] <= t; ++next[i]) {
-        const Eigen::Map<const Eigen::VectorXd> v(f.values.data() + next[i] * static_cast<std::size_t>(dim),
-                                                  dim);
-        if (obs.push(static_cast<int>(i), f.times[next[i]], v) != lans::deploy::push_status::accepted)
-          throw std::logic_error(
-              "replay-log: a checked reading was refused by the observer or displaced an "
-              "unread one (its rings hold what a tick takes)");
-      }
-    }
+    const std::int64_t t = feed_clock.time_of(k);
+    feed_clock.push_until(obs, t);
     const auto u = ctrl.step(obs, t);
     const auto& ob = obs.observation();
     lo_seen = lo_seen.cwiseMin(u);
@@ -403,14 +252,14 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
               "after", "reads", "collapsed", "lambda");
   double omega = 0;
   for (int i = 0; i < amdp_t::n_channels; ++i) {
-    const auto& f = feeds[static_cast<std::size_t>(i)];
+    const auto& f = feed_clock.feed(i);
     const auto c = obs.counters(i);
     const double lambda = static_cast<double>(c.reads) / static_cast<double>(steps);
     omega += lambda / amdp_t::n_channels;
     std::printf("%-10s %-20s %9zu %7zu %7zu %7llu %9llu %8.5f\n", names[static_cast<std::size_t>(i)].c_str(),
-                joined(f.sources).c_str(), f.times.size(), f.before_start, f.after_end,
-                static_cast<unsigned long long>(c.reads), static_cast<unsigned long long>(c.collapsed),
-                lambda);
+                lans::joined_names(f.sources).c_str(), f.times_ns.size(), feed_clock.before_start(i),
+                feed_clock.after_end(i), static_cast<unsigned long long>(c.reads),
+                static_cast<unsigned long long>(c.collapsed), lambda);
   }
   std::printf("omega of the log's reads: %.5f (the policy was trained at %.5f)\n", omega, amdp.omega());
   for (int j = 0; j < amdp_t::action_dim; ++j)
@@ -430,12 +279,12 @@ int replay(const replay_log_options& o, const run_info& run, Task task) {
 // boundary, some after a stale reading of the same channel) with the actions evaluate took.
 template <class Spec, class Task>
 int simulate(const replay_log_options& o, const run_info& run, Task task) {
-  namespace r = lans::renewal;
-  using amdp_t = lans::async_env<Task, r::any_process>;
+  namespace r = lans::logs;
+  using amdp_t = lans::async_env<Task, lans::renewal::any_process>;
   using space_t = typename amdp_t::space_type;
   using controller_t = lans::deploy::controller<amdp_t, typename lans::sac::agent<Spec>::actor_type>;
   static_assert(amdp_t::history >= 1, "the actions taken are read from the observations' action history");
-  const std::int64_t period = lans::renewal::period_to_ns(o.period);
+  const std::int64_t period = r::period_to_ns(o.period);
   if (period < 4)
     throw std::invalid_argument("--period = " + o.period + " must be at least 4 ns with --simulate");
   const std::uint64_t seed = parse_whole("--seed", o.seed, 0);
@@ -455,7 +304,7 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
     return true;
   });
 
-  const auto names = channel_names<Task>();
+  const auto names = lans::channel_names_of<Task>();
   int width = 1;
   for (int i = 0; i < space_t::n_channels; ++i) width = std::max(width, space_t::channel_dim(i));
   std::string text = "channel,timestamp";
@@ -513,18 +362,18 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
   return 0;
 }
 
-}  // namespace replay_detail
+}  // namespace replay_log
 
 /// @brief Runs `replay-log` (or, with --simulate, writes a log of a simulated episode). Returns 0, or 2
 /// for a bad log, option or run directory (the error names the value; nothing is written). A checkpoint
 /// that cannot be read throws `lans::record_error` (lans-train's status 3).
 inline int run_replay_log(const replay_log_options& o) {
   try {
-    const auto run = replay_detail::read_run(o.run);
+    const auto run = replay_log::read_run(o.run);
     return with_task(run.settings.env, [&](auto spec, auto task) {
       using spec_t = typename decltype(spec)::type;
-      return o.simulate ? replay_detail::simulate<spec_t>(o, run, std::move(task))
-                        : replay_detail::replay<spec_t>(o, run, std::move(task));
+      return o.simulate ? replay_log::simulate<spec_t>(o, run, std::move(task))
+                        : replay_log::replay<spec_t>(o, run, std::move(task));
     });
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "lans-train replay-log: %s\n", e.what());

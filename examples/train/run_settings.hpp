@@ -1,5 +1,5 @@
 // lans-train's run-level settings: the library's (lans::run::run_settings: env, seed, renewal) with the
-// tasks this program knows as the choices of `env`, for `--config-schema` and error messages; the
+// tasks this program knows (`tasks`) as the choices of `env`, for `--config-schema` and error messages; the
 // command line's training options and their resolution into a run's configuration.
 #pragma once
 
@@ -11,13 +11,13 @@
 
 #include <lans/run/run_config.hpp>
 
+#include "task_amdp.hpp"
+
 namespace lans_train {
 
 struct run_settings : lans::run::run_settings {
   static constexpr std::string_view where = "lans-train";
-  static constexpr std::string_view envs =
-      "point-mass, async-halfcheetah, async-hopper, async-walker2d, async-ant, async-ant-nocontact, "
-      "async-reacher";
+  static constexpr std::string_view envs = tasks::list();
 
   static constexpr std::string_view choices(std::string_view key) {
     return key == "env" ? envs : std::string_view{};

@@ -29,7 +29,7 @@
 
 namespace lans_train {
 
-namespace saved_detail {
+namespace saved {
 namespace fs = std::filesystem;
 namespace run = lans::run;
 
@@ -155,17 +155,17 @@ int estimate(const options& o, bool one_env) {
 
 // The options of a saved run: its own resolved configuration selects the environment, spec and networks.
 options saved_run(const std::string& dir) {
-  const run::run_directory d(dir);
+  const auto r = run::open_saved_run<run_settings>(dir);
   options o;
   o.out = dir;
-  o.env = run::stored_run_settings<run_settings>(d).env;
-  o.config_file = d.config_path().string();
+  o.env = r.settings.env;
+  o.config_file = r.dir.config_path().string();
   return o;
 }
-}  // namespace saved_detail
+}  // namespace saved
 
-using saved_detail::evaluate_options;
-using saved_detail::export_options;
+using saved::evaluate_options;
+using saved::export_options;
 
 /// @brief What the commands on a saved run read from the command line.
 struct saved_run_options {
@@ -224,15 +224,15 @@ inline saved_run_commands add_saved_run_commands(CLI::App& app, saved_run_option
 /// @brief Runs whichever of the three was parsed on the saved run in `s.run_dir`, with its own task and
 /// spec.
 inline int run_saved_run_command(const saved_run_commands& c, const saved_run_options& s) {
-  const options so = saved_detail::saved_run(s.run_dir);
+  const options so = saved::saved_run(s.run_dir);
   return with_task(so.env, [&](auto spec, auto task) {
     using S = typename decltype(spec)::type;
-    if (c.export_policy->parsed()) return saved_detail::export_policy<S>(so, s.exported, std::move(task));
-    return c.diagnose->parsed() ? saved_detail::diagnose<S>(so, s.diagnose, s.policy_file, std::move(task))
-                                : saved_detail::evaluate<S>(so, s.evaluate, s.policy_file, std::move(task));
+    if (c.export_policy->parsed()) return saved::export_policy<S>(so, s.exported, std::move(task));
+    return c.diagnose->parsed() ? saved::diagnose<S>(so, s.diagnose, s.policy_file, std::move(task))
+                                : saved::evaluate<S>(so, s.evaluate, s.policy_file, std::move(task));
   });
 }
 
-using saved_detail::estimate;
+using saved::estimate;
 
 }  // namespace lans_train

@@ -17,3 +17,6 @@ lans_add_compile_test(cf_not_a_renewal_ok not_a_renewal_ok.cpp OK)
 lans_add_compile_test(cf_not_a_renewal_ko not_a_renewal_ko.cpp KO REGEX "ChannelRenewals|RenewalProcess")
 lans_add_compile_test(cf_trainer_spec_ok trainer_spec_ok.cpp OK)
 lans_add_compile_test(cf_trainer_spec_ko trainer_spec_ko.cpp KO REGEX "does not carry this trainer's Spec")
+lans_add_compile_test(cf_task_registry_names_ok task_registry_names_ok.cpp OK)
+lans_add_compile_test(cf_task_registry_names_ko task_registry_names_ko.cpp KO
+  REGEX "every task needs a name of its own")

@@ -1,3 +1,5 @@
 lans_add_test(test_env_point_mass SOURCES test_point_mass.cpp)
 lans_add_test(test_env_environment_concepts SOURCES test_environment_concepts.cpp)
 lans_add_test(test_env_step_result SOURCES test_step_result.cpp)
+lans_add_test(test_env_channel_names SOURCES test_channel_names.cpp)
+lans_add_test(test_env_task_registry SOURCES test_task_registry.cpp)

@@ -2,7 +2,7 @@
 # floor, and a header includes only its own folder and folders on lower floors (so there is no cycle,
 # and a program that only acts, deploy/, compiles nothing of the trainer, sac/). Invoked by
 # tests/headers/CMakeLists.txt; the floors are the design (include/lans/lans.hpp says it in words).
-set(floors core testing,space,renewal,nn env,data amdp,noise acting policy,analysis sac,deploy run)
+set(floors core testing,space,renewal,nn env,data amdp,noise,logs acting policy,analysis sac,deploy run)
 set(level 0)
 set(known)
 foreach(floor IN LISTS floors)

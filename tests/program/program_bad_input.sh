@@ -74,7 +74,7 @@ grep -q "curvature (Sec. 5.3)" <<< "$diag" && grep -q "Prop. 2" <<< "$diag" || {
 out=$("$bin" diagnose --run "$work/run2" --what hessian 2>&1); rc=$?
 { [ $rc -ne 0 ] && grep -q 'what = "hessian" is unknown' <<< "$out"; } || { echo "FAIL: bad --what: $rc $out"; fail=1; }
 out=$("$bin" diagnose --run "$work/none" 2>&1); rc=$?
-{ [ $rc -ne 0 ] && grep -q 'has no config.txt' <<< "$out"; } || { echo "FAIL: missing run: $rc $out"; fail=1; }
+{ [ $rc -ne 0 ] && grep -q 'none" is not a directory' <<< "$out"; } || { echo "FAIL: missing run: $rc $out"; fail=1; }
 # Evaluation across the noise spectrum: an omega above the target's is refused naming it; a valid call
 # writes one row per omega plus the synchronous task, the same numbers every time.
 out=$("$bin" evaluate --run "$work/run2" --omega 0.5 2>&1); rc=$?

@@ -100,6 +100,31 @@ else
   echo "FAIL: fit-renewal on imu.csv: $(cat "$work/r2.out")"; fail=1
 fi
 
+# 2b. Two log channels mapped onto the point mass's two channels by index: the string names each by its
+# index, reads back to both fitted rates, and lans-train trains with it as printed.
+if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --channels 'imu=0,joint_*=1' --env point-mass \
+    --law empirical --out "$work/r2b.txt" > "$work/r2b.out" 2>&1; then
+  spec=$(cat "$work/r2b.txt")
+  rates=$(spec_rates "$work/r2b.txt")
+  for pair in 0:imu 1:joint; do
+    got=$("$py" -c "import json, sys; print(json.loads(sys.argv[1])['${pair%%:*}'])" "$rates")
+    want=$("$py" -c "import json; print(json.load(open('$work/rates.json'))['${pair#*:}'])")
+    close "$got" "$want" 1e-12 && echo "ok: point-mass channel ${pair%%:*} rate $got = log's ${pair#*:}" ||
+      { echo "FAIL: point-mass channel ${pair%%:*}: string's rate $got, log's $want"; fail=1; }
+  done
+  grep -q "lans-train --env point-mass reads it back to the fitted rates" "$work/r2b.out" ||
+    { echo "FAIL: no point-mass read-back line"; fail=1; }
+  if "$bin" --env point-mass --renewal "$spec" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 \
+      --out "$work/run2b" --quiet > "$work/run2b.out" 2>&1; then
+    grep -qF "renewal = $spec" "$work/run2b/config.txt" && echo "ok: lans-train trains with the two-channel string" ||
+      { echo "FAIL: config.txt lacks renewal = $spec"; fail=1; }
+  else
+    echo "FAIL: lans-train refused --renewal $spec: $(tail -3 "$work/run2b.out")"; fail=1
+  fi
+else
+  echo "FAIL: fit-renewal --env point-mass on two channels: $(cat "$work/r2b.out")"; fail=1
+fi
+
 # 3. A mapping onto a MuJoCo task's channels (when this build has them): the string is read back by
 # lans-train's own per-channel parser, and the merged channel's rate is the merged steps' rate.
 if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --channels 'imu=1,joint_*=bthigh' \
@@ -111,7 +136,7 @@ if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --channels 'imu=1,join
     { echo "FAIL: merged rate $got, log's $want"; fail=1; }
   grep -q "^rootz=" "$work/r3.txt" && echo "ok: index 1 named rootz" || { echo "FAIL: index 1 not named rootz"; fail=1; }
   grep -q "reads it back to the fitted rates" "$work/r3.out" || { echo "FAIL: no read-back line"; fail=1; }
-elif grep -q "unknown to this build" "$work/r3.out"; then
+elif grep -q "built without MuJoCo" "$work/r3.out"; then
   echo "skip: this lans-train has no MuJoCo tasks"
 else
   echo "FAIL: fit-renewal with --env async-halfcheetah: $(cat "$work/r3.out")"; fail=1

@@ -165,13 +165,13 @@ expect_bad() {  # expect_bad <pattern> <log text> [args...]
 good='channel,timestamp,v0,v1\n0,0.01,0.5,-0.1\n1,0.01,0.3,nan\n0,0.03,0.6,0.2\n'
 expect_bad 'bad.csv:3: value 1 of channel "0" = nan is not finite' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n0,0.03,nan,0\n1,0.01,0.3,0\n'
 expect_bad 'bad.csv:2: value 2 of channel "1" = 0.5 is not padding' 'channel,timestamp,v0,v1\n1,0.01,0.3,0.5\n0,0.01,0.5,0\n'
-expect_bad 'bad.csv:5: channel = "cam" is not a channel of the run'"'"'s task; its channels: 0, 1' "${good}cam,0.02,1,0\n"
+expect_bad 'bad.csv:5: channel = "cam" is not a channel of the task; its channels: 0, 1' "${good}cam,0.02,1,0\n"
 expect_bad 'bad.csv:4: channel = "7" is not a channel' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n1,0.01,0.3,0\n7,0.02,1,0\n'
 expect_bad 'bad.csv:2: channel = "imu" is unknown: it matches none of the patterns enc*, cam' \
   'channel,timestamp,v0,v1\nimu,0.01,0.5,0\n' --channels 'enc*=0,cam=1'
 expect_bad 'the log has no value columns' 'channel,timestamp\n0,0.01\n1,0.01\n'
 expect_bad 'channel "0" has 2 values, the log only 1 value column(s)' 'channel,timestamp,v0\n0,0.01,0.5\n1,0.01,0.3\n'
-expect_bad 'channel "1" of the run'"'"'s task receives no reading' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n'
+expect_bad 'channel "1" of the task receives no reading' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n'
 expect_bad 'bad.csv:3: timestamp of channel "0" = 0.005000000 s is earlier' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n0,0.005,0.5,0\n'
 expect_bad 'bad.csv:3: number of fields = 3' 'channel,timestamp,v0,v1\n0,0.01,0.5,0\n1,0.01,0.3\n'
 period=0 expect_bad '--period = 0 must be positive' "$good"

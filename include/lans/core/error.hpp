@@ -37,6 +37,17 @@ template <class V>
 }
 }  // namespace detail
 
+/// @brief `s` in double quotes, as error messages show a text value: `"gamma(1,1)"`.
+// Built by appends: GCC 12 reports a false -Wrestrict for "\"" + std::string(s) + "\"".
+[[nodiscard]] inline std::string quoted(std::string_view s) {
+  std::string q;
+  q.reserve(s.size() + 2);
+  q.push_back('"');
+  q.append(s);
+  q.push_back('"');
+  return q;
+}
+
 /// @brief Throws `std::invalid_argument("<where>: <name> = <value> <requirement>")`.
 template <class V>
 [[noreturn]] void throw_invalid(std::string_view where, std::string_view name, const V& value,

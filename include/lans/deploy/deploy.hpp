@@ -4,4 +4,5 @@
 #pragma once
 
 #include "lans/deploy/controller.hpp"
+#include "lans/deploy/log_replay.hpp"
 #include "lans/deploy/stream_observer.hpp"

@@ -10,9 +10,11 @@
 
 namespace lans {
 
-/// @brief The identity noise policy.
+/// @brief The identity noise policy: trained with it, the learner is plain GRU+SAC, Table 1's baseline.
 struct no_noise {
-  static constexpr std::string_view name = "gru_sac";  ///< method name
+  /// @brief The method a run with this policy is (`method = gru_sac`): named after what is trained, since
+  /// "no noise" is what the policy does, not a method of the paper.
+  static constexpr std::string_view name = "gru_sac";
   /// @brief Leaves `batch` unchanged.
   template <class Scalar, class Space, class H = no_window_history>
   void apply(sequence_batch<Scalar, Space>& /*batch*/, rng& /*g*/, const H& /*history*/ = {}) const noexcept {

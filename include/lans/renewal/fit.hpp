@@ -2,7 +2,7 @@
 /// @brief A channel's renewal law fitted from its intervals: the empirical table and the paper's discrete
 /// Gamma by maximum likelihood, with goodness of fit, λ with its interval and a renewal check.
 ///
-/// Intervals are in control steps (`sensor_log.hpp` turns a log into them). docs/sensor-logs.md states
+/// Intervals are in control steps (`lans/logs/sensor_log.hpp` turns a log into them). docs/sensor-logs.md states
 /// what each statistic assumes.
 #pragma once
 

@@ -12,7 +12,6 @@
 #include "lans/renewal/law.hpp"
 #include "lans/renewal/periodic.hpp"
 #include "lans/renewal/renewal_concepts.hpp"
-#include "lans/renewal/sensor_log.hpp"
 #include "lans/renewal/stationary.hpp"
 #include "lans/renewal/thinned.hpp"
 #include "lans/renewal/verify.hpp"

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "lans/acting/encoded_policy.hpp"
@@ -86,6 +87,26 @@ template <class Settings = run_settings>
 [[nodiscard]] Settings stored_run_settings(const run_directory& dir) {
   detail::require_config(dir);
   return run_settings_of<Settings>(read_file(dir.config_path()), dir.config_path().string());
+}
+
+/// @brief A run directory opened for reading: the directory and its run-level settings.
+template <class Settings = run_settings>
+struct saved_run_info {
+  run_directory dir;  ///< where it is
+  Settings settings;  ///< env, seed, renewal (`Settings{}`'s defaults for keys its config.txt lacks)
+};
+
+/// @brief Opens the run directory `path` (what `option` names, e.g. `--run`): throws
+/// `std::invalid_argument` naming the option and the path when it is not a directory, or when it has no
+/// `config.txt`; a checkpoint is not required (a policy file may stand in for it).
+template <class Settings = run_settings>
+[[nodiscard]] saved_run_info<Settings> open_saved_run(const std::string& path,
+                                                      std::string_view option = "--run") {
+  if (path.empty() || !std::filesystem::is_directory(path))
+    throw std::invalid_argument(std::string(option) + " = " + lans::quoted(path) + " is not a directory");
+  run_directory dir(path);
+  Settings settings = stored_run_settings<Settings>(dir);
+  return {std::move(dir), std::move(settings)};
 }
 
 /// @brief Throws `std::invalid_argument` unless `dir` holds a saved run, naming what it lacks: its

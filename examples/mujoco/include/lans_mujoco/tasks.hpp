@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "lans/amdp/async_env.hpp"
+#include "lans/env/task_registry.hpp"
 #include "lans/renewal/any_process.hpp"
 #include "lans/renewal/discrete_gamma.hpp"
 #include "lans/renewal/from_string.hpp"
@@ -22,17 +23,40 @@
 
 namespace lans_mujoco {
 
-/// @brief The suite's names, in the paper's order; `async-ant-nocontact` is Ant's 27-dim option.
-inline constexpr std::array<std::string_view, 6> task_names{"async-halfcheetah", "async-hopper",
-                                                            "async-walker2d",    "async-ant",
-                                                            "async-reacher",     "async-ant-nocontact"};
+/// @brief `async-halfcheetah`: HalfCheetah-v4's dynamics, read asynchronously.
+struct halfcheetah_task : lans::task_entry<half_cheetah> {
+  static constexpr std::string_view name = "async-halfcheetah";  ///< its name in `--env` and config.txt
+};
+/// @brief `async-hopper`.
+struct hopper_task : lans::task_entry<hopper> {
+  static constexpr std::string_view name = "async-hopper";  ///< its name in `--env` and config.txt
+};
+/// @brief `async-walker2d`.
+struct walker2d_task : lans::task_entry<walker2d> {
+  static constexpr std::string_view name = "async-walker2d";  ///< its name in `--env` and config.txt
+};
+/// @brief `async-ant`, with the contact forces (105 dimensions).
+struct ant_task : lans::task_entry<ant> {
+  static constexpr std::string_view name = "async-ant";  ///< its name in `--env` and config.txt
+};
+/// @brief `async-reacher`.
+struct reacher_task : lans::task_entry<reacher> {
+  static constexpr std::string_view name = "async-reacher";  ///< its name in `--env` and config.txt
+};
+/// @brief `async-ant-nocontact`: Ant's 27-dimensional option, without the contact forces.
+struct ant_nocontact_task : lans::task_entry<ant_no_contact> {
+  static constexpr std::string_view name = "async-ant-nocontact";  ///< its name in `--env` and config.txt
+};
+
+/// @brief The suite by name, in the paper's order (`async-ant-nocontact` last, an option of Ant).
+using registry = lans::task_registry<halfcheetah_task, hopper_task, walker2d_task, ant_task, reacher_task,
+                                     ant_nocontact_task>;
+
+/// @brief The suite's names, in the paper's order.
+inline constexpr auto task_names = registry::names;
 
 /// @brief `task_names` joined by ", " (for error messages and `--help`).
-[[nodiscard]] inline std::string task_list() {
-  std::string s;
-  for (std::string_view n : task_names) s.append(s.empty() ? "" : ", ").append(n);
-  return s;
-}
+[[nodiscard]] inline std::string task_list() { return std::string(registry::list()); }
 
 /// @brief Calls `f(std::type_identity<Task>{})` for the raw task named `name`; throws
 /// `std::invalid_argument` naming the bad name and listing the valid ones.
@@ -40,14 +64,9 @@ inline constexpr std::array<std::string_view, 6> task_names{"async-halfcheetah",
 /// The training program wraps the type itself, e.g. `make_async<typename decltype(t)::type>(spec)`.
 template <class F>
 decltype(auto) with_task(std::string_view name, F&& f) {
-  if (name == "async-halfcheetah") return std::forward<F>(f)(std::type_identity<half_cheetah>{});
-  if (name == "async-hopper") return std::forward<F>(f)(std::type_identity<hopper>{});
-  if (name == "async-walker2d") return std::forward<F>(f)(std::type_identity<walker2d>{});
-  if (name == "async-ant") return std::forward<F>(f)(std::type_identity<ant>{});
-  if (name == "async-reacher") return std::forward<F>(f)(std::type_identity<reacher>{});
-  if (name == "async-ant-nocontact") return std::forward<F>(f)(std::type_identity<ant_no_contact>{});
-  throw std::invalid_argument("lans_mujoco::with_task: unknown task \"" + std::string(name) +
-                              "\"; valid tasks: " + task_list());
+  return registry::visit(
+      name, [&](auto entry) { return f(std::type_identity<typename decltype(entry)::type::task_type>{}); },
+      "lans_mujoco::with_task: task");
 }
 
 /// @brief The paper's default channel process (Sec. 5.1): capped discretised Gamma(1,1), cap 4, λ = 0.39170.

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -30,7 +31,7 @@
 
 #include "lans/core/error.hpp"
 
-namespace lans::renewal {
+namespace lans::logs {
 
 namespace detail {
 
@@ -125,16 +126,31 @@ namespace detail {
   return nullptr;
 }
 
-// Built by appends: GCC 12 reports a false -Wrestrict for "\"" + std::string(s) + "\"".
-[[nodiscard]] inline std::string quoted(std::string_view s) {
-  std::string q;
-  q.reserve(s.size() + 2);
-  q.push_back('"');
-  q.append(s);
-  q.push_back('"');
-  return q;
+
+// The offset of the first byte no text log holds (a control character other than tab and carriage
+// return), or npos; bytes of UTF-8 sequences are text.
+[[nodiscard]] inline std::size_t binary_byte(std::string_view line) noexcept {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) return i;
+  }
+  return std::string_view::npos;
 }
 
+// What a file that starts with `head` is when it is a robot log of another format, or "".
+[[nodiscard]] inline std::string_view bag_kind(std::string_view head) noexcept {
+  if (head.starts_with(std::string_view("SQLite format 3\0", 16))) return "a rosbag2 SQLite bag";
+  if (head.starts_with("#ROSBAG V")) return "a ROS 1 bag";
+  if (head.starts_with("\x89MCAP")) return "an MCAP file";
+  return "";
+}
+
+// At most 80 characters of `s` (with "..." when cut), so that an error never echoes a whole line.
+[[nodiscard]] inline std::string_view shortened(std::string_view s, std::string& buffer) {
+  if (s.size() <= 80) return s;
+  buffer.assign(s.substr(0, 77)).append("...");
+  return buffer;
+}
 }  // namespace detail
 
 /// @brief How the CSV reader reads the timestamp column.
@@ -150,7 +166,7 @@ enum class time_unit {
 [[nodiscard]] inline std::int64_t seconds_to_ns(std::string_view text, std::string_view what = "time") {
   std::int64_t ns = 0;
   if (const char* why = detail::parse_seconds_ns(text, ns))
-    throw_invalid("lans::renewal::seconds_to_ns", what, detail::quoted(text), why);
+    throw_invalid("lans::logs::seconds_to_ns", what, lans::quoted(text), why);
   return ns;
 }
 
@@ -237,7 +253,7 @@ class sensor_log {
   /// @brief "source:line" (or the source alone for line 0), the prefix of this log's error messages.
   [[nodiscard]] std::string where(long line) const {
     // Appended, not `":" + std::to_string(line)`: GCC 12 -O2 flags that with a false -Wrestrict.
-    std::string out = "lans::renewal::sensor_log: " + source_;
+    std::string out = "lans::logs::sensor_log: " + source_;
     if (line > 0) (out += ':') += std::to_string(line);
     return out;
   }
@@ -251,7 +267,7 @@ class sensor_log {
   };
   [[nodiscard]] const channel_data& at(int c) const {
     if (c < 0 || c >= channel_count())
-      throw_invalid("lans::renewal::sensor_log", "channel index", c,
+      throw_invalid("lans::logs::sensor_log", "channel index", c,
                     "must lie in [0, " + std::to_string(channel_count()) + ")");
     return channels_[static_cast<std::size_t>(c)];
   }
@@ -290,8 +306,19 @@ struct csv_options {
   // The header: the first line that is neither blank nor a comment.
   std::vector<std::string_view> header;
   std::string header_text;
+  auto check_text = [&](std::string_view line) {
+    if (const std::size_t at = detail::binary_byte(line); at != std::string_view::npos)
+      throw_invalid(log.where(line_no), "byte " + std::to_string(at + 1),
+                    "0x" + std::string(1, "0123456789abcdef"[static_cast<unsigned char>(line[at]) >> 4]) +
+                        "0123456789abcdef"[static_cast<unsigned char>(line[at]) & 15],
+                    "is not text: a sensor log is a CSV text file (convert a bag with scripts/lans-log2csv, "
+                    "docs/sensor-logs.md)");
+  };
   while (std::getline(in, text)) {
     ++line_no;
+    // A spreadsheet's UTF-8 byte order mark is not part of the first column's name.
+    if (line_no == 1 && text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
+    check_text(text);
     if (skipped(text)) continue;
     header_text = text;
     header = fields_of(header_text);
@@ -300,7 +327,8 @@ struct csv_options {
   if (header.empty()) throw_invalid(log.where(0), "header", "(none)", "is missing: the log has no lines");
   const long header_line = line_no;
   if (header.size() < 2 || header[0] != "channel") {
-    throw_invalid(log.where(header_line), "header", detail::quoted(detail::trim_blank(header_text)),
+    std::string cut;
+    throw_invalid(log.where(header_line), "header", lans::quoted(detail::shortened(detail::trim_blank(header_text), cut)),
                   "must start with the columns channel,timestamp (then any value columns)");
   }
   bool ns = options.unit == time_unit::nanoseconds;
@@ -311,7 +339,7 @@ struct csv_options {
     } else if (t == "timestamp" || t == "time" || t == "t" || t == "timestamp_s") {
       ns = false;
     } else {
-      throw_invalid(log.where(header_line), "timestamp column", detail::quoted(t),
+      throw_invalid(log.where(header_line), "timestamp column", lans::quoted(t),
                     "is not a known name: timestamp_ns, time_ns, t_ns (integer nanoseconds) or timestamp, "
                     "time, t, timestamp_s (decimal seconds)");
     }
@@ -319,6 +347,7 @@ struct csv_options {
   std::vector<double> values(header.size() - 2);
   while (std::getline(in, text)) {
     ++line_no;
+    check_text(text);
     if (skipped(text)) continue;
     const auto f = fields_of(text);
     if (f.size() != header.size()) {
@@ -327,13 +356,13 @@ struct csv_options {
     }
     std::int64_t t = 0;
     if (const char* why = ns ? detail::parse_integer_ns(f[1], t) : detail::parse_seconds_ns(f[1], t)) {
-      throw_invalid(log.where(line_no), std::string(header[1]), detail::quoted(f[1]), why);
+      throw_invalid(log.where(line_no), std::string(header[1]), lans::quoted(f[1]), why);
     }
     for (std::size_t j = 2; j < f.size(); ++j) {
       double v = 0.0;
       const auto [ptr, ec] = std::from_chars(f[j].data(), f[j].data() + f[j].size(), v);
       if (ec != std::errc{} || ptr != f[j].data() + f[j].size() || f[j].empty())
-        throw_invalid(log.where(line_no), "value column " + std::string(header[j]), detail::quoted(f[j]),
+        throw_invalid(log.where(line_no), "value column " + std::string(header[j]), lans::quoted(f[j]),
                       "is not a number");
       values[j - 2] = v;
     }
@@ -351,10 +380,27 @@ struct csv_options {
 /// seconds (read exactly to the nanosecond). Fields are separated by commas without quoting; blank lines
 /// and lines starting with `#` are skipped. Throws `std::invalid_argument` naming the file, the line and
 /// the bad value for a wrong field count, an unparsable, non-finite or out-of-range time or value, an
-/// empty channel name, a timestamp earlier than its channel's previous one, or a log without readings.
+/// empty channel name, a timestamp earlier than its channel's previous one, or a log without readings;
+/// and, before reading a line, for a directory, a bag (ROS 1, rosbag2 SQLite, MCAP: convert it with
+/// `scripts/lans-log2csv`) and a file that is not text (a control byte other than tab).
 [[nodiscard]] inline sensor_log read_csv(const std::string& path, csv_options options = {}) {
-  std::ifstream in(path);
-  if (!in) throw_invalid("lans::renewal::read_csv", "file", detail::quoted(path), "cannot be opened");
+  constexpr std::string_view where = "lans::logs::read_csv";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw_invalid(where, "file", lans::quoted(path),
+                  "is a directory, not a CSV log (a rosbag2 directory? convert it with scripts/lans-log2csv "
+                  "DIR log.csv)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_invalid(where, "file", lans::quoted(path), "cannot be opened");
+  char head[16] = {};
+  in.read(head, sizeof head);
+  const std::string_view kind = detail::bag_kind(std::string_view(head, static_cast<std::size_t>(in.gcount())));
+  if (!kind.empty())
+    throw_invalid(where, "file", lans::quoted(path),
+                  "is " + std::string(kind) + ", not a CSV log: convert it first with scripts/lans-log2csv " +
+                      path + " log.csv (docs/sensor-logs.md)");
+  in.clear();
+  in.seekg(0);
   return parse_csv(in, path, options);
 }
 
@@ -402,13 +448,31 @@ struct channel_rule {
     const std::string_view pat = eq == std::string_view::npos ? "" : detail::trim_blank(entry.substr(0, eq));
     const std::string_view tgt = eq == std::string_view::npos ? "" : detail::trim_blank(entry.substr(eq + 1));
     if (pat.empty() || tgt.empty())
-      throw_invalid("lans::renewal::parse_channel_map", "entry", detail::quoted(entry),
+      throw_invalid("lans::logs::parse_channel_map", "entry", lans::quoted(entry),
                     "must read pattern=channel, e.g. imu=0 or joint_*=1");
     rules.push_back({std::string(pat), std::string(tgt)});
   }
   if (rules.empty())
-    throw_invalid("lans::renewal::parse_channel_map", "mapping", detail::quoted(text), "has no entries");
+    throw_invalid("lans::logs::parse_channel_map", "mapping", lans::quoted(text), "has no entries");
   return rules;
+}
+
+/// @brief The channel log channel `c` is read as: the target of the first of `rules` that matches its
+/// name, or its own name when there are no rules. Throws `std::invalid_argument` naming the channel and
+/// the line of its first reading when no rule matches.
+[[nodiscard]] inline std::string target_of(const sensor_log& log, int c,
+                                           std::span<const channel_rule> rules) {
+  const std::string& name = log.channel_names()[static_cast<std::size_t>(c)];
+  if (rules.empty()) return name;
+  const auto rule = std::find_if(rules.begin(), rules.end(),
+                                 [&](const channel_rule& r) { return glob_match(r.pattern, name); });
+  if (rule == rules.end()) {
+    std::string patterns;
+    for (const auto& r : rules) patterns.append(patterns.empty() ? "" : ", ").append(r.pattern);
+    throw_invalid(log.where(log.lines(c).front()), "channel", lans::quoted(name),
+                  "is unknown: it matches none of the patterns " + patterns);
+  }
+  return rule->target;
 }
 
 /// @brief The log read through `rules`: every log channel goes to the target of the first rule that
@@ -424,17 +488,9 @@ struct channel_rule {
     if (std::find(targets.begin(), targets.end(), r.target) == targets.end()) targets.push_back(r.target);
   std::vector<std::vector<std::pair<std::int64_t, long>>> merged(targets.size());
   for (int c = 0; c < log.channel_count(); ++c) {
-    const std::string& name = log.channel_names()[static_cast<std::size_t>(c)];
-    const auto rule = std::find_if(rules.begin(), rules.end(),
-                                   [&](const channel_rule& r) { return glob_match(r.pattern, name); });
-    if (rule == rules.end()) {
-      std::string patterns;
-      for (const auto& r : rules) patterns.append(patterns.empty() ? "" : ", ").append(r.pattern);
-      throw_invalid(log.where(log.lines(c).front()), "channel", detail::quoted(name),
-                    "is unknown: it matches none of the patterns " + patterns);
-    }
+    const std::string target = target_of(log, c, rules);
     const auto t =
-        static_cast<std::size_t>(std::find(targets.begin(), targets.end(), rule->target) - targets.begin());
+        static_cast<std::size_t>(std::find(targets.begin(), targets.end(), target) - targets.begin());
     for (std::size_t j = 0; j < log.times_ns(c).size(); ++j)
       merged[t].emplace_back(log.times_ns(c)[j], log.lines(c)[j]);
   }
@@ -444,7 +500,7 @@ struct channel_rule {
       std::string patterns;
       for (const auto& r : rules)
         if (r.target == targets[t]) patterns.append(patterns.empty() ? "" : ", ").append(r.pattern);
-      throw_invalid(log.where(0), "channel", detail::quoted(targets[t]),
+      throw_invalid(log.where(0), "channel", lans::quoted(targets[t]),
                     "is empty: no channel of the log matches " + patterns);
     }
     std::stable_sort(merged[t].begin(), merged[t].end(),
@@ -463,7 +519,7 @@ struct step_grid {
 /// @brief The step k whose interval (t₀ + (k−1)Δ, t₀ + kΔ] holds `time_ns`; 0 or less at or before t₀.
 [[nodiscard]] inline std::int64_t step_of(std::int64_t time_ns, step_grid grid) {
   if (grid.period_ns <= 0)
-    throw_invalid("lans::renewal::step_of", "period_ns", grid.period_ns, "must be positive");
+    throw_invalid("lans::logs::step_of", "period_ns", grid.period_ns, "must be positive");
   // Ceiling division of (t − t₀) by Δ, written without overflow for either sign.
   const std::int64_t d = time_ns - grid.start_ns;
   return d / grid.period_ns + (d % grid.period_ns > 0 ? 1 : 0);
@@ -473,7 +529,7 @@ struct step_grid {
 /// reading (t₀ = ⌈t_min/Δ⌉·Δ − Δ, so t_min ∈ (t₀, t₀ + Δ]).
 [[nodiscard]] inline std::int64_t default_start_ns(const sensor_log& log, std::int64_t period_ns) {
   if (period_ns <= 0)
-    throw_invalid("lans::renewal::default_start_ns", "period_ns", period_ns, "must be positive");
+    throw_invalid("lans::logs::default_start_ns", "period_ns", period_ns, "must be positive");
   if (log.size() == 0) throw_invalid(log.where(0), "readings", 0, "must be at least 1");
   std::int64_t first = std::numeric_limits<std::int64_t>::max();
   for (int c = 0; c < log.channel_count(); ++c)
@@ -495,7 +551,7 @@ struct channel_steps {
 /// Throws `std::invalid_argument` for a non-positive period, unsorted timestamps, or an interval that
 /// does not fit in an `int`.
 [[nodiscard]] inline channel_steps to_steps(std::span<const std::int64_t> times_ns, step_grid grid) {
-  constexpr const char* where = "lans::renewal::to_steps";
+  constexpr const char* where = "lans::logs::to_steps";
   if (grid.period_ns <= 0) throw_invalid(where, "period_ns", grid.period_ns, "must be positive");
   channel_steps out;
   out.readings = times_ns.size();
@@ -588,4 +644,4 @@ inline void check_period(const sensor_log& log, std::int64_t period_ns, std::str
   return out;
 }
 
-}  // namespace lans::renewal
+}  // namespace lans::logs
