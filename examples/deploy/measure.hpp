@@ -5,10 +5,10 @@
 
 #include <lans/amdp/async_env.hpp>
 #include <lans/core/random.hpp>
+#include <lans/logs/sensor_log.hpp>
 #include <lans/renewal/any_process.hpp>
 #include <lans/renewal/fit.hpp>
 #include <lans/renewal/from_string.hpp>
-#include <lans/renewal/sensor_log.hpp>
 
 #include <algorithm>
 #include <array>
@@ -123,10 +123,10 @@ typename Setup::amdp_type fit_laws(const Setup& setup, const fs::path& csv, doub
   namespace r = lans::renewal;
   constexpr int n_channels = Setup::n_channels;
   const int nw = setup.name_width();
-  const r::sensor_log log = r::read_csv(csv.string());
-  const std::int64_t start = r::default_start_ns(log, setup.period_ns);
+  const lans::logs::sensor_log log = lans::logs::read_csv(csv.string());
+  const std::int64_t start = lans::logs::default_start_ns(log, setup.period_ns);
   std::printf("\n(b) renewal laws fitted from %s (period %s s):\n", csv.string().c_str(),
-              r::format_seconds(setup.period_ns).c_str());
+              lans::logs::format_seconds(setup.period_ns).c_str());
   std::printf("    %-*s %4s %8s %9s %9s %-28s %8s %-8s %s\n", nw, "chan", "Hz", "readings", "collapsed",
               "requested", "fitted lambda [95% CI]", "lag-1 r", "renewal", "law (chosen by AIC)");
   std::vector<lans::renewal::any_process> laws;
@@ -136,7 +136,7 @@ typename Setup::amdp_type fit_laws(const Setup& setup, const fs::path& csv, doub
     const auto& s = setup.sensors[static_cast<std::size_t>(i)];
     const int c = log.find(s.name);
     if (c < 0) throw std::runtime_error("the log has no reading of " + s.name);
-    const auto steps = r::to_steps(log.times_ns(c), {setup.period_ns, start});
+    const auto steps = lans::logs::to_steps(log.times_ns(c), {setup.period_ns, start});
     if (steps.intervals.size() < 2)
       throw std::runtime_error("channel " + s.name + " was read at fewer than 3 steps: measure longer");
     const auto f = r::fit(steps.intervals);

@@ -7,8 +7,8 @@
 #include <lans/acting/encoded_policy.hpp>
 #include <lans/acting/evaluate.hpp>
 #include <lans/amdp/async_env.hpp>
-#include <lans/analysis/curvature.hpp>
 #include <lans/core/random.hpp>
+#include <lans/core/summary.hpp>
 #include <lans/noise/any_noise.hpp>
 #include <lans/noise/noise_config.hpp>
 #include <lans/policy/policy.hpp>
@@ -104,9 +104,7 @@ int run_live(const Setup& setup, const options& o, typename Setup::controller_ty
   const auto res = lans::evaluate(policy, sim, o.sim_episodes, episode_steps, g);
   const auto& live = r.returns();
   const auto [min_steps, max_steps] = std::minmax_element(r.plant_steps().begin(), r.plant_steps().end());
-  // lans::analysis's summary of a list of values (mean, sample standard deviation, standard error),
-  // here of the live returns.
-  const auto live_stats = lans::analysis::summarize_curvature(live);
+  const lans::sample_summary live_stats = lans::summarize(live);
   std::printf(
       "    return: live %.2f (stderr %.2f, %d episodes); simulated on the fitted AMDP %.2f (stderr %.2f, %d "
       "episodes)\n",

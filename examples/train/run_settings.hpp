@@ -29,16 +29,17 @@ template <class Spec>
 using run_config = lans::run::basic_run_config<run_settings, Spec>;
 
 // The command line of a training run (and of a saved run, read back from its config.txt).
+// Unset run-level flags take lans::run::run_settings' defaults (written once, there).
 struct options {
-  std::string env = "point-mass";
+  std::string env = lans::run::run_settings{}.env;
   std::string method;  // empty: the noise configuration's (lans)
-  std::uint64_t seed = 1;
+  std::uint64_t seed = lans::run::run_settings{}.seed;
   std::string out;
   std::optional<int> rollouts, grad_steps;
   std::vector<std::string> sets;
   std::string config_file;
   int checkpoint_every = 1;
-  std::string renewal = "gamma";
+  std::string renewal = lans::run::run_settings{}.renewal;
   bool quiet = false;
   std::string time_limit;  // empty: none
 };

@@ -18,6 +18,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/core/record_io.hpp"
+#include "lans/core/summary.hpp"
 #include "lans/data/data.hpp"
 #include "lans/deploy/deploy.hpp"
 #include "lans/env/channel_names.hpp"

@@ -308,7 +308,8 @@ TEST_CASE("sensor_log: a period far below or above the readings' intervals is re
                        std::invalid_argument);
 }
 
-TEST_CASE("sensor_log: a directory, a bag or a binary file is refused before a line is read, naming what it is") {
+TEST_CASE(
+    "sensor_log: a directory, a bag or a binary file is refused before a line is read, naming what it is") {
   auto has = [](const std::string& msg, const std::string& part) {
     INFO(msg);
     return msg.find(part) != std::string::npos;
@@ -319,20 +320,26 @@ TEST_CASE("sensor_log: a directory, a bag or a binary file is refused before a l
   const std::string sqlite("SQLite format 3\0\x10\x00\x01\x01", 20);
   CHECK(has(error_of([&] { (void)read_csv(write_temp("lans_test.db3", sqlite).string()); }),
             "is a rosbag2 SQLite bag, not a CSV log: convert it first with scripts/lans-log2csv"));
-  CHECK(has(error_of([&] { (void)read_csv(write_temp("lans_test.bag", "#ROSBAG V2.0\nE\x01\x02").string()); }),
-            "is a ROS 1 bag"));
+  CHECK(
+      has(error_of([&] { (void)read_csv(write_temp("lans_test.bag", "#ROSBAG V2.0\nE\x01\x02").string()); }),
+          "is a ROS 1 bag"));
   CHECK(has(error_of([&] { (void)read_csv(write_temp("lans_test.mcap", "\x89MCAP0\r\n\x01").string()); }),
             "is an MCAP file"));
   // A binary byte is named by line and offset and never echoed.
-  const std::string msg =
-      error_of([&] { (void)read_csv(write_temp("lans_test_bin.csv", std::string("channel,t\nimu,0.1\x01\x02\n", 20)).string()); });
+  const std::string msg = error_of([&] {
+    (void)read_csv(write_temp("lans_test_bin.csv", std::string("channel,t\nimu,0.1\x01\x02\n", 20)).string());
+  });
   CHECK(has(msg, "lans_test_bin.csv:2: byte 8 = 0x01 is not text"));
   CHECK(msg.find('\x01') == std::string::npos);
   // A long text header is quoted cut to 80 characters.
-  const std::string header = error_of([] { (void)read_csv(write_temp("lans_test_long.csv", std::string(500, 'x') + "\n").string()); });
+  const std::string header = error_of(
+      [] { (void)read_csv(write_temp("lans_test_long.csv", std::string(500, 'x') + "\n").string()); });
   CHECK(has(header, "header = \"" + std::string(77, 'x') + "...\""));
   // A byte order mark is not part of the header; tabs and UTF-8 names are text.
-  const auto ok = read_csv(write_temp("lans_test_bom.csv", "\xEF\xBB\xBF" "channel,timestamp\n\xC3\xA9t\xC3\xA9,\t0.5\n").string());
+  const auto ok = read_csv(write_temp("lans_test_bom.csv",
+                                      "\xEF\xBB\xBF"
+                                      "channel,timestamp\n\xC3\xA9t\xC3\xA9,\t0.5\n")
+                               .string());
   REQUIRE(ok.channel_count() == 1);
   CHECK(ok.channel_names()[0] == "\xC3\xA9t\xC3\xA9");
   CHECK(ok.times_ns(0)[0] == 500'000'000);

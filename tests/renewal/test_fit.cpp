@@ -153,25 +153,59 @@ TEST_CASE("fit: lambda's 95% interval covers the true rate about 95% of the time
   CHECK(coverage < 0.994);
 }
 
-TEST_CASE("fit: the empirical law is the frequency table, with its likelihood and AIC") {
+TEST_CASE("fit: the empirical law is the frequency table, its holes filled, with its likelihood and AIC") {
   const std::vector<int> x = {2, 3, 3, 5, 2, 3, 7, 3};
   const fit_report r = fit(x, {.fit_gamma = false});
   CHECK(r.n == 8);
   CHECK(r.max_interval == 7);
   CHECK(r.mean_interval == doctest::Approx(28.0 / 8));
-  CHECK(r.empirical.law.max_interval() == 7);
-  CHECK(r.empirical.law.pmf(1) == 0.0);
-  CHECK(r.empirical.law.pmf(2) == doctest::Approx(2.0 / 8));
-  CHECK(r.empirical.law.pmf(3) == doctest::Approx(4.0 / 8));
-  CHECK(r.empirical.law.pmf(7) == doctest::Approx(1.0 / 8));
-  const double ll = 2 * std::log(2.0 / 8) + 4 * std::log(4.0 / 8) + 2 * std::log(1.0 / 8);
-  CHECK(r.empirical.log_likelihood == doctest::Approx(ll));
+  const auto& law = r.empirical.law;
+  CHECK(law.max_interval() == 7);
+  CHECK(law.pmf(1) == 0.0);  // below the smallest interval: not a hole
+  CHECK(law.pmf(2) == 2.0 / 8);  // no hole beside it
+  // Holes 4 (between 3 and 5) and 6 (between 5 and 7) get 1/(2n) = 1/16 each, taken half and half.
+  CHECK(law.pmf(4) == doctest::Approx(1.0 / 16).epsilon(1e-14));
+  CHECK(law.pmf(6) == doctest::Approx(1.0 / 16).epsilon(1e-14));
+  CHECK(law.pmf(3) == doctest::Approx(4.0 / 8 - 1.0 / 32).epsilon(1e-14));
+  CHECK(law.pmf(5) == doctest::Approx(1.0 / 8 - 2.0 / 32).epsilon(1e-14));
+  CHECK(law.pmf(7) == doctest::Approx(1.0 / 8 - 1.0 / 32).epsilon(1e-14));
+  double total = 0, mean = 0;
+  for (int k = 1; k <= 7; ++k) {
+    total += law.pmf(k);
+    mean += k * law.pmf(k);
+  }
+  CHECK(total == doctest::Approx(1.0).epsilon(1e-15));
+  CHECK(mean == doctest::Approx(28.0 / 8).epsilon(1e-15));  // the rate is the sample's
+  CHECK(law.rate() == doctest::Approx(8.0 / 28).epsilon(1e-14));
+  const double ll = 2 * std::log(2.0 / 8) + 4 * std::log(15.0 / 32) + std::log(2.0 / 32) + std::log(3.0 / 32);
+  CHECK(r.empirical.log_likelihood == doctest::Approx(ll).epsilon(1e-14));
   CHECK(r.empirical.parameters == 3);
-  CHECK(r.empirical.aic == doctest::Approx(6 - 2 * ll));
+  CHECK(r.empirical.aic == doctest::Approx(6 - 2 * ll).epsilon(1e-14));
   // Eight intervals cannot fill two bins of 5 in each half.
   CHECK_FALSE(r.empirical.gof.available);
   CHECK(!r.empirical.gof.note.empty());
   CHECK_FALSE(r.gamma_capped.applicable);
+}
+
+TEST_CASE("fit: holes beside a thin neighbour take at most half of its mass, and a Bernoulli log's table has none") {
+  // One interval of 40 among 1s and 2s: 37 holes between 2 and 40 would take more than its 1/n.
+  std::vector<int> x(30, 1);
+  x.insert(x.end(), 9, 2);
+  x.push_back(40);
+  const fit_report r = fit(x, {.fit_gamma = false});
+  const auto& law = r.empirical.law;
+  const double n = 40;
+  CHECK(law.pmf(40) == doctest::Approx(0.5 / n).epsilon(1e-12));  // gave exactly half: the binding one
+  double mean = 0;
+  for (int k = 3; k < 40; ++k) CHECK(law.pmf(k) > 0.0);
+  for (int k = 1; k <= 40; ++k) mean += k * law.pmf(k);
+  CHECK(mean == doctest::Approx(r.mean_interval).epsilon(1e-14));
+  CHECK(law.pmf(1) > 0.5 * 30 / n);
+  // Geometric intervals of p = 0.25: a long log has holes in its tail; none remains.
+  lans::rng g(8);
+  const fit_report rb = fit(sample(bernoulli(0.25), 3000, g), {.fit_gamma = false});
+  for (int k = 1; k <= rb.max_interval; ++k) CHECK(rb.empirical.law.pmf(k) > 0.0);
+  CHECK(rb.empirical.law.rate() == doctest::Approx(1.0 / rb.mean_interval).epsilon(1e-12));
 }
 
 TEST_CASE("fit: the empirical law's halves test accepts a stationary log and rejects a drifting one") {
@@ -397,4 +431,19 @@ TEST_CASE("fit: logs of the paper's law and of a table are not taken for Bernoul
   const fit_report t = fit(sample(table, 2000, g));
   CHECK(t.chosen() != fitted_law::bernoulli);
   CHECK(t.bernoulli.gof.p_value < 1e-6);
+}
+
+TEST_CASE("fit: a nearly periodic channel fits without throwing, and its string reads back") {
+  // 18 intervals of 10 steps and one of 9 (a 5 Hz sensor at 50 Hz, one reading early): the Gamma search
+  // steps to (shape, scale) whose mass lies beyond the cap, where the conditioned law does not exist.
+  std::vector<int> intervals(18, 10);
+  intervals.insert(intervals.begin() + 7, 9);
+  const auto f = lans::renewal::fit(intervals);
+  for (const auto* g : {&f.gamma_capped, &f.gamma_conditioned}) {
+    REQUIRE(g->applicable);
+    CHECK(std::isfinite(g->log_likelihood));
+    CHECK(g->law.has_value());
+  }
+  const auto p = lans::renewal::from_string(lans::renewal::to_spec(f));
+  CHECK(p.rate() == doctest::Approx(19.0 / (18 * 10 + 9)).epsilon(1e-12));
 }

@@ -40,6 +40,7 @@
 #include "lans/analysis/finite_difference.hpp"
 #include "lans/analysis/policy_eval.hpp"
 #include "lans/core/error.hpp"
+#include "lans/core/summary.hpp"
 
 namespace lans::analysis {
 
@@ -62,17 +63,12 @@ struct curvature_options : fd_options {
 [[nodiscard]] inline curvature_stats summarize_curvature(std::vector<double> values) {
   if (values.empty())
     throw_invalid("lans::analysis::summarize_curvature", "values.size()", 0, "must be positive");
+  const sample_summary m = summarize(values);
   curvature_stats s;
-  s.count = static_cast<index>(values.size());
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  s.mean = sum / static_cast<double>(s.count);
-  if (s.count > 1) {
-    double ss = 0.0;
-    for (double v : values) ss += (v - s.mean) * (v - s.mean);
-    s.stddev = std::sqrt(ss / static_cast<double>(s.count - 1));
-    s.stderr_mean = s.stddev / std::sqrt(static_cast<double>(s.count));
-  }
+  s.count = static_cast<index>(m.count);
+  s.mean = m.mean;
+  s.stddev = m.stddev;
+  s.stderr_mean = m.stderr_mean;
   s.values = std::move(values);
   return s;
 }

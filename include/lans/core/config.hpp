@@ -224,11 +224,18 @@ struct config_table {
     std::apply([&](const auto&... fd) { (f(fd), ...); }, Config::fields());
   }
 
+  /// @brief Sets every field of `c` to spec S's value (what a configuration's default constructor can
+  /// call, so that a default is written once, as the spec's constant).
+  template <class S>
+  static void assign_spec(Config& c) {
+    for_each([&](const auto& fd) { c.*fd.member = fd.from_spec(std::type_identity<S>{}); });
+  }
+
   /// @brief The values of spec S, as its static constants give them.
   template <class S>
   [[nodiscard]] static Config from_spec() {
     Config c{};
-    for_each([&](const auto& fd) { c.*fd.member = fd.from_spec(std::type_identity<S>{}); });
+    assign_spec<S>(c);
     return c;
   }
 

@@ -126,7 +126,6 @@ namespace detail {
   return nullptr;
 }
 
-
 // The offset of the first byte no text log holds (a control character other than tab and carriage
 // return), or npos; bytes of UTF-8 sequences are text.
 [[nodiscard]] inline std::size_t binary_byte(std::string_view line) noexcept {
@@ -328,7 +327,8 @@ struct csv_options {
   const long header_line = line_no;
   if (header.size() < 2 || header[0] != "channel") {
     std::string cut;
-    throw_invalid(log.where(header_line), "header", lans::quoted(detail::shortened(detail::trim_blank(header_text), cut)),
+    throw_invalid(log.where(header_line), "header",
+                  lans::quoted(detail::shortened(detail::trim_blank(header_text), cut)),
                   "must start with the columns channel,timestamp (then any value columns)");
   }
   bool ns = options.unit == time_unit::nanoseconds;
@@ -394,7 +394,8 @@ struct csv_options {
   if (!in) throw_invalid(where, "file", lans::quoted(path), "cannot be opened");
   char head[16] = {};
   in.read(head, sizeof head);
-  const std::string_view kind = detail::bag_kind(std::string_view(head, static_cast<std::size_t>(in.gcount())));
+  const std::string_view kind =
+      detail::bag_kind(std::string_view(head, static_cast<std::size_t>(in.gcount())));
   if (!kind.empty())
     throw_invalid(where, "file", lans::quoted(path),
                   "is " + std::string(kind) + ", not a CSV log: convert it first with scripts/lans-log2csv " +

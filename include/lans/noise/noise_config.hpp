@@ -84,14 +84,15 @@ struct noise_config {
 
   /// @brief The table: name, member, spec constant, description, range.
   static constexpr auto fields() {
+    // Defaults are the members' (a spec's constant where a spec may override it), written once.
     using c = noise_config;
     using b = bound_kind;
     // clang-format off
     return std::tuple{
-      field("method", &c::method, [](auto) { return std::string("lans"); }, "noise policy: lans, gru_sac, dae or gauss"),
+      field("method", &c::method, [](auto) { return c{}.method; }, "noise policy: lans, gru_sac, dae or gauss"),
       field("lans_c", &c::lans_c, [](auto s) { return decltype(s)::type::lans_c; }, "LANS: omega_b ~ U[c omega, omega] (Eq. 6)", 0, b::open, 1, b::closed),
       field("dae_nu", &c::dae_nu, [](auto s) { return decltype(s)::type::dae_nu; }, "DAE: fraction of value coordinates masked", 0, b::closed, 1, b::closed),
-      field("dae_mode", &c::dae_mode, [](auto) { return dae_selection::fixed; }, "DAE: fixed (exactly round(nu d) per step) or independent"),
+      field("dae_mode", &c::dae_mode, [](auto) { return c{}.dae_mode; }, "DAE: fixed (exactly round(nu d) per step) or independent"),
       field("gauss_sigma", &c::gauss_sigma, [](auto s) { return decltype(s)::type::gauss_sigma; }, "GAUSSNOISE: standard deviation of the shifts", 0, b::closed),
     };
     // clang-format on

@@ -2,8 +2,8 @@
 /// @brief A channel's renewal law fitted from its intervals: the empirical table and the paper's discrete
 /// Gamma by maximum likelihood, with goodness of fit, λ with its interval and a renewal check.
 ///
-/// Intervals are in control steps (`lans/logs/sensor_log.hpp` turns a log into them). docs/sensor-logs.md states
-/// what each statistic assumes.
+/// Intervals are in control steps (`lans/logs/sensor_log.hpp` turns a log into them). docs/sensor-logs.md
+/// states what each statistic assumes.
 #pragma once
 
 #include <algorithm>
@@ -40,8 +40,11 @@ struct goodness_of_fit {
 
 /// @brief The empirical law of the intervals: P(Δ = k) = count(k)/n for k = 1 … max interval.
 struct empirical_fit {
-  empirical law{std::vector<double>{1.0}};  ///< the table, as a renewal process
-  double log_likelihood = 0.0;              ///< Σ_k count(k) log(count(k)/n)
+  /// The frequency table count(k)/n as a renewal process, each value between two observed ones that
+  /// was never observed given 1/(2n) taken from its neighbours without moving the mean (so λ is the
+  /// sample's, and the table has no hole inside its support).
+  empirical law{std::vector<double>{1.0}};
+  double log_likelihood = 0.0;  ///< Σ_k count(k) log p(k) of that table
   int parameters = 0;                       ///< distinct interval values − 1 (the free probabilities)
   double aic = 0.0;                         ///< 2·parameters − 2·log_likelihood
   /// @brief First half of the intervals against the second (2 × bins homogeneity test, df = bins − 1):
@@ -177,6 +180,39 @@ inline fitted_law fit_report::chosen() const noexcept {
 
 namespace detail {
 
+// Gives each interval value that lies between two observed ones but was never observed (a hole of the
+// frequency table) half an observation's mass, 1/(2n), taken from its nearest observed neighbours a < h
+// < b in the proportions (b − h, h − a)/(b − a), which keep the total and the mean: the rate stays the
+// sample's. A hole is sampling noise under any law with connected support, and a table with one can
+// never draw that interval. When neighbours are thin, every hole's mass is scaled down so that no
+// observed value gives more than half its own.
+inline void fill_interior_holes(std::vector<double>& pmf, double n) {
+  std::vector<std::size_t> seen;
+  for (std::size_t k = 0; k < pmf.size(); ++k)
+    if (pmf[k] > 0.0) seen.push_back(k);
+  const double m = 0.5 / n;
+  std::vector<double> draw(pmf.size(), 0.0);
+  for (std::size_t j = 1; j < seen.size(); ++j) {
+    const std::size_t a = seen[j - 1], b = seen[j];
+    for (std::size_t h = a + 1; h < b; ++h) {
+      draw[a] += m * static_cast<double>(b - h) / static_cast<double>(b - a);
+      draw[b] += m * static_cast<double>(h - a) / static_cast<double>(b - a);
+    }
+  }
+  double scale = 1.0;
+  for (const std::size_t k : seen)
+    if (draw[k] > 0.0) scale = std::min(scale, 0.5 * pmf[k] / draw[k]);
+  for (std::size_t j = 1; j < seen.size(); ++j) {
+    const std::size_t a = seen[j - 1], b = seen[j];
+    for (std::size_t h = a + 1; h < b; ++h) {
+      const double mass = scale * m;
+      pmf[h] += mass;
+      pmf[a] -= mass * static_cast<double>(b - h) / static_cast<double>(b - a);
+      pmf[b] -= mass * static_cast<double>(h - a) / static_cast<double>(b - a);
+    }
+  }
+}
+
 // Chi-square upper tail P(χ²_df ≥ x) = Q(df/2, x/2).
 [[nodiscard]] inline double chi_square_sf(double x, int df) {
   if (!(x > 0.0)) return 1.0;
@@ -301,7 +337,15 @@ namespace detail {
                                                  int cap, truncation mode) {
   if (!(shape > 0.0) || !(scale > 0.0) || !std::isfinite(shape) || !std::isfinite(scale))
     return -std::numeric_limits<double>::infinity();
-  const discrete_gamma law(shape, scale, cap, mode);
+  std::optional<discrete_gamma> made;
+  try {
+    made.emplace(shape, scale, cap, mode);
+  } catch (const std::invalid_argument&) {
+    // Conditioning on X < cap needs P(X < cap) > 0: a point where it underflows (a Gamma of large shape
+    // whose mass lies beyond the cap, which the search can step to) has no law, so no likelihood.
+    return -std::numeric_limits<double>::infinity();
+  }
+  const discrete_gamma& law = *made;
   double ll = 0.0;
   for (int k = 2; k <= cap + 1; ++k) {
     const long c = counts[static_cast<std::size_t>(k - 1)];
@@ -428,17 +472,18 @@ namespace detail {
   for (int x : intervals) ss += (x - r.mean_interval) * (x - r.mean_interval);
   r.variance = ss / (n - 1.0);
 
-  // The empirical table: the saturated maximum-likelihood law on the observed support.
+  // The empirical table: the frequencies (the saturated maximum-likelihood law), its interior holes
+  // filled without moving the mean; the likelihood is the filled table's, the one to_spec writes.
   std::vector<double> pmf(r.counts.size());
-  double ll = 0.0;
   int distinct = 0;
   for (std::size_t k = 0; k < r.counts.size(); ++k) {
     pmf[k] = static_cast<double>(r.counts[k]) / n;
-    if (r.counts[k] > 0) {
-      ll += static_cast<double>(r.counts[k]) * std::log(pmf[k]);
-      ++distinct;
-    }
+    distinct += r.counts[k] > 0;
   }
+  detail::fill_interior_holes(pmf, n);
+  double ll = 0.0;
+  for (std::size_t k = 0; k < r.counts.size(); ++k)
+    if (r.counts[k] > 0) ll += static_cast<double>(r.counts[k]) * std::log(pmf[k]);
   r.empirical.law = empirical(std::move(pmf));
   r.empirical.log_likelihood = ll;
   r.empirical.parameters = distinct - 1;

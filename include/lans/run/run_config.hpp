@@ -36,12 +36,13 @@ struct run_settings {
 
   /// @brief The table: name, member, default, description.
   static constexpr auto fields() {
+    // The defaults are the members' own (written once, above).
     using r = run_settings;
     // clang-format off
     return std::tuple{
-      field("env", &r::env, [](auto) { return std::string("point-mass"); }, "the task"),
-      field("seed", &r::seed, [](auto) { return std::uint64_t{1}; }, "seed of every random stream"),
-      field("renewal", &r::renewal, [](auto) { return std::string("gamma"); }, "each channel's renewal process, e.g. gamma, bernoulli(0.5), \"gamma; rootz=always\" (lans::renewal::from_string)"),
+      field("env", &r::env, [](auto) { return r{}.env; }, "the task"),
+      field("seed", &r::seed, [](auto) { return r{}.seed; }, "seed of every random stream"),
+      field("renewal", &r::renewal, [](auto) { return r{}.renewal; }, "each channel's renewal process, e.g. gamma, bernoulli(0.5), \"gamma; rootz=always\" (lans::renewal::from_string)"),
     };
     // clang-format on
   }

@@ -63,24 +63,29 @@ struct train_config_for;
 /// type) and a configuration of another spec does not compile. Every operation (set, validate,
 /// to_string, from_spec) iterates the one table in `fields()`.
 struct train_config {
-  double gamma = default_spec::gamma;                                 ///< see default_spec
-  double tau = default_spec::tau;                                     ///< see default_spec
-  double reward_scale = default_spec::reward_scale;                   ///< see default_spec
-  double lr = default_spec::lr;                                       ///< see default_spec
-  double initial_alpha = default_spec::initial_alpha;                 ///< see default_spec
-  double max_grad_norm = default_spec::max_grad_norm;                 ///< see default_spec
-  int batch = default_spec::batch;                                    ///< see default_spec
-  int seq_len = default_spec::seq_len;                                ///< see default_spec
-  int burn_in = default_spec::burn_in;                                ///< see default_spec
-  int rollouts = default_spec::rollouts;                              ///< see default_spec
-  int max_rollout_frames = default_spec::max_rollout_frames;          ///< see default_spec
-  int random_rollouts = default_spec::random_rollouts;                ///< see default_spec
-  int grad_steps_per_rollout = default_spec::grad_steps_per_rollout;  ///< see default_spec
-  int eval_every = default_spec::eval_every;                          ///< see default_spec
-  int eval_episodes = default_spec::eval_episodes;                    ///< see default_spec
-  std::int64_t replay_capacity = default_spec::replay_capacity;       ///< see default_spec
-  critic_memory_mode critic_memory = default_spec::critic_memory;     ///< see default_spec
-  double delta_scale = default_spec::delta_scale;                     ///< see default_spec
+  // Zero until the constructor sets default_spec's constants through the table: each default is written
+  // once, as the spec's constant.
+  double gamma{};                      ///< see default_spec
+  double tau{};                        ///< see default_spec
+  double reward_scale{};               ///< see default_spec
+  double lr{};                         ///< see default_spec
+  double initial_alpha{};              ///< see default_spec
+  double max_grad_norm{};              ///< see default_spec
+  int batch{};                         ///< see default_spec
+  int seq_len{};                       ///< see default_spec
+  int burn_in{};                       ///< see default_spec
+  int rollouts{};                      ///< see default_spec
+  int max_rollout_frames{};            ///< see default_spec
+  int random_rollouts{};               ///< see default_spec
+  int grad_steps_per_rollout{};        ///< see default_spec
+  int eval_every{};                    ///< see default_spec
+  int eval_episodes{};                 ///< see default_spec
+  std::int64_t replay_capacity{};      ///< see default_spec
+  critic_memory_mode critic_memory{};  ///< see default_spec
+  double delta_scale{};                ///< see default_spec
+
+  /// @brief `default_spec`'s values.
+  train_config() { config_table<train_config>::assign_spec<default_spec>(*this); }
 
   /// @brief Prefix of error messages.
   static constexpr std::string_view where = "lans::sac::train_config";
