@@ -9,6 +9,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/dense.hpp"
+#include "lans/nn/detail/batch_halves.hpp"
 #include "lans/nn/detail/sequence_checks.hpp"
 #include "lans/nn/grad_mode.hpp"
 #include "lans/nn/gru.hpp"
@@ -136,16 +137,15 @@ class backbone {
   const matrix<T>& forward(const Eigen::Ref<const matrix<T>>& x, index batch,
                            const row_mask<T>* mask = nullptr, const matrix<T>* h0 = nullptr) {
     check_sequence("lans::nn::backbone::forward", x, batch, mask, h0);
-    batch_ = batch;
-    shards_ = batch % 2 == 0 ? 2 : 1;
+    halves_.plan(batch);
     gru_out_valid_ = false;
     y_.resize(out_dim(), x.cols());
-    if (shards_ == 1) {
-      forward_shard(sh_[0], x, batch, mask, h0);
-      y_ = sh_[0].ws.act[mlp_type::size - 1];
-      return y_;
-    }
-    parallel_invoke([&] { forward_half(0, x, mask, h0); }, [&] { forward_half(1, x, mask, h0); });
+    halves_.run([&](int s) {
+      shard& sh = sh_[s];
+      halves_.split(s, x, sh.x);
+      forward_shard(sh, halves_.shard_batch(), halves_.part(s, mask, sh.mask), halves_.part(s, h0, sh.h0));
+      halves_.merge(s, sh.ws.act[mlp_type::size - 1], y_);
+    });
     return y_;
   }
 
@@ -156,20 +156,14 @@ class backbone {
   void backward(const Eigen::Ref<const matrix<T>>& dy, grad_mode mode = grad_mode::params) {
     require_shape("lans::nn::backbone::backward", "dy", dy, out_dim(), y_.cols(),
                   "the last forward's output");
-    const index n = y_.cols();
-    if (wants_input(mode)) dx_.resize(in_dim(), n);
-    dh0_.resize(hidden, batch_);
-    if (shards_ == 1) {
-      backward_shard(sh_[0], dy, mode, wants_params(mode) ? grads_.data() : nullptr);
-      if (wants_input(mode)) dx_ = sh_[0].dx;
-      dh0_ = sh_[0].gru_tape.dh;
-      return;
-    }
-    // The second half accumulates into its own buffer (the halves may run concurrently), added after.
-    if (wants_params(mode)) grads_half_.setZero(grads_.size());
-    parallel_invoke([&] { backward_half(0, dy, mode, grads_.data()); },
-                    [&] { backward_half(1, dy, mode, grads_half_.data()); });
-    if (wants_params(mode)) grads_ += grads_half_;
+    if (wants_input(mode)) dx_.resize(in_dim(), y_.cols());
+    dh0_.resize(hidden, halves_.batch());
+    halves_.run_accumulating(grads_, grads_half_, wants_params(mode), [&](int s, T* g) {
+      shard& sh = sh_[s];
+      backward_shard(sh, halves_.part(s, dy, sh.dy), mode, g);
+      if (wants_input(mode)) halves_.merge(s, sh.dx, dx_);
+      halves_.merge(s, sh.gru_tape.dh, dh0_);
+    });
   }
 
   /// @brief dL/dx of the last backward() that included grad_mode::input (in x L*B).
@@ -184,18 +178,8 @@ class backbone {
   /// backward()), hence not const.
   [[nodiscard]] const matrix<T>& gru_output() {
     if (!gru_out_valid_) {
-      const index n = y_.cols();
-      gru_out_.resize(hidden, n);
-      if (shards_ == 1) {
-        gru_out_ = sh_[0].c.topRows(hidden);
-      } else {
-        const index hb = batch_ / 2;
-        for (index t = 0; t < n / batch_; ++t) {
-          for (int s = 0; s < 2; ++s) {
-            gru_out_.middleCols(t * batch_ + s * hb, hb) = sh_[s].c.topRows(hidden).middleCols(t * hb, hb);
-          }
-        }
-      }
+      gru_out_.resize(hidden, y_.cols());
+      halves_.gather(gru_out_, [&](int s) { return sh_[s].c.topRows(hidden); });
       gru_out_valid_ = true;
     }
     return gru_out_;
@@ -216,27 +200,26 @@ class backbone {
   void forward_memory(const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask = nullptr,
                       const matrix<T>* h0 = nullptr) {
     check_sequence("lans::nn::backbone::forward_memory", x, batch, mask, h0);
-    mem_batch_ = batch;
+    mem_halves_.plan(batch);
     mem_cols_ = x.cols();
-    mem_shards_ = batch % 2 == 0 ? 2 : 1;
     mem_states_valid_ = false;
     branch_ready_ = false;
-    if (mem_shards_ == 1) {
-      memory_shard(mem_[0], x, batch, mask, h0);
-      return;
-    }
-    parallel_invoke([&] { memory_half(0, x, mask, h0); }, [&] { memory_half(1, x, mask, h0); });
+    mem_halves_.run([&](int s) {
+      mem_shard& ms = mem_[s];
+      mem_halves_.split(s, x, ms.x);
+      memory_shard(ms, mem_halves_.shard_batch(), mem_halves_.part(s, mask, ms.mask),
+                   mem_halves_.part(s, h0, ms.h0));
+    });
   }
 
   /// @brief GRU states h_t of the last forward_memory(), hidden x L*B (assembled on demand, hence not const).
   [[nodiscard]] const matrix<T>& memory_states() {
-    if (mem_batch_ == 0) {
+    if (mem_halves_.batch() == 0) {
       throw_invalid("lans::nn::backbone::memory_states", "forward_memory calls", 0, "must be at least one");
     }
     if (!mem_states_valid_) {
       mem_states_.resize(hidden, mem_cols_);
-      gather(
-          mem_states_, [&](int s) -> const matrix<T>& { return mem_[s].h; }, mem_batch_, mem_shards_);
+      mem_halves_.gather(mem_states_, [&](int s) -> const matrix<T>& { return mem_[s].h; });
       mem_states_valid_ = true;
     }
     return mem_states_;
@@ -252,7 +235,7 @@ class backbone {
   /// @return the outputs, out x L*B (valid until the next forward_branch())
   const matrix<T>& forward_branch(const Eigen::Ref<const matrix<T>>& x) {
     constexpr const char* where = "lans::nn::backbone::forward_branch";
-    if (mem_batch_ == 0) throw_invalid(where, "forward_memory calls", 0, "must be at least one");
+    if (mem_halves_.batch() == 0) throw_invalid(where, "forward_memory calls", 0, "must be at least one");
     if (x.rows() != in_dim()) {
       throw_invalid(where, "x.rows()", x.rows(), "must equal in_dim " + std::to_string(in_dim()));
     }
@@ -261,13 +244,12 @@ class backbone {
                     "must equal the memory pass's columns " + std::to_string(mem_cols_));
     }
     yb_.resize(out_dim(), x.cols());
-    if (mem_shards_ == 1) {
-      mem_[0].xb = x;
-      branch_shard(mem_[0]);
-      yb_ = mem_[0].ws.act[mlp_type::size - 1];
-    } else {
-      parallel_invoke([&] { branch_half(0, x); }, [&] { branch_half(1, x); });
-    }
+    mem_halves_.run([&](int s) {
+      mem_shard& ms = mem_[s];
+      mem_halves_.split(s, x, ms.xb);
+      branch_shard(ms);
+      mem_halves_.merge(s, ms.ws.act[mlp_type::size - 1], yb_);
+    });
     branch_ready_ = true;
     return yb_;
   }
@@ -286,15 +268,11 @@ class backbone {
     require_shape("lans::nn::backbone::backward_branch", "dy", dy, out_dim(), yb_.cols(),
                   "the output of the last forward_branch()");
     if (wants_input(mode)) dxb_.resize(in_dim(), dy.cols());
-    if (mem_shards_ == 1) {
-      branch_backward_shard(mem_[0], dy, mode, wants_params(mode) ? grads_.data() : nullptr);
-      if (wants_input(mode)) dxb_ = mem_[0].dx;
-      return;
-    }
-    if (wants_params(mode)) grads_half_.setZero(grads_.size());
-    parallel_invoke([&] { branch_backward_half(0, dy, mode, grads_.data()); },
-                    [&] { branch_backward_half(1, dy, mode, grads_half_.data()); });
-    if (wants_params(mode)) grads_ += grads_half_;
+    mem_halves_.run_accumulating(grads_, grads_half_, wants_params(mode), [&](int s, T* g) {
+      mem_shard& ms = mem_[s];
+      branch_backward_shard(ms, mem_halves_.part(s, dy, ms.dy), mode, g);
+      if (wants_input(mode)) mem_halves_.merge(s, ms.dx, dxb_);
+    });
   }
 
   /// @brief dL/dx' of the last backward_branch() that included grad_mode::input (in x L*B).
@@ -329,6 +307,8 @@ class backbone {
   }
 
  private:
+  // Below is what one shard computes; detail::batch_halves decides the shards (by B alone, so the
+  // numbers do not depend on the thread count), runs them and merges their results.
   // The tape of one forward over a batch of sequences (the whole batch or one half of it).
   struct shard {
     matrix<T> x, e1, c;
@@ -339,40 +319,10 @@ class backbone {
     matrix<T> dy, dc, de1, de2, dx;
   };
 
-  // Half s holds sequences [s*B/2, (s+1)*B/2): at every step t a block of B/2 adjacent columns.
-  void forward_half(int s, const Eigen::Ref<const matrix<T>>& x, const row_mask<T>* mask,
-                    const matrix<T>* h0) {
-    shard& sh = sh_[s];
-    const index hb = batch_ / 2, steps = x.cols() / batch_, c0 = s * hb;
-    sh.x.resize(in_dim(), steps * hb);
-    for (index t = 0; t < steps; ++t) sh.x.middleCols(t * hb, hb) = x.middleCols(t * batch_ + c0, hb);
-    if (mask != nullptr) {
-      sh.mask.resize(steps * hb);
-      for (index t = 0; t < steps; ++t) sh.mask.segment(t * hb, hb) = mask->segment(t * batch_ + c0, hb);
-    }
-    if (h0 != nullptr) sh.h0 = h0->middleCols(c0, hb);
-    forward_shard(sh, sh.x, hb, mask != nullptr ? &sh.mask : nullptr, h0 != nullptr ? &sh.h0 : nullptr);
-    const matrix<T>& y = sh.ws.act[mlp_type::size - 1];
-    for (index t = 0; t < steps; ++t) y_.middleCols(t * batch_ + c0, hb) = y.middleCols(t * hb, hb);
-  }
-
-  void backward_half(int s, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
-    shard& sh = sh_[s];
-    const index hb = batch_ / 2, steps = dy.cols() / batch_, c0 = s * hb;
-    sh.dy.resize(out_dim(), steps * hb);
-    for (index t = 0; t < steps; ++t) sh.dy.middleCols(t * hb, hb) = dy.middleCols(t * batch_ + c0, hb);
-    backward_shard(sh, sh.dy, mode, wants_params(mode) ? g : nullptr);
-    if (wants_input(mode)) {
-      for (index t = 0; t < steps; ++t) dx_.middleCols(t * batch_ + c0, hb) = sh.dx.middleCols(t * hb, hb);
-    }
-    dh0_.middleCols(c0, hb) = sh.gru_tape.dh;
-  }
-
-  void forward_shard(shard& sh, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
-                     const matrix<T>* h0) {
-    const index n = x.cols();
+  // One shard's forward over its inputs sh.x: `batch` sequences.
+  void forward_shard(shard& sh, index batch, const row_mask<T>* mask, const matrix<T>* h0) {
+    const index n = sh.x.cols();
     const T* p = params_.data();
-    if (x.data() != sh.x.data()) sh.x = x;
     sh.e1.resize(embed, n);
     sh.c.resize(concat_dim, n);
     gru_.forward_begin(sh.e1, batch, mask, h0, sh.gru_tape, hidden, n);
@@ -450,50 +400,10 @@ class backbone {
     detail::check_sequence_batch<T>(where, x, in_dim(), hidden, batch, mask, h0);
   }
 
-  // dst (time-major, all B columns per step) from the shards' own column order.
-  template <class Part>
-  static void gather(matrix<T>& dst, Part&& part, index batch, int shards) {
-    if (shards == 1) {
-      dst = part(0);
-      return;
-    }
-    const index hb = batch / 2;
-    for (index t = 0; t < dst.cols() / batch; ++t) {
-      for (int s = 0; s < 2; ++s) dst.middleCols(t * batch + s * hb, hb) = part(s).middleCols(t * hb, hb);
-    }
-  }
-
-  // Columns of half s of a time-major matrix, in the shard's order.
-  static void split_half(int s, const Eigen::Ref<const matrix<T>>& src, index batch, matrix<T>& dst) {
-    const index hb = batch / 2, steps = src.cols() / batch, c0 = s * hb;
-    dst.resize(src.rows(), steps * hb);
-    for (index t = 0; t < steps; ++t) dst.middleCols(t * hb, hb) = src.middleCols(t * batch + c0, hb);
-  }
-
-  // The shard's columns back into half s of a time-major matrix.
-  static void merge_half(int s, const matrix<T>& src, index batch, matrix<T>& dst) {
-    const index hb = batch / 2, steps = src.cols() / hb, c0 = s * hb;
-    for (index t = 0; t < steps; ++t) dst.middleCols(t * batch + c0, hb) = src.middleCols(t * hb, hb);
-  }
-
-  void memory_half(int s, const Eigen::Ref<const matrix<T>>& x, const row_mask<T>* mask,
-                   const matrix<T>* h0) {
-    mem_shard& ms = mem_[s];
-    const index hb = mem_batch_ / 2, steps = x.cols() / mem_batch_, c0 = s * hb;
-    split_half(s, x, mem_batch_, ms.x);
-    if (mask != nullptr) {
-      ms.mask.resize(steps * hb);
-      for (index t = 0; t < steps; ++t) ms.mask.segment(t * hb, hb) = mask->segment(t * mem_batch_ + c0, hb);
-    }
-    if (h0 != nullptr) ms.h0 = h0->middleCols(c0, hb);
-    memory_shard(ms, ms.x, hb, mask != nullptr ? &ms.mask : nullptr, h0 != nullptr ? &ms.h0 : nullptr);
-  }
-
-  void memory_shard(mem_shard& ms, const Eigen::Ref<const matrix<T>>& x, index batch, const row_mask<T>* mask,
-                    const matrix<T>* h0) {
-    const index n = x.cols();
+  // One shard's memory pass over its replayed inputs ms.x: `batch` sequences.
+  void memory_shard(mem_shard& ms, index batch, const row_mask<T>* mask, const matrix<T>* h0) {
+    const index n = ms.x.cols();
     const T* p = params_.data();
-    if (x.data() != ms.x.data()) ms.x = x;
     ms.e1.resize(embed, n);
     ms.h.resize(hidden, n);
     ms.tape.keep_recurrent = true;
@@ -505,13 +415,6 @@ class backbone {
       gru_.project_input(p + off_gru_, ms.e1, ms.tape, c0, nc);
     });
     gru_.forward_recurrent(p + off_gru_, ms.tape, ms.h);
-  }
-
-  void branch_half(int s, const Eigen::Ref<const matrix<T>>& x) {
-    mem_shard& ms = mem_[s];
-    split_half(s, x, mem_batch_, ms.xb);
-    branch_shard(ms);
-    merge_half(s, ms.ws.act[mlp_type::size - 1], mem_batch_, yb_);
   }
 
   void branch_shard(mem_shard& ms) {
@@ -534,13 +437,6 @@ class backbone {
       gru_.branch_cell(ms.tape, ms.h, ms.bt, ms.c.topRows(hidden), c0, nc);
       mlp_.forward_cols(p + off_mlp_, ms.c, ms.ws, c0, nc);
     });
-  }
-
-  void branch_backward_half(int s, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
-    mem_shard& ms = mem_[s];
-    split_half(s, dy, mem_batch_, ms.dy);
-    branch_backward_shard(ms, ms.dy, mode, wants_params(mode) ? g : nullptr);
-    if (wants_input(mode)) merge_half(s, ms.dx, mem_batch_, dxb_);
   }
 
   void branch_backward_shard(mem_shard& ms, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
@@ -592,18 +488,19 @@ class backbone {
   dense<T> emb2_;
   mlp_type mlp_;
   index off_gru_ = 0, off_emb2_ = 0, off_mlp_ = 0;
+  // grads_half_: where the second shard of a backward pass adds its parameter gradients (the shards may
+  // run concurrently); backward() and backward_branch() run in turn, so they share it.
   vector<T> params_, grads_, grads_half_;
   // Tape of the last forward(): one shard per half of the batch (only the first with an odd batch).
-  std::array<shard, 2> sh_;
-  index batch_ = 0;
-  int shards_ = 1;
+  detail::batch_halves<T> halves_;
+  std::array<shard, detail::batch_halves<T>::max_count> sh_;
   matrix<T> y_, dx_, dh0_;
   matrix<T> gru_out_;
   bool gru_out_valid_ = false;
-  // The last forward_memory() and forward_branch().
-  std::array<mem_shard, 2> mem_;
-  index mem_batch_ = 0, mem_cols_ = 0;
-  int mem_shards_ = 1;
+  // The last forward_memory() and forward_branch(), split by their own batch.
+  detail::batch_halves<T> mem_halves_;
+  std::array<mem_shard, detail::batch_halves<T>::max_count> mem_;
+  index mem_cols_ = 0;
   bool mem_states_valid_ = false, branch_ready_ = false;
   matrix<T> mem_states_, yb_, dxb_;
 };
