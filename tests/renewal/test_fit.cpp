@@ -161,7 +161,7 @@ TEST_CASE("fit: the empirical law is the frequency table, its holes filled, with
   CHECK(r.mean_interval == doctest::Approx(28.0 / 8));
   const auto& law = r.empirical.law;
   CHECK(law.max_interval() == 7);
-  CHECK(law.pmf(1) == 0.0);  // below the smallest interval: not a hole
+  CHECK(law.pmf(1) == 0.0);      // below the smallest interval: not a hole
   CHECK(law.pmf(2) == 2.0 / 8);  // no hole beside it
   // Holes 4 (between 3 and 5) and 6 (between 5 and 7) get 1/(2n) = 1/16 each, taken half and half.
   CHECK(law.pmf(4) == doctest::Approx(1.0 / 16).epsilon(1e-14));
@@ -187,7 +187,9 @@ TEST_CASE("fit: the empirical law is the frequency table, its holes filled, with
   CHECK_FALSE(r.gamma_capped.applicable);
 }
 
-TEST_CASE("fit: holes beside a thin neighbour take at most half of its mass, and a Bernoulli log's table has none") {
+TEST_CASE(
+    "fit: holes beside a thin neighbour take at most half of its mass, and a Bernoulli log's table has "
+    "none") {
   // One interval of 40 among 1s and 2s: 37 holes between 2 and 40 would take more than its 1/n.
   std::vector<int> x(30, 1);
   x.insert(x.end(), 9, 2);

@@ -45,8 +45,8 @@ struct empirical_fit {
   /// sample's, and the table has no hole inside its support).
   empirical law{std::vector<double>{1.0}};
   double log_likelihood = 0.0;  ///< Σ_k count(k) log p(k) of that table
-  int parameters = 0;                       ///< distinct interval values − 1 (the free probabilities)
-  double aic = 0.0;                         ///< 2·parameters − 2·log_likelihood
+  int parameters = 0;           ///< distinct interval values − 1 (the free probabilities)
+  double aic = 0.0;             ///< 2·parameters − 2·log_likelihood
   /// @brief First half of the intervals against the second (2 × bins homogeneity test, df = bins − 1):
   /// whether the table measured on one part of the log describes the other.
   goodness_of_fit gof;
