@@ -66,6 +66,17 @@ close() {  # close <a> <b> <relative tolerance>
   "$py" -c "import sys; a, b, t = map(float, sys.argv[1:]); sys.exit(0 if abs(a - b) <= t * abs(b) else 1)" "$@"
 }
 
+# lans-train --env point-mass trains one rollout with the --renewal string $1 as printed (in $work/$2).
+trains_with() {
+  if "$bin" --env point-mass --renewal "$1" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 \
+      --out "$work/$2" --quiet > "$work/$2.out" 2>&1; then
+    grep -qF "renewal = $1" "$work/$2/config.txt" && echo "ok: lans-train --env point-mass trains with $1" ||
+      { echo "FAIL: $2/config.txt lacks renewal = $1"; fail=1; }
+  else
+    echo "FAIL: lans-train refused --renewal $1: $(tail -3 "$work/$2.out")"; fail=1
+  fi
+}
+
 # 1. Every topic as its own channel, empirical laws: the string's rates are the log's sample rates.
 if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --law empirical --out "$work/r1.txt" > "$work/r1.out" 2>&1; then
   rates=$(spec_rates "$work/r1.txt")
@@ -89,13 +100,7 @@ if "$bin" fit-renewal --log "$work/imu.csv" --period 0.01 --env point-mass --out
   spec=$(cat "$work/r2.txt")
   case "$spec" in gamma\(*) echo "ok: imu (paper's law) written as $spec" ;;
     *) echo "FAIL: imu drawn from the paper's Gamma but written as $spec"; fail=1 ;; esac
-  if "$bin" --env point-mass --renewal "$spec" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 \
-      --out "$work/run" --quiet > "$work/run.out" 2>&1; then
-    grep -qF "renewal = $spec" "$work/run/config.txt" && echo "ok: lans-train --renewal accepted it" ||
-      { echo "FAIL: config.txt lacks renewal = $spec"; fail=1; }
-  else
-    echo "FAIL: lans-train refused --renewal $spec: $(tail -3 "$work/run.out")"; fail=1
-  fi
+  trains_with "$spec" run
 else
   echo "FAIL: fit-renewal on imu.csv: $(cat "$work/r2.out")"; fail=1
 fi
@@ -114,13 +119,7 @@ if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --channels 'imu=0,join
   done
   grep -q "lans-train --env point-mass reads it back to the fitted rates" "$work/r2b.out" ||
     { echo "FAIL: no point-mass read-back line"; fail=1; }
-  if "$bin" --env point-mass --renewal "$spec" --rollouts 1 --grad-steps 1 --set eval_every=1 --set eval_episodes=1 \
-      --out "$work/run2b" --quiet > "$work/run2b.out" 2>&1; then
-    grep -qF "renewal = $spec" "$work/run2b/config.txt" && echo "ok: lans-train trains with the two-channel string" ||
-      { echo "FAIL: config.txt lacks renewal = $spec"; fail=1; }
-  else
-    echo "FAIL: lans-train refused --renewal $spec: $(tail -3 "$work/run2b.out")"; fail=1
-  fi
+  trains_with "$spec" run2b
 else
   echo "FAIL: fit-renewal --env point-mass on two channels: $(cat "$work/r2b.out")"; fail=1
 fi
