@@ -31,6 +31,11 @@ if(LANS_BUILD_TESTS)
   add_test(NAME program_replay_log COMMAND bash ${_program_tests}/program_replay_log.sh $<TARGET_FILE:lans-train>
                                            ${CMAKE_CURRENT_BINARY_DIR}/test_replay_log)
   set_tests_properties(program_replay_log PROPERTIES LABELS "program" TIMEOUT 300)
+  # status: fresh -> partial -> done and restart from the files alone, --json parsed; bad directories
+  # exit 2 naming them; diagnose's diagnostics.json holds the text's numbers at full precision.
+  add_test(NAME program_status COMMAND bash ${_program_tests}/program_status.sh $<TARGET_FILE:lans-train>
+                                       ${CMAKE_CURRENT_BINARY_DIR}/test_status)
+  set_tests_properties(program_status PROPERTIES LABELS "program" TIMEOUT 300)
   set_tests_properties(program_resume PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_stop PROPERTIES LABELS "slow;program" TIMEOUT 900)
   set_tests_properties(program_bad_input PROPERTIES LABELS "program" TIMEOUT 300)

@@ -2,13 +2,15 @@
 // directory with the resolved config, a metrics CSV and incremental checkpoints; a killed or stopped run
 // resumes exactly. Its subcommands evaluate a saved policy across the noise spectrum and diagnose it
 // (curvature, Prop. 2) and export it as a file of its own; --estimate projects the paper's budget on this
-// machine. The lifecycle is the library's (lans/run/); this file parses the command line and calls it.
+// machine; `status` says where a run directory stands. The lifecycle is the library's (lans/run/); this
+// file parses the command line and calls it.
 //
 //   lans-train --env point-mass --method lans --seed 1 --out runs/pm-lans
 //   lans-train --env async-halfcheetah --method gru_sac --set lans_c=0.1 --config my.cfg --out runs/hc
 //   lans-train evaluate --run runs/pm-lans --omega 0.3,0.2,0.1 --sync
 //   lans-train diagnose --run runs/pm-lans
 //   lans-train export-policy --run runs/pm-lans --out pm.policy
+//   lans-train status --run runs/pm-lans --json
 #include <CLI/CLI.hpp>
 
 #include <lans/lans.hpp>
@@ -23,6 +25,7 @@
 #include "replay_log_command.hpp"
 #include "run_settings.hpp"
 #include "saved_run_commands.hpp"
+#include "status_command.hpp"
 #include "task_amdp.hpp"
 
 namespace {
@@ -112,6 +115,8 @@ int main(int argc, char** argv) {
   auto* fit_renewal = lans_train::add_fit_renewal_command(app, fopt);
   lans_train::replay_log_options ropt;
   auto* replay_log = lans_train::add_replay_log_command(app, ropt);
+  lans_train::status_options stopt;
+  auto* status = lans_train::add_status_command(app, stopt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
   try {
     if (fit_renewal->parsed()) return lans_train::run_fit_renewal(fopt);
     if (replay_log->parsed()) return lans_train::run_replay_log(ropt);
+    if (status->parsed()) return lans_train::run_status(stopt);
     if (saved.parsed()) return lans_train::run_saved_run_command(saved, sopt);
     if (estimate_only) return lans_train::estimate(o, app.count("--env") > 0);
     if (config_schema) {

@@ -474,8 +474,11 @@ int simulate(const replay_log_options& o, const run_info& run, Task task) {
       const int off = space_t::offset(i), dim = space_t::channel_dim(i);
       auto reading = [&](std::int64_t t, auto value_of) {
         std::string line = names[static_cast<std::size_t>(i)] + "," + r::format_seconds(t);
-        for (int j = 0; j < width; ++j)
-          line += "," + (j < dim ? number(value_of(off + j)) : std::string("nan"));
+        // Two appends, not "," + std::string&&, on which GCC 12 gives a false -Wrestrict at -O3.
+        for (int j = 0; j < width; ++j) {
+          line += ',';
+          line += j < dim ? number(value_of(off + j)) : std::string("nan");
+        }
         rows.push_back({t, line + "\n"});
       };
       const double u = lans::random::uniform01(jitter);

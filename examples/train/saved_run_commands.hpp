@@ -54,7 +54,7 @@ int diagnose(const options& o, const run::diagnose_options& d, const std::string
   const auto r = run::diagnose_policy(policy, amdp, d, rc.noise.lans_c, rc.train.max_rollout_frames,
                                       dir.path().string());
   std::printf("%s", r.text.c_str());
-  lans::write_file_atomically(dir.path() / "diagnostics.txt", r.text);
+  run::write_diagnostics(dir, r);
   return 0;
 }
 

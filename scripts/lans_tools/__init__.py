@@ -3,7 +3,7 @@ sensor logs (lans-log2csv).
 
 Modules:
     sweepfile  -- reads and validates a sweep file (TOML) into cells
-    rundir     -- reads one run directory (config.txt, metrics.csv, diagnostics.txt, robustness.csv)
+    rundir     -- reads one run directory (config.txt, metrics.csv, diagnostics.json or .txt, robustness.csv)
     cellrun    -- runs one cell's lans-train steps with its logs in the cell directory
     local      -- the local backend: every unfinished cell, one after the other
     slurm      -- the Slurm backend: one sbatch array script, one task per unfinished cell

@@ -2,6 +2,10 @@
 
 A cell's steps are `train` (until done), then `evaluate` (if the sweep has [evaluate] and
 robustness.csv is missing) and `diagnose` (if it has [diagnose] and diagnostics.txt is missing).
+Whether training is done, and whether a train step resumes the cell's checkpoint, is what `lans-train
+status --json` says of the cell's directory (`train_status`): the library's own rerun plan. For a
+lans-train older than `status`, or a directory it refuses, the files decide as before (metrics.csv's
+last row, checkpoint/state.bin).
 
 Logs: each step appends its stdout and stderr to `<cell>/lans-train.stdout.log` and
 `<cell>/lans-train.stderr.log`, after a `==== <time> <step>: <command>` line. lans-train refuses to
@@ -16,7 +20,8 @@ A failed step (an exit status other than 0 and 75) leaves `ROOT/.lans-sweep/fail
 naming the step, the status and the log; a later successful run of that step removes it.
 
 Committed results (a sweep with `results`): once a cell has all its steps, its config.txt, metrics.csv,
-robustness.csv and diagnostics.txt are copied to RESULTS/runs/<cell> (`collect`), which is committed.
+robustness.csv, diagnostics.txt and diagnostics.json are copied to RESULTS/runs/<cell> (`collect`),
+which is committed.
 A cell whose copy there is *finished* (training done, and the evaluation and diagnosis the sweep asks
 for present with the sweep's omegas, episodes and observations) and whose config.txt agrees with every
 setting the sweep file gives (env, method, seed, rollouts, gradient steps, renewal, each [set] key)
@@ -28,8 +33,8 @@ values, and the sweep refuses to run until the copy is moved away or the file is
 from __future__ import annotations
 
 import datetime
+import json
 import os
-import re
 import pathlib
 import shutil
 import shlex
@@ -42,13 +47,58 @@ from .sweepfile import Cell, Sweep
 STOPPED = 75  # lans-train's exit status after SIGTERM/SIGINT: checkpointed, resume later
 STORAGE = 74  # lans-train's exit status for a storage failure (full disk, I/O error): fix it, then rerun
 LOG_NAMES = ("lans-train.stdout.log", "lans-train.stderr.log")
-DISPOSABLE = {"config.txt", "metrics.csv", "checkpoint", *LOG_NAMES}
-RESULT_FILES = ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt")
+# What a run that died before its first checkpoint may leave (lans-train's own temporaries too).
+DISPOSABLE = {"config.txt", "metrics.csv", "config.txt.tmp", "metrics.csv.tmp", "checkpoint", *LOG_NAMES}
+RESULT_FILES = ("config.txt", "metrics.csv", "robustness.csv", "diagnostics.txt", "diagnostics.json")
 # lans-train flags and the config.txt keys they set.
 FLAG_KEYS = {"--env": "env", "--method": "method", "--seed": "seed", "--rollouts": "rollouts",
              "--grad-steps": "grad_steps_per_rollout", "--renewal": "renewal"}
-DIAGNOSTICS_HEAD = re.compile(r"^diagnostics of (.*), (\d+) observations")
+DIAGNOSTICS_HEAD = rundir.DIAGNOSTICS_HEAD
 STATE = pathlib.Path("checkpoint") / "state.bin"  # present once a run has a checkpoint to resume
+STATUS_FORMAT, STATUS_VERSION = "lans-status", 1  # what `lans-train status --json` prints
+
+
+def train_status(lans_train: str | None, directory: pathlib.Path) -> dict | None:
+    """What `lans-train status --run DIRECTORY --json` prints: the state (done / partial / restart /
+    fresh), the rollouts, the checkpoint's counters; or, for a directory it refuses, its `error` and
+    `exit_status`. None without a lans-train, for a directory that does not exist yet, and for a
+    lans-train older than `status` (such as the pinned binary of a study started before it), which
+    prints no such object: the caller then reads the files itself."""
+    if not lans_train or not directory.is_dir():
+        return None
+    try:
+        done = subprocess.run([lans_train, "status", "--run", str(directory), "--json"], capture_output=True,
+                              text=True, stdin=subprocess.DEVNULL, timeout=120)
+        data = json.loads(done.stdout)
+    except (OSError, subprocess.TimeoutExpired, json.JSONDecodeError):
+        return None
+    if not isinstance(data, dict) or (data.get("format"), data.get("version")) != (STATUS_FORMAT, STATUS_VERSION):
+        return None
+    return data
+
+
+def train_done(cell: Cell, run: rundir.RunDir | None = None, lans_train: str | None = None) -> bool:
+    """Whether the cell's training is finished: lans-train status's `done` (its checkpoint holds every
+    rollout, no gradient step pending) where lans-train answers; else metrics.csv's last row at
+    config.txt's rollouts (rundir.inspect), the rule for a lans-train older than `status` and for
+    committed copies, which have no checkpoint."""
+    status = train_status(lans_train, cell.dir)
+    if status is not None and "state" in status:
+        return status["state"] == "done"
+    # A study's pinned lans-train may predate `status`, and it must go on finishing its cells.
+    return (run or rundir.inspect(cell.dir)).state == rundir.DONE
+
+
+def resumes(cell: Cell, lans_train: str | None = None) -> bool:
+    """Whether a train step of `cell` resumes a checkpoint (lans-train status: partial or done) rather
+    than start from scratch. Where lans-train cannot say (older than `status`, or a directory it refuses
+    for the sweep's own logs beside no checkpoint), a checkpoint is what lans-train resumes: state.bin."""
+    status = train_status(lans_train, cell.dir)
+    if status is not None and "state" in status:
+        return status["state"] in ("partial", "done")
+    # lans-train refuses a directory holding the sweep's logs beside no checkpoint, and a pinned older
+    # binary has no `status`: lans-train's plan resumes exactly when checkpoint/state.bin is there.
+    return (cell.dir / STATE).exists()
 
 
 def state_dir(sweep: Sweep) -> pathlib.Path:
@@ -104,16 +154,16 @@ def _robustness_matches(sweep: Sweep, path: pathlib.Path) -> bool:
     return want <= got and all(int(r["episodes"]) == sweep.evaluate.episodes for r in rows)
 
 
-def _diagnostics_match(sweep: Sweep, path: pathlib.Path) -> bool:
+def _diagnostics_match(sweep: Sweep, run_dir: pathlib.Path) -> bool:
+    if not (run_dir / "diagnostics.txt").exists():
+        return False
     try:
-        text = path.read_text()
-        curvature = rundir.read_curvature(path)
+        diagnosis = rundir.read_diagnostics(run_dir)
     except (rundir.RunDirError, OSError, UnicodeDecodeError):
         return False
-    head = DIAGNOSTICS_HEAD.match(text)
-    if head is None or int(head.group(2)) != sweep.diagnose.observations:
+    if diagnosis is None or diagnosis["observations"] != sweep.diagnose.observations:
         return False
-    return curvature is not None or sweep.diagnose.what == "prop2"
+    return diagnosis["curvature"] is not None or sweep.diagnose.what == "prop2"
 
 
 def committed_state(sweep: Sweep, cell: Cell) -> tuple[str, str]:
@@ -130,7 +180,7 @@ def committed_state(sweep: Sweep, cell: Cell) -> tuple[str, str]:
         return "incomplete", f"{cell.result_dir}: {run.problem or run.state}"
     if sweep.evaluate and not _robustness_matches(sweep, cell.result_dir / "robustness.csv"):
         return "incomplete", f"{cell.result_dir}: robustness.csv is missing or lacks the sweep's omegas/episodes"
-    if sweep.diagnose and not _diagnostics_match(sweep, cell.result_dir / "diagnostics.txt"):
+    if sweep.diagnose and not _diagnostics_match(sweep, cell.result_dir):
         return "incomplete", f"{cell.result_dir}: diagnostics.txt is missing or not the sweep's diagnosis"
     return "finished", str(cell.result_dir)
 
@@ -187,13 +237,14 @@ def _same_copy(cell: Cell, name: str) -> bool:
     return src == dst.read_text()
 
 
-def pending_steps(sweep: Sweep, cell: Cell, run: rundir.RunDir | None = None, local: bool = False) -> list[str]:
+def pending_steps(sweep: Sweep, cell: Cell, run: rundir.RunDir | None = None, local: bool = False,
+                  lans_train: str | None = None) -> list[str]:
     """The steps `cell` still needs, in order: train, evaluate, diagnose. None when its committed copy is
-    finished (unless `local`: then only the run directory counts)."""
+    finished (unless `local`: then only the run directory counts). With `lans_train`, whether training
+    is done is its `status` (train_done)."""
     if not local and committed_state(sweep, cell)[0] == "finished":
         return []
-    run = run or rundir.inspect(cell.dir)
-    steps = [] if run.state == rundir.DONE else ["train"]
+    steps = [] if train_done(cell, run, lans_train) else ["train"]
     if sweep.evaluate and (steps or not (cell.dir / "robustness.csv").exists()):
         steps.append("evaluate")
     if sweep.diagnose and (steps or not (cell.dir / "diagnostics.txt").exists()):
@@ -302,7 +353,7 @@ class RunningStep:
 
     def __init__(self, sweep: Sweep, cell: Cell, step: str, lans_train: str, env: dict | None = None):
         self.sweep, self.cell, self.step = sweep, cell, step
-        self.fresh = step == "train" and not (cell.dir / STATE).exists()
+        self.fresh = step == "train" and not resumes(cell, lans_train)
         if self.fresh:
             clear_unresumable(sweep, cell)
         else:

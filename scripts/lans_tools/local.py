@@ -206,7 +206,7 @@ def run(sweep: Sweep, lans_train: str, parallel: int = 1, stream=sys.stderr) -> 
     if cellrun.refuse_conflicts(sweep, stream):
         return 2
     collect_all(sweep, stream)
-    todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c))]
+    todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c, lans_train=lans_train))]
     if not todo:
         print(f"lans-sweep: all {len(sweep.cells)} cells of {sweep.path} are complete; nothing to do",
               file=stream)

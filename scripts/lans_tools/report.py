@@ -57,8 +57,9 @@ Rules:
   rollouts (learning frames on the top axis, environment frames in the caption), the untrained return
   (mean of the task's first evaluations) as a dotted line, the paper's Table 1 value as a marker at the
   right edge (an arrow with the number where it is off the scale).
-* Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of diagnostics.txt's mean;
-  error bars the std over seeds) by the GRU+SAC mean of the same task.
+* Fig. 3 divides each task's LANS and GRU+SAC curvature (mean over seeds of the diagnosis's mean,
+  diagnostics.json's or, for a run diagnosed before it, diagnostics.txt's; error bars the std over
+  seeds) by the GRU+SAC mean of the same task.
 * overview.png: every task's last-5 means by method in one panel, each normalised as
   (R − R_untrained) / (R_ref − R_untrained): R_untrained is the mean untrained return of the task's
   runs; R_ref is the paper's LANS return at 400M frames (Table 1) where the paper has the task, else the

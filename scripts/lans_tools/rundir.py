@@ -4,7 +4,11 @@ A run is *done* when the last row of metrics.csv has `rollouts` equal to config.
 (lans-train evaluates after the last rollout). It is *partial* when checkpoint/ or metrics.csv
 exists but it is not done, and *not started* when neither exists. A directory whose config.txt is
 missing (lans-train could not resume it) or whose config.txt or metrics.csv cannot be parsed is
-*corrupt*; `RunDir.problem` says why.
+*corrupt*; `RunDir.problem` says why. This reads committed copies too, which hold no checkpoint; the
+sweep asks `lans-train status` about the run directories it trains in (cellrun.train_status).
+
+metrics.csv's columns are the schema's `metrics_columns` (`lans-train --config-schema`, schema.py), and
+the diagnostics are diagnostics.json's numbers when the directory has one (read_diagnostics).
 """
 
 from __future__ import annotations
@@ -12,13 +16,23 @@ from __future__ import annotations
 import collections
 import csv
 import dataclasses
+import json
 import math
 import pathlib
 import re
 
-METRICS_COLUMNS = ("env_frames", "learning_frames", "grad_steps", "rollouts", "eval_return_mean",
-                   "eval_return_std", "critic_loss", "actor_loss", "alpha", "wall_time_s")
+from . import schema
+
+# lans-train's metrics.csv header, from the schema the program prints; every lans-train so far, the
+# pinned binary of a running study included, writes these columns.
+METRICS_COLUMNS = schema.metrics_columns()
 ROBUSTNESS_COLUMNS = ("kind", "omega", "mean", "std", "stderr", "episodes")
+# What lans-train diagnose writes beside diagnostics.txt (lans::run::diagnostics_format, version).
+DIAGNOSTICS_FORMAT, DIAGNOSTICS_VERSION = "lans-diagnostics", 1
+# The text's lines, read only for a directory without diagnostics.json: diagnosed by a lans-train older
+# than diagnostics.json (results/ holds many such committed copies, and a study may run a pinned older
+# binary). Six significant digits, where the JSON has every digit.
+DIAGNOSTICS_HEAD = re.compile(r"^diagnostics of (.*), (\d+) observations")
 CURVATURE_RE = re.compile(
     r"^curvature \(Sec\. 5\.3\): mean \|\|Hessian of tanh\(mu\) w\.r\.t\. the (\w+)\|\|_F = (\S+) "
     r"\(std (\S+), stderr (\S+), h = (\S+)\)\s*$", re.M)
@@ -70,16 +84,70 @@ def read_metrics(path: pathlib.Path) -> list[dict[str, float]]:
     return out
 
 
-def read_curvature(path: pathlib.Path) -> dict[str, float] | None:
-    """The curvature line of diagnostics.txt (mean, std, stderr, h), or None if it has none."""
-    m = CURVATURE_RE.search(path.read_text())
-    if m is None:
-        return None
+def _json_diagnostics(path: pathlib.Path) -> dict:
     try:
-        mean, std, se, h = (float(m.group(i)) for i in range(2, 6))
-    except ValueError:
-        raise RunDirError(f"{path}: curvature line has a field that is not a number") from None
-    return {"coords": m.group(1), "mean": mean, "std": std, "stderr": se, "h": h}
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise RunDirError(f"{path}: is not JSON ({e})") from None
+    if not isinstance(data, dict) or data.get("format") != DIAGNOSTICS_FORMAT:
+        raise RunDirError(f"{path}: format is {data.get('format') if isinstance(data, dict) else data!r}, "
+                          f"expected {DIAGNOSTICS_FORMAT!r}")
+    if data.get("version") != DIAGNOSTICS_VERSION:
+        raise RunDirError(f"{path}: version {data.get('version')!r}; these tools read version {DIAGNOSTICS_VERSION}")
+    if not isinstance(data.get("observations"), int):
+        raise RunDirError(f"{path}: observations = {data.get('observations')!r} is not an integer")
+    curvature = data.get("curvature")
+    if curvature is not None and not isinstance(curvature, dict):
+        raise RunDirError(f"{path}: curvature = {curvature!r} is neither an object nor null")
+    if curvature is not None:
+        values = {}
+        for key in ("mean", "std", "stderr", "h"):
+            v = curvature.get(key, "absent")
+            if v is None:  # lans-train writes a non-finite number as null
+                v = math.nan
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise RunDirError(f"{path}: curvature.{key} = {v!r} is not a number")
+            values[key] = float(v)
+        curvature = {"coords": curvature.get("coords"), **values}
+    return {"source": path.name, "observations": data["observations"], "curvature": curvature,
+            "prop2": data.get("prop2")}
+
+
+def _text_diagnostics(path: pathlib.Path) -> dict:
+    text = path.read_text()
+    head = DIAGNOSTICS_HEAD.match(text)
+    m = CURVATURE_RE.search(text)
+    curvature = None
+    if m is not None:
+        try:
+            mean, std, se, h = (float(m.group(i)) for i in range(2, 6))
+        except ValueError:
+            raise RunDirError(f"{path}: curvature line has a field that is not a number") from None
+        curvature = {"coords": m.group(1), "mean": mean, "std": std, "stderr": se, "h": h}
+    return {"source": path.name, "observations": int(head.group(2)) if head else None, "curvature": curvature,
+            "prop2": None}
+
+
+def read_diagnostics(run_dir) -> dict | None:
+    """The diagnosis of `run_dir` (lans-train diagnose): observations (None for a text without its
+    first line), curvature (coords, mean, std, stderr, h; None when not asked for), prop2
+    (diagnostics.json's object; None when not asked for, or from text) and source (the file read).
+    From diagnostics.json when the directory has one; else, for a directory diagnosed before lans-train
+    wrote it, parsed from diagnostics.txt. None without either; RunDirError naming the file when the one
+    read is malformed."""
+    run_dir = pathlib.Path(run_dir)
+    if (run_dir / "diagnostics.json").exists():
+        return _json_diagnostics(run_dir / "diagnostics.json")
+    if (run_dir / "diagnostics.txt").exists():
+        return _text_diagnostics(run_dir / "diagnostics.txt")
+    return None
+
+
+def read_curvature(path: pathlib.Path) -> dict[str, float] | None:
+    """The curvature (coords, mean, std, stderr, h) of the diagnosis whose diagnostics.txt is `path`:
+    read_diagnostics of its directory. None if it has none."""
+    d = read_diagnostics(pathlib.Path(path).parent)
+    return d["curvature"] if d else None
 
 
 def read_robustness(path: pathlib.Path) -> list[dict]:

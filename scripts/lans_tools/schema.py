@@ -1,7 +1,7 @@
 """Every key of a lans-train run, as `lans-train --config-schema` prints it (config_schema.json beside
 this file, kept equal to the program's output by the `tools_config_schema` test): the tools read the
-tasks, the methods (names, labels, each one's own setting) and hyperparameters from it instead of
-listing them."""
+tasks, the methods (names, labels, each one's own setting), the hyperparameters and the columns of
+metrics.csv from it instead of listing them."""
 
 from __future__ import annotations
 
@@ -25,6 +25,12 @@ def methods() -> tuple[dict, ...]:
     """The noise methods in lans-train's order (`lans::noise_methods`): each a dict of name (the `method`
     value), label (the paper's), parameter (the key of its own setting, "" for GRU+SAC) and symbol."""
     return tuple(json.loads(SCHEMA.read_text())["methods"])
+
+
+@functools.cache
+def metrics_columns() -> tuple[str, ...]:
+    """The columns of a run's metrics.csv in lans-train's order (`lans::run::metrics_columns`)."""
+    return tuple(json.loads(SCHEMA.read_text())["metrics_columns"])
 
 
 def choices(key: str) -> tuple[str, ...]:

@@ -54,7 +54,7 @@ clear_unresumable() {  # a run that died before its first checkpoint: start it a
   for f in "$dir"/* "$dir"/.[!.]*; do
     [ -e "$f" ] || continue
     case "${f##*/}" in
-      config.txt|metrics.csv|checkpoint|lans-train.stdout.log|lans-train.stderr.log) ;;
+      config.txt|metrics.csv|config.txt.tmp|metrics.csv.tmp|checkpoint|lans-train.stdout.log|lans-train.stderr.log) ;;
       *) echo "lans-sweep: $dir has no checkpoint/state.bin but holds ${f##*/}; move it away" >&2; return 1 ;;
     esac
   done
@@ -64,7 +64,8 @@ clear_unresumable() {  # a run that died before its first checkpoint: start it a
       cat "$dir/${LOGS[$k]}" >>"$(staged "$(echo "${LOGS[$k]}" | cut -d. -f2)")"
     fi
   done
-  rm -rf "$dir/config.txt" "$dir/metrics.csv" "$dir/checkpoint" "$dir/${LOGS[0]}" "$dir/${LOGS[1]}"
+  rm -rf "$dir/config.txt" "$dir/metrics.csv" "$dir/config.txt.tmp" "$dir/metrics.csv.tmp" "$dir/checkpoint" \
+    "$dir/${LOGS[0]}" "$dir/${LOGS[1]}"
 }
 fail() {  # step status log
   mkdir -p "$(dirname "$STATE/failed/$name")"
@@ -175,7 +176,7 @@ def submit(sweep: Sweep, lans_train: str, dry_run: bool, out) -> int:
     if sweep.results is not None and not dry_run:
         from . import local
         local.collect_all(sweep, out)
-    todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c))]
+    todo = [(c, s) for c in sweep.cells if (s := cellrun.pending_steps(sweep, c, lans_train=lans_train))]
     if not todo:
         print(f"lans-sweep: all {len(sweep.cells)} cells of {sweep.path} are complete; nothing to submit",
               file=out)

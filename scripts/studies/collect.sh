@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Copies what a study's run directories hold besides checkpoints (config.txt, metrics.csv,
-# robustness.csv, diagnostics.txt) into the repository and draws the report from those copies alone,
+# robustness.csv, diagnostics.txt, diagnostics.json) into the repository and draws the report from those copies alone,
 # so that the committed tables and figures can be redrawn from the committed metrics.
 #   bash scripts/studies/collect.sh RUNS_ROOT/STUDY results/STUDY
 set -euo pipefail
@@ -12,7 +12,7 @@ find "$src" -name config.txt -not -path '*/.lans-sweep/*' | while read -r conf; 
   cell=$(dirname "$conf")
   rel=${cell#"$src"/}
   mkdir -p "$dst/runs/$rel"
-  for f in config.txt metrics.csv robustness.csv diagnostics.txt; do
+  for f in config.txt metrics.csv robustness.csv diagnostics.txt diagnostics.json; do
     [ -f "$cell/$f" ] && cp "$cell/$f" "$dst/runs/$rel/$f"
   done
   # diagnostics.txt names the run directory it was measured in; the copy names the cell instead.

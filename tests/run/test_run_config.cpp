@@ -156,6 +156,11 @@ TEST_CASE("a program's settings give env its choices in the schema and errors in
   CHECK(schema.find("{\"key\": \"batch\", \"type\": \"integer\", \"default\": 16,") != std::string::npos);
   CHECK(lans::run::run_config<>::schema().find(
             "{\"key\": \"batch\", \"type\": \"integer\", \"default\": 32,") != std::string::npos);
+  // The last member is metrics.csv's columns, whatever the spec.
+  const std::string columns = "\"metrics_columns\": " + lans::run::metrics_columns_json() + "}\n";
+  CHECK(schema.size() > columns.size());
+  CHECK(schema.compare(schema.size() - columns.size(), columns.size(), columns) == 0);
+  CHECK(columns.find("[\"env_frames\", ") != std::string::npos);
   cfg rc;
   try {
     rc.set("seed", "-1");

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -176,6 +178,7 @@ TEST_CASE("diagnose_policy reports what it is asked for, and refuses unknown opt
   CHECK(one.curvature);
   CHECK_FALSE(one.prop2);
   CHECK(lines(one.text) == 2);
+  CHECK(one.json.find("\"prop2\": null") != std::string::npos);
   d.what = "hessian";
   CHECK_THROWS_WITH_AS(d.validate(), doctest::Contains("--what = \"hessian\" is unknown"),
                        std::invalid_argument);
@@ -185,4 +188,54 @@ TEST_CASE("diagnose_policy reports what it is asked for, and refuses unknown opt
   d.coords = "all";
   d.observations = 0;
   CHECK_THROWS_WITH_AS(d.validate(), "--observations = 0 must be at least 1", std::invalid_argument);
+}
+
+namespace {
+// The number after `"key": ` in `json` (after `from`, the start of an object), read back with strtod.
+double json_field(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::string tag = "\"" + key + "\": ";
+  const auto at = json.find(tag, from);
+  REQUIRE(at != std::string::npos);
+  return std::strtod(json.c_str() + at + tag.size(), nullptr);
+}
+}  // namespace
+
+TEST_CASE("diagnose_policy's JSON holds the text's numbers with every digit; write_diagnostics writes both") {
+  const auto rc = tiny_run();
+  const auto agent = lans::run::load_run_agent<quick, amdp_t>(trained(), rc.train, rc.run.seed);
+  const auto policy = lans::policy_for<amdp_t>(agent.actor(), agent.layout());
+  lans::run::diagnose_options d;
+  d.observations = 12;
+  d.samples = 8;
+  d.h = 0.0123456789012345;
+  auto amdp = target();
+  const auto r = lans::run::diagnose_policy(policy, amdp, d, 0.5, 30, "the run");
+  REQUIRE(r.curvature);
+  REQUIRE(r.prop2);
+  CHECK(r.json.find("{\"format\": \"lans-diagnostics\", \"version\": 1, \"observations\": 12, \"seed\": 7") ==
+        0);
+  const auto curv = r.json.find("\"curvature\": {\"coords\": \"values\"");
+  REQUIRE(curv != std::string::npos);
+  // Exactly the doubles the text rounds to six digits.
+  CHECK(json_field(r.json, "mean", curv) == r.curvature->mean);
+  CHECK(json_field(r.json, "std", curv) == r.curvature->stddev);
+  CHECK(json_field(r.json, "stderr", curv) == r.curvature->stderr_mean);
+  CHECK(json_field(r.json, "h", curv) == d.h);
+  CHECK(json_field(r.json, "count", curv) == 12);
+  const auto prop2 = r.json.find("\"prop2\": {");
+  REQUIRE(prop2 != std::string::npos);
+  CHECK(json_field(r.json, "lans_c", prop2) == 0.5);
+  CHECK(json_field(r.json, "samples", prop2) == 8);
+  CHECK(json_field(r.json, "variance", prop2) == r.prop2->variance);
+  CHECK(json_field(r.json, "variance_stderr", prop2) == r.prop2->variance_stderr);
+  CHECK(json_field(r.json, "trace_sampled", prop2) == r.prop2->trace_sampled);
+  CHECK(r.json.back() == '\n');
+  CHECK(std::count(r.json.begin(), r.json.end(), '{') == std::count(r.json.begin(), r.json.end(), '}'));
+  // A non-finite number is JSON's null (the text prints nan).
+  CHECK(lans::run::detail::json_number(std::nan("")) == "null");
+  CHECK(lans::run::detail::json_number(0.1) == "0.10000000000000001");
+  const run_directory out(scratch("lans_saved_run", "diagnostics"));
+  lans::run::write_diagnostics(out, r);
+  CHECK(lans::read_file(out.path() / "diagnostics.txt") == r.text);
+  CHECK(lans::read_file(out.path() / "diagnostics.json") == r.json);
 }

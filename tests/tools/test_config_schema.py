@@ -35,6 +35,24 @@ class ConfigSchema(unittest.TestCase):
                          "scripts/lans_tools/config_schema.json")
         self.assertEqual(out, schema.SCHEMA.read_text())
 
+    def test_metrics_columns_are_the_programs(self):
+        # Any task's schema lists the same columns (point-mass: no MuJoCo needed), the ones metrics.csv has.
+        program = os.environ.get("LANS_TRAIN")
+        if not program:
+            self.skipTest("LANS_TRAIN is not set (ctest sets it when lans-train is built)")
+        run = subprocess.run([program, "--config-schema", "--env", "point-mass"], capture_output=True, text=True)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        columns = json.loads(run.stdout)["metrics_columns"]
+        self.assertEqual(tuple(columns), schema.metrics_columns())
+        self.assertIn('\n"metrics_columns": ' + json.dumps(columns) + "}\n", schema.SCHEMA.read_text())
+        with tempfile.TemporaryDirectory() as tmp:
+            out = pathlib.Path(tmp) / "run"
+            trained = subprocess.run([program, "--env", "point-mass", "--rollouts", "1", "--grad-steps", "2",
+                                      "--set", "eval_every=2", "--set", "eval_episodes=1", "--quiet", "--out",
+                                      str(out)], capture_output=True, text=True, timeout=120)
+            self.assertEqual(trained.returncode, 0, trained.stderr)
+            self.assertEqual((out / "metrics.csv").read_text().splitlines()[0], ",".join(columns))
+
     def test_readme_key_list_names_every_key_and_nothing_else(self):
         text = TRAINING.read_text()
         start = text.index("The keys are")

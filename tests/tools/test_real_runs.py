@@ -6,12 +6,16 @@ import re
 import signal
 import statistics
 import subprocess
+import sys
 import tempfile
 import textwrap
 import time
 import unittest
 
 import synth
+
+sys.path.insert(0, str(synth.SOURCE / "scripts"))
+from lans_tools import cellrun, rundir, sweepfile  # noqa: E402
 
 TINY = """\
 root = "{root}"
@@ -136,7 +140,8 @@ class RealRuns(unittest.TestCase):
         before = {p: p.stat().st_mtime_ns for p in (self.dir / "noop").rglob("*") if p.is_file()}
         marker = self.dir / "called"
         stub = self.dir / "stub"
-        stub.write_text(f"#!/bin/sh\ntouch {marker}\nexit 1\n")
+        # `status` is the real program's (the sweep asks it whether a cell is done); anything else fails.
+        stub.write_text(f'#!/bin/sh\n[ "$1" = status ] && exec {self.lans_train} "$@"\ntouch {marker}\nexit 1\n')
         stub.chmod(0o755)
         again = self.run_sweep(path, stub)
         self.assertEqual(again.returncode, 0, again.stderr)
@@ -190,6 +195,12 @@ class RealRuns(unittest.TestCase):
                 self.assertEqual((c / name).read_bytes(), (b / name).read_bytes(), f"{cell} {name}")
             self.assertEqual((a / "robustness.csv").read_text(), (b / "robustness.csv").read_text(), cell)
             self.assertTrue((c / "diagnostics.txt").read_text().startswith(f"diagnostics of {cell}, 20 observations"))
+            # diagnostics.json is committed as written (it names no directory) and is what the tools read.
+            self.assertEqual((c / "diagnostics.json").read_bytes(), (b / "diagnostics.json").read_bytes(), cell)
+            diagnosis = rundir.read_diagnostics(c)
+            self.assertEqual((diagnosis["source"], diagnosis["observations"]), ("diagnostics.json", 20), cell)
+            text_mean = float(re.search(r"\|\|_F = (\S+) ", (c / "diagnostics.txt").read_text()).group(1))
+            self.assertEqual(float(f"{diagnosis['curvature']['mean']:.6g}"), text_mean, cell)
         status = (self.dir / "side-results" / "status.md").read_text()
         self.assertIn("4 cells, 4 done", status)
         self.assertEqual(status.count("| done |"), 4)
@@ -244,6 +255,44 @@ class RealRuns(unittest.TestCase):
                             str(ref), "--rollouts", "60", "--grad-steps", "5", "--set", "eval_every=5", "--set",
                             "eval_episodes=2", "--quiet"], check=True, capture_output=True, timeout=120)
             self.assertEqual(metrics_without_wall_time(c / "metrics.csv"), metrics_without_wall_time(ref / "metrics.csv"))
+
+    def test_lans_train_status_decides_done_where_the_last_row_would_not(self):
+        # A cell whose metrics.csv ends at its last rollout while its checkpoint does not (killed after
+        # writing the last row, before the checkpoint counting it): the files say done, lans-train status
+        # says partial, and the sweep trains it again, resuming; an older lans-train without `status` (CLI11
+        # refusing an unknown word) leaves the decision to the files, as before.
+        path = self.sweep("facts", rollouts=2, seeds="1")
+        sweep = sweepfile.load(path)
+        cell = next(c for c in sweep.cells if c.method == "lans")
+        args = list(cell.train_args)
+        k = args.index("--rollouts")
+        one = args[:k + 1] + ["1"] + args[k + 2:]
+        subprocess.run([self.lans_train, *one], check=True, capture_output=True, timeout=120)
+        stopped = subprocess.run([self.lans_train, *args, "--time-limit", "1"], capture_output=True, text=True,
+                                 timeout=120)
+        self.assertEqual(stopped.returncode, 75, stopped.stderr)  # extended to 2, stopped at once
+        last = (cell.dir / "metrics.csv").read_text().splitlines()[-1].split(",")
+        last[3] = "2"
+        with open(cell.dir / "metrics.csv", "a") as f:
+            f.write(",".join(last) + "\n")
+        self.assertEqual(rundir.inspect(cell.dir).state, rundir.DONE)
+        status = cellrun.train_status(self.lans_train, cell.dir)
+        self.assertEqual((status["state"], status["rollouts_done"], status["checkpoint"]["rollouts"]), ("partial", 1, 1))
+        self.assertEqual(cellrun.pending_steps(sweep, cell, lans_train=self.lans_train), ["train"])
+        self.assertTrue(cellrun.resumes(cell, self.lans_train))
+        older = self.dir / "lans-train-without-status"
+        older.write_text(f'#!/bin/sh\n[ "$1" = status ] && {{ shift; exec {self.lans_train} no-such-command "$@"; }}\n'
+                         f'exec {self.lans_train} "$@"\n')
+        older.chmod(0o755)
+        self.assertIsNone(cellrun.train_status(str(older), cell.dir))
+        self.assertEqual(cellrun.pending_steps(sweep, cell, lans_train=str(older)), [])
+        # The sweep with the real lans-train finishes it: the made-up row is replaced by the real one.
+        r = self.run_sweep(path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(cellrun.train_status(self.lans_train, cell.dir)["state"], "done")
+        self.assertEqual(metrics_without_wall_time(cell.dir / "metrics.csv")[-1].split(",")[3], "2")
+        self.assertEqual(len(metrics_without_wall_time(cell.dir / "metrics.csv")),
+                         cellrun.train_status(self.lans_train, cell.dir)["metrics"]["rows"] + 1)
 
     def test_run_dead_before_first_checkpoint_restarts(self):
         path = self.sweep("stale", seeds="1")

@@ -1,5 +1,6 @@
 """lans-sweep without lans-train: sweep-file validation, status of synthetic cells, the Slurm script."""
 
+import math
 import os
 import pathlib
 import shutil
@@ -294,6 +295,139 @@ class SweepFiles(unittest.TestCase):
             h = synth.run([tool, "--help"])
             self.assertEqual(h.returncode, 0)
             self.assertIn("usage:", h.stdout)
+
+
+class OneSourceOfTruth(unittest.TestCase):
+    """What the tools read from lans-train instead of re-deriving it: metrics.csv's columns from the schema,
+    diagnostics.json's numbers, `lans-train status --json`'s decision; and the fallbacks for directories and
+    binaries older than those (diagnostics.txt's text, the files themselves)."""
+
+    def setUp(self):
+        import sys
+        sys.path.insert(0, str(synth.SOURCE / "scripts"))
+        from lans_tools import cellrun, rundir, schema, sweepfile
+        self.cellrun, self.rundir, self.schema, self.sweepfile = cellrun, rundir, schema, sweepfile
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = pathlib.Path(self.tmp.name)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def stub(self, name, body):
+        path = self.dir / name
+        path.write_text("#!/bin/sh\n" + body)
+        path.chmod(0o755)
+        return str(path)
+
+    def test_metrics_columns_are_the_schemas_and_committed_runs_have_them(self):
+        self.assertEqual(self.rundir.METRICS_COLUMNS, self.schema.metrics_columns())
+        self.assertEqual(",".join(self.schema.metrics_columns()), synth.HEADER)
+        committed = sorted((synth.SOURCE / "results").rglob("metrics.csv"))
+        self.assertGreater(len(committed), 20)
+        for path in committed:
+            self.assertGreater(len(self.rundir.read_metrics(path)), 0, path)
+        # A file whose header is not the schema's is refused, naming the file and the expected columns.
+        bad = self.dir / "metrics.csv"
+        bad.write_text(synth.HEADER.replace("alpha", "temperature") + "\n1,2,3,4,5,6,7,8,9,10\n")
+        with self.assertRaises(self.rundir.RunDirError) as e:
+            self.rundir.read_metrics(bad)
+        self.assertIn(str(bad), str(e.exception))
+        self.assertIn("expected env_frames,", str(e.exception))
+
+    def test_diagnostics_json_wins_over_the_text_and_the_text_serves_older_runs(self):
+        import json
+        d = self.dir / "run"
+        synth.write_run(d, curvature=0.123457)
+        text = self.rundir.read_diagnostics(d)
+        self.assertEqual((text["source"], text["observations"]), ("diagnostics.txt", 1000))
+        self.assertEqual(text["curvature"]["mean"], 0.123457)
+        self.assertIsNone(text["prop2"])
+        exact = 0.12345678901234568
+        (d / "diagnostics.json").write_text(json.dumps({
+            "format": "lans-diagnostics", "version": 1, "observations": 50, "seed": 7,
+            "curvature": {"coords": "values", "mean": exact, "std": None, "stderr": 0.5, "h": 0.25, "count": 50},
+            "prop2": {"lans_c": 0.5, "variance": 1.0}}))
+        got = self.rundir.read_diagnostics(d)
+        self.assertEqual((got["source"], got["observations"]), ("diagnostics.json", 50))
+        self.assertEqual(got["curvature"]["mean"], exact)  # every digit, where the text has six
+        self.assertTrue(math.isnan(got["curvature"]["std"]))  # null: not finite
+        self.assertEqual(self.rundir.read_curvature(d / "diagnostics.txt")["mean"], exact)
+        self.assertEqual(got["prop2"]["variance"], 1.0)
+        for broken, message in (("{", "is not JSON"), ('{"format": "other", "version": 1}', "expected 'lans-diagnostics'"),
+                                ('{"format": "lans-diagnostics", "version": 2}', "version 2"),
+                                ('{"format": "lans-diagnostics", "version": 1, "observations": 5, '
+                                 '"curvature": {"mean": "big"}}', "curvature.mean = 'big'")):
+            (d / "diagnostics.json").write_text(broken)
+            with self.assertRaises(self.rundir.RunDirError) as e:
+                self.rundir.read_diagnostics(d)
+            self.assertIn(str(d / "diagnostics.json"), str(e.exception))
+            self.assertIn(message, str(e.exception))
+        # The committed copies written by older lans-train: text only, still read.
+        old = [p.parent for p in (synth.SOURCE / "results").rglob("diagnostics.txt")
+               if not (p.parent / "diagnostics.json").exists()]
+        self.assertGreater(len(old), 10)
+        for run in old:
+            got = self.rundir.read_diagnostics(run)
+            self.assertEqual(got["source"], "diagnostics.txt", run)
+            self.assertIsInstance(got["observations"], int, run)
+
+    def test_status_decides_when_lans_train_answers_and_files_decide_otherwise(self):
+        import json
+        path = self.dir / "s.toml"
+        path.write_text(f'root = "{self.dir / "runs"}"\nmethods = ["lans"]\nseeds = [1]\n[budget]\nrollouts = 8\n'
+                        '[tasks."point-mass"]\n')
+        sweep = self.sweepfile.load(path)
+        cell = sweep.cells[0]
+        synth.write_run(cell.dir, env="point-mass", rollouts=8)  # metrics.csv's last row at rollout 8
+        status = {"format": "lans-status", "version": 1, "run": str(cell.dir), "state": "partial",
+                  "rerun": "resume", "rollouts_planned": 8, "rollouts_done": 7}
+        calls = self.dir / "calls"
+        answers = self.stub("answers", f'echo "$@" >> {calls}\necho \'{json.dumps(status)}\'\n')
+        # The checkpoint is short of the last rollout (killed after the last row, before its checkpoint):
+        # lans-train says partial, and the cell trains again, resuming.
+        self.assertEqual(self.cellrun.train_status(answers, cell.dir)["state"], "partial")
+        self.assertEqual(self.cellrun.pending_steps(sweep, cell, lans_train=answers), ["train"])
+        self.assertTrue(self.cellrun.resumes(cell, answers))
+        self.assertIn(f"status --run {cell.dir} --json", calls.read_text())
+        # Without lans-train, or with one older than `status` (CLI11 refuses the word, nothing on stdout),
+        # or one that refuses the directory: the files decide, as they did.
+        old = self.stub("old", 'echo "The following arguments were not expected: --json status" >&2\nexit 2\n')
+        refusing = self.stub("refusing", "echo '" + json.dumps({"format": "lans-status", "version": 1, "error": "no",
+                                                                 "exit_status": 2}) + "'\nexit 2\n")
+        for binary in (None, old, refusing, str(self.dir / "no-such-program")):
+            with self.subTest(binary=binary):
+                self.assertEqual(self.cellrun.pending_steps(sweep, cell, lans_train=binary), [])
+                self.assertTrue(self.cellrun.resumes(cell, binary))
+        self.assertIsNone(self.cellrun.train_status(old, cell.dir))
+        self.assertEqual(self.cellrun.train_status(refusing, cell.dir)["exit_status"], 2)
+        # Another format or version is not taken for lans-train's answer.
+        other = self.stub("other", "echo '" + json.dumps(dict(status, version=2)) + "'\n")
+        self.assertIsNone(self.cellrun.train_status(other, cell.dir))
+        # A directory that does not exist yet is not asked about.
+        calls.unlink()
+        self.assertIsNone(self.cellrun.train_status(answers, self.dir / "runs" / "absent"))
+        self.assertFalse(calls.exists())
+        done = self.stub("done", "echo '" + json.dumps(dict(status, state="done")) + "'\n")
+        (cell.dir / "metrics.csv").write_text(synth.HEADER + "\n")  # the files alone would say not done
+        self.assertEqual(self.cellrun.pending_steps(sweep, cell, lans_train=done), [])
+
+    def test_committed_diagnosis_is_read_from_diagnostics_json(self):
+        import json
+        results = self.dir / "results"
+        path = self.dir / "s.toml"
+        path.write_text(f'root = "{self.dir / "runs"}"\nresults = "{results}"\nmethods = ["lans"]\nseeds = [1]\n'
+                        '[budget]\nrollouts = 8\n[tasks."point-mass"]\n[diagnose]\nobservations = 50\n')
+        sweep = self.sweepfile.load(path)
+        cell = sweep.cells[0]
+        synth.write_run(cell.result_dir, env="point-mass", rollouts=8, curvature=0.5)
+        # The text says 1000 observations: not the sweep's diagnosis.
+        self.assertEqual(self.cellrun.committed_state(sweep, cell)[0], "incomplete")
+        (cell.result_dir / "diagnostics.json").write_text(json.dumps({
+            "format": "lans-diagnostics", "version": 1, "observations": 50, "seed": 7,
+            "curvature": {"coords": "values", "mean": 0.5, "std": 0.1, "stderr": 0.01, "h": 0.02, "count": 50},
+            "prop2": None}))
+        self.assertEqual(self.cellrun.committed_state(sweep, cell)[0], "finished")
+        self.assertIn("diagnostics.json", self.cellrun.RESULT_FILES)
 
 
 if __name__ == "__main__":

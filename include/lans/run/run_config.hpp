@@ -15,6 +15,7 @@
 #include "lans/core/config.hpp"
 #include "lans/core/file_system.hpp"
 #include "lans/noise/noise_config.hpp"
+#include "lans/run/run_directory.hpp"
 #include "lans/sac/sac_spec.hpp"
 
 namespace lans::run {
@@ -84,7 +85,8 @@ struct basic_run_config {
   }
 
   /// @brief The JSON schema of every key: `{"run": [...], "noise": [...], "train": [...], "methods":
-  /// [...]}`, each default the spec's; `methods` is `noise_methods` (name, label, parameter, symbol).
+  /// [...], "metrics_columns": [...]}`, each default the spec's; `methods` is `noise_methods` (name,
+  /// label, parameter, symbol), `metrics_columns` the columns of a run's metrics.csv.
   [[nodiscard]] static std::string schema() {
     std::string methods = "[\n";
     for (std::size_t k = 0; k < noise_methods.size(); ++k) {
@@ -98,7 +100,7 @@ struct basic_run_config {
     return "{\"run\": " + config_table<Settings>::schema() +
            ",\n\"noise\": " + config_table<noise_config>::schema() +
            ",\n\"train\": " + config_table<sac::train_config>::schema(sac::train_config::from_spec<Spec>()) +
-           ",\n\"methods\": " + methods + "}\n";
+           ",\n\"methods\": " + methods + ",\n\"metrics_columns\": " + metrics_columns_json() + "}\n";
   }
 };
 

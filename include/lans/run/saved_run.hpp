@@ -1,9 +1,10 @@
 /// @file saved_run.hpp
 /// @brief What a finished or stopped run's directory answers: its stored settings, its agent (networks
 /// only, the replay stays on disk), its returns across the noise spectrum A[ω] and its diagnostics
-/// (curvature, Sec. 5.3; Prop. 2).
+/// (curvature, Sec. 5.3; Prop. 2) as text and as JSON.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -196,12 +197,38 @@ struct diagnose_options {
   }
 };
 
-/// @brief The diagnostics of a policy and the text `diagnostics.txt` holds.
+/// @brief The diagnostics of a policy, the text `diagnostics.txt` holds and the same numbers as the
+/// JSON of `diagnostics.json` (`diagnostics_format`).
 struct diagnostics {
   std::optional<analysis::curvature_stats> curvature;  ///< when asked for
   std::optional<analysis::penalty_summary> prop2;      ///< when asked for
   std::string text;                                    ///< the report
+  std::string json;                                    ///< the report's numbers, one JSON object
 };
+
+/// @brief The `format` of `diagnostics.json` and its `version` (1: observations, seed, curvature,
+/// prop2).
+inline constexpr std::string_view diagnostics_format = "lans-diagnostics";
+/// @brief See `diagnostics_format`.
+inline constexpr int diagnostics_version = 1;
+
+namespace detail {
+// A number as JSON with every digit of a double (%.17g reads back to the same value); a non-finite
+// one as null, which JSON has instead of NaN and infinities.
+[[nodiscard]] inline std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace detail
+
+/// @brief Writes `d` into `dir`: `diagnostics.json`, then `diagnostics.txt`, each atomically, so that
+/// a reader that finds the text (the file a sweep looks for) finds the JSON of the same diagnosis.
+inline void write_diagnostics(const run_directory& dir, const diagnostics& d) {
+  write_file_atomically(dir.path() / "diagnostics.json", d.json);
+  write_file_atomically(dir.path() / "diagnostics.txt", d.text);
+}
 
 /// @brief Records `d.observations` steps of the deterministic `policy` (an `encoded_policy` over a
 /// `sac::agent`'s actor) on `amdp`, then the curvature of tanh(μ) with respect to the readings or the
@@ -218,6 +245,11 @@ template <class Policy, class Amdp>
   std::ostringstream report;
   report << "diagnostics of " << name << ", " << rec.samples.size()
          << " observations of the deterministic policy\n";
+  using detail::json_number;
+  std::string json = "{\"format\": " + lans::detail::json_string(diagnostics_format) +
+                     ", \"version\": " + std::to_string(diagnostics_version) +
+                     ", \"observations\": " + std::to_string(rec.samples.size()) +
+                     ", \"seed\": " + std::to_string(d.seed);
   if (d.what != "prop2") {
     analysis::curvature_options co;
     if (d.coords == "values")
@@ -227,7 +259,13 @@ template <class Policy, class Amdp>
     report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords
            << "||_F = " << c.mean << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h
            << ")\n";
+    json += ",\n \"curvature\": {\"coords\": " + lans::detail::json_string(d.coords) +
+            ", \"mean\": " + json_number(c.mean) + ", \"std\": " + json_number(c.stddev) +
+            ", \"stderr\": " + json_number(c.stderr_mean) + ", \"h\": " + json_number(h) +
+            ", \"count\": " + std::to_string(c.count) + "}";
     out.curvature = c;
+  } else {
+    json += ",\n \"curvature\": null";
   }
   if (d.what != "curvature") {
     analysis::penalty_options po;
@@ -237,9 +275,19 @@ template <class Policy, class Amdp>
     report << "Prop. 2 (one-step LANS noise, c = " << lans_c << "): Var[pi(o*)] = " << p.variance << " ± "
            << p.variance_stderr << ", tr(J Sigma_G J^T) = " << p.trace_model << " (model), "
            << p.trace_sampled << " (sampled covariance); ratio " << p.ratio_model() << "\n";
+    json += ",\n \"prop2\": {\"lans_c\": " + json_number(lans_c) +
+            ", \"samples\": " + std::to_string(d.samples) + ", \"variance\": " + json_number(p.variance) +
+            ", \"variance_stderr\": " + json_number(p.variance_stderr) +
+            ", \"trace_model\": " + json_number(p.trace_model) +
+            ", \"trace_sampled\": " + json_number(p.trace_sampled) +
+            ", \"ratio_model\": " + json_number(p.ratio_model()) + ", \"count\": " + std::to_string(p.count) +
+            "}";
     out.prop2 = p;
+  } else {
+    json += ",\n \"prop2\": null";
   }
   out.text = report.str();
+  out.json = json + "}\n";
   return out;
 }
 

@@ -66,6 +66,10 @@ struct trainer_progress {
 
 }  // namespace detail
 
+/// @brief Version of the TRNR record of a checkpoint's state file (3: archived fields), which
+/// `run::run_directory::checkpoint_progress` reads without a trainer.
+inline constexpr std::uint32_t trainer_state_version = 3;
+
 /// @brief One evaluation: the metrics CSV row.
 struct eval_record {
   std::int64_t env_frames = 0;       ///< environment steps taken while collecting
@@ -124,7 +128,7 @@ class trainer {
   using replay_type = sequence_replay<space_type, action_dim, history>;  ///< replay
   /// @brief The trained policy: the actor with its encoding.
   using policy_type = encoded_policy<typename agent_type::actor_type, encoding_type>;
-  static constexpr std::uint32_t state_version = 3;  ///< version of the TRNR record (3: archived fields)
+  static constexpr std::uint32_t state_version = trainer_state_version;  ///< version of the TRNR record
 
   /// @brief A trainer with spec Spec's hyperparameters, collecting on `train_env` and evaluating on
   /// `eval_env` (two copies of the target).
