@@ -48,9 +48,9 @@ inline CLI::App* add_status_command(CLI::App& app, status_options& o) {
   return c;
 }
 
-namespace status_detail {
+namespace status_print {
 namespace fs = std::filesystem;
-using lans::detail::json_string;
+using lans::json_string;
 
 // The files beside the run's own that other subcommands write (evaluate, diagnose).
 inline constexpr std::string_view result_files[] = {"robustness.csv", "diagnostics.txt", "diagnostics.json"};
@@ -124,7 +124,7 @@ inline std::string text(const lans::run::run_directory& dir, const lans::run::ru
   out.back() = '\n';
   return out;
 }
-}  // namespace status_detail
+}  // namespace status_print
 
 /// @brief Prints where `o.run_dir` stands and returns 0. With `--json`, a directory it cannot report
 /// on is one JSON object too (`error`, `exit_status`) before the error reaches `main`, so that a reader
@@ -133,15 +133,15 @@ inline int run_status(const status_options& o) {
   const lans::run::run_directory dir(o.run_dir);
   try {
     const auto r = dir.report();
-    std::printf("%s", (o.json ? status_detail::json(dir, r) : status_detail::text(dir, r)).c_str());
+    std::printf("%s", (o.json ? status_print::json(dir, r) : status_print::text(dir, r)).c_str());
     std::fflush(stdout);
     return 0;
   } catch (const std::exception& e) {
     if (o.json) {
       const auto f = lans::run::failure_of(e);
       std::printf("{\"format\": %s, \"version\": %d, \"run\": %s, \"error\": %s, \"exit_status\": %d}\n",
-                  status_detail::json_string(status_format).c_str(), status_version,
-                  status_detail::json_string(o.run_dir).c_str(), status_detail::json_string(e.what()).c_str(),
+                  status_print::json_string(status_format).c_str(), status_version,
+                  status_print::json_string(o.run_dir).c_str(), status_print::json_string(e.what()).c_str(),
                   lans::run::exit_code(f.status));
       std::fflush(stdout);
     }

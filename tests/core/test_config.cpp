@@ -161,5 +161,5 @@ TEST_CASE("config_table: the schema lists every field with its type, default, ra
         "\"max\": null, \"max_inclusive\": false, \"choices\": [\"light\", \"dark\"], \"help\": \"an "
         "enumeration\"}\n"
         "]");
-  CHECK(lans::detail::json_string("a\tb\\c") == "\"a\\u0009b\\\\c\"");
+  CHECK(lans::json_string("a\tb\\c") == "\"a\\u0009b\\\\c\"");
 }

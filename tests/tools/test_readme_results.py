@@ -608,9 +608,12 @@ class BudgetSection(unittest.TestCase):
                         "a committed readout must be read in the section")
         for at, folder, body in readouts:
             self.assertEqual(at, folder)
-            m = re.search(r"LANS seed 1 has trained (\d+) of its ([\d,]+) rollouts \(([\d.]+)M learning frames", body)
+            who = re.search(r"(LANS|GRU\+SAC) seed (\d) has trained", body)
+            self.assertIsNotNone(who, body[:200])
+            m = re.search(r"seed \d has trained (\d+) of its ([\d,]+) rollouts \(([\d.]+)M learning frames", body)
             self.assertIsNotNone(m, body[:200])
-            run = self.BUDGET / f"readout-{at}" / "runs" / "async-halfcheetah" / "lans" / "seed-1"
+            run = (self.BUDGET / f"readout-{at}" / "runs" / "async-halfcheetah" / BudgetCells.LABELS[who.group(1)]
+                   / f"seed-{who.group(2)}")
             rows = metrics(run)
             config = dict(l.split(" = ", 1) for l in (run / "config.txt").read_text().splitlines() if " = " in l)
             self.assertEqual(int(m.group(1)), int(rows[-1]["rollouts"]))

@@ -89,6 +89,27 @@ constexpr config_field<Config, V, FromSpec> field(std::string_view name, V Confi
   return {name, member, from_spec, doc, lo, lo_kind, hi, hi_kind};
 }
 
+/// @brief `s` as a JSON string literal: quoted, its quotes and backslashes escaped, control characters
+/// as JSON's u-escapes, UTF-8 passed through (what the schema, diagnostics.json and `lans-train status
+/// --json` write).
+[[nodiscard]] inline std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += ch;  // UTF-8 passes through
+    }
+  }
+  return out + "\"";
+}
+
 namespace detail {
 
 [[nodiscard]] inline std::string_view trim(std::string_view s) {
@@ -139,25 +160,6 @@ template <class V>
   } else {
     return std::string(to_string(v));
   }
-}
-
-// A JSON string literal of `s`.
-[[nodiscard]] inline std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;  // UTF-8 passes through
-    }
-  }
-  return out + "\"";
 }
 
 // The schema's name for a field type.
@@ -352,15 +354,15 @@ struct config_table {
         return k == bound_kind::none ? std::string("null") : detail::print_config_value(x);
       };
       s += s.size() > 1 ? ",\n " : "\n ";
-      s += "{\"key\": " + detail::json_string(fd.name);
-      s += ", \"type\": " + detail::json_string(detail::config_type_name<V>());
+      s += "{\"key\": " + json_string(fd.name);
+      s += ", \"type\": " + json_string(detail::config_type_name<V>());
       s += ", \"default\": " + detail::json_value(defaults.*fd.member);
       s += ", \"min\": " + bound(fd.lo, fd.lo_kind);
       s += ", \"min_inclusive\": " + std::string(fd.lo_kind == bound_kind::closed ? "true" : "false");
       s += ", \"max\": " + bound(fd.hi, fd.hi_kind);
       s += ", \"max_inclusive\": " + std::string(fd.hi_kind == bound_kind::closed ? "true" : "false");
       s += ", \"choices\": " + (choices.empty() ? std::string("null") : detail::json_list(choices));
-      s += ", \"help\": " + detail::json_string(fd.doc) + "}";
+      s += ", \"help\": " + json_string(fd.doc) + "}";
     });
     return s + "\n]";
   }

@@ -92,10 +92,10 @@ struct basic_run_config {
     std::string methods = "[\n";
     for (std::size_t k = 0; k < noise_methods.size(); ++k) {
       const noise_method& m = noise_methods[k];
-      methods += std::string(k ? ",\n" : "") + " {\"name\": " + lans::detail::json_string(m.name) +
-                 ", \"label\": " + lans::detail::json_string(m.label) +
-                 ", \"parameter\": " + lans::detail::json_string(m.parameter) +
-                 ", \"symbol\": " + lans::detail::json_string(m.symbol) + "}";
+      methods += std::string(k ? ",\n" : "") + " {\"name\": " + lans::json_string(m.name) +
+                 ", \"label\": " + lans::json_string(m.label) +
+                 ", \"parameter\": " + lans::json_string(m.parameter) +
+                 ", \"symbol\": " + lans::json_string(m.symbol) + "}";
     }
     methods += "\n]";
     return "{\"run\": " + config_table<Settings>::schema() +

@@ -56,7 +56,7 @@ inline constexpr const char* metrics_header = detail::metrics_header_chars.data(
 [[nodiscard]] inline std::string metrics_columns_json() {
   std::string out = "[";
   for (std::size_t k = 0; k < metrics_columns.size(); ++k)
-    out += (k ? ", " : "") + lans::detail::json_string(metrics_columns[k]);
+    out += (k ? ", " : "") + lans::json_string(metrics_columns[k]);
   return out + "]";
 }
 

@@ -267,7 +267,7 @@ template <class Policy, class Amdp>
   report << "diagnostics of " << name << ", " << rec.samples.size()
          << " observations of the deterministic policy\n";
   using detail::json_number;
-  std::string json = "{\"format\": " + lans::detail::json_string(diagnostics_format) +
+  std::string json = "{\"format\": " + lans::json_string(diagnostics_format) +
                      ", \"version\": " + std::to_string(diagnostics_version) +
                      ", \"observations\": " + std::to_string(rec.samples.size()) +
                      ", \"seed\": " + std::to_string(d.seed);
@@ -280,7 +280,7 @@ template <class Policy, class Amdp>
     report << "curvature (Sec. 5.3): mean ||Hessian of tanh(mu) w.r.t. the " << d.coords
            << "||_F = " << c.mean << " (std " << c.stddev << ", stderr " << c.stderr_mean << ", h = " << h
            << ")\n";
-    json += ",\n \"curvature\": {\"coords\": " + lans::detail::json_string(d.coords) +
+    json += ",\n \"curvature\": {\"coords\": " + lans::json_string(d.coords) +
             ", \"mean\": " + json_number(c.mean) + ", \"std\": " + json_number(c.stddev) +
             ", \"stderr\": " + json_number(c.stderr_mean) + ", \"h\": " + json_number(h) +
             ", \"count\": " + std::to_string(c.count) + "}";
