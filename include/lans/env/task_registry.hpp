@@ -4,11 +4,13 @@
 /// A program lists its tasks once, as types, and turns a name from the command line or a run's
 /// config.txt into the task's type with `visit`, so that everything below is compiled for that task:
 ///
-///   struct cheetah : lans::task_entry<half_cheetah> {
-///     static constexpr std::string_view name = "async-halfcheetah";
-///   };
-///   using tasks = lans::task_registry<point_mass_task, cheetah>;
-///   tasks::visit(env, [](auto entry) { using E = typename decltype(entry)::type; train(E::make()); });
+/// @code
+/// struct cheetah : lans::task_entry<half_cheetah> {
+///   static constexpr std::string_view name = "async-halfcheetah";
+/// };
+/// using tasks = lans::task_registry<point_mass_task, cheetah>;
+/// tasks::visit(env, [](auto entry) { using E = typename decltype(entry)::type; train(E::make()); });
+/// @endcode
 #pragma once
 
 #include <array>
