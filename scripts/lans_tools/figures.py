@@ -110,8 +110,11 @@ def learning_curves(task: str, groups: dict, path, paper_values: dict | None = N
             marker = "D" if v == shown else ("^" if v > hi else "v")
             y = shown if v == shown else (hi - 0.03 * (hi - lo) if v > hi else lo + 0.03 * (hi - lo))
             ax.plot([edge], [y], marker=marker, ms=8, color=color, mec="black", mew=0.8, clip_on=False, zorder=6)
-            ax.annotate(f"paper {v:,.0f}" if abs(v) >= 100 else f"paper {v:,.1f}", (edge, y), xytext=(-7, 0),
-                        textcoords="offset points", ha="right", va="center", fontsize=8, color="black")
+            # Below the marker on a white ground: a curve that ends near the paper's value runs through
+            # the space left of it.
+            ax.annotate(f"paper {v:,.0f}" if abs(v) >= 100 else f"paper {v:,.1f}", (edge, y), xytext=(0, -9),
+                        textcoords="offset points", ha="center", va="top", fontsize=8, color="black", zorder=7,
+                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
         done = sum(r.state == DONE for r in runs)
         parts = ([f"{done} seed{'s' if done != 1 else ''}"] if done else []) + (
             [f"{len(runs) - done} in progress"] if len(runs) > done else [])

@@ -693,6 +693,31 @@ class BudgetCells(unittest.TestCase):
             self.assertTrue(close(float(c.group(1)), curv["mean"], 2), (c.group(1), curv))
 
 
+    def test_method_summary(self):
+        # "**LANS at the paper's budget, 2 of 3 seeds**: the last-5 means of its 2 finished seeds average …
+        # (…), … of the paper's 4.9K, and each is at least … of it. … the 95% t-interval of their mean, with
+        # one degree of freedom, is ±…K."
+        paper = {"LANS": 4900, "GRU+SAC": 3000}
+        for method, k, n, avg, each, share, least, dof, half in re.findall(
+                r"\*\*(LANS|GRU\+SAC) at the paper's budget, (\d) of 3 seeds\*\*: the last-5 means of its (\d) "
+                r"finished seeds average ([\d,.]+) \(([^)]*)\), ([\d.]+) of the paper's [\d.]+K, and each is at least "
+                r"([\d.]+) of it\. .*?t-interval of their mean, with (\w+) degrees? of freedom, is ±([\d.]+)K", self.text):
+            runs = sorted((self.RUNS / self.LABELS[method]).glob("seed-*"))
+            last5 = [statistics.fmean([float(r["eval_return_mean"]) for r in metrics(p)[1:]][-5:]) for p in runs
+                     if (p / "diagnostics.txt").exists()]
+            self.assertEqual(int(k), len(last5))
+            self.assertEqual(int(n), len(last5))
+            self.assertTrue(close(number(avg), statistics.fmean(last5), 1))
+            self.assertEqual(sorted(number(x) for x in each.replace(" and ", ", ").split(", ")),
+                             sorted(round(x, 1) for x in last5))
+            self.assertTrue(close(float(share), statistics.fmean(last5) / paper[method], 2))
+            self.assertTrue(close(float(least), min(last5) / paper[method], 2))
+            self.assertLessEqual(float(least), min(last5) / paper[method])
+            self.assertEqual({"one": 1, "two": 2}[dof], len(last5) - 1)
+            t975 = {1: 12.7062, 2: 4.3027}[len(last5) - 1]
+            self.assertTrue(close(float(half), t975 * statistics.stdev(last5) / math.sqrt(len(last5)) / 1000, 1))
+
+
 class QuickStartSection(unittest.TestCase):
     def test_table_has_the_columns_main_sh_prints(self):
         # The quick start shows the output of scripts/main.sh, which prints the report's table1.md: its
