@@ -58,8 +58,13 @@ int train(const lans_train::options& o, Task task) {
   if (out.status != run::run_status::finished) {
     std::fprintf(stderr, "\nlans-train: %s\n", out.message.c_str());
   } else {
+    // Written on every finished call, so a run finished by an older lans-train (or killed between its
+    // last checkpoint and this file) gets it from the same command.
+    run::write_run_policy<typename lans::sac::agent<Spec>::actor_type>(dir, amdp.action_low(),
+                                                                       amdp.action_high());
     lans_train::print_summary(dir.metrics_path());
-    std::printf("run directory: %s (config.txt, metrics.csv, checkpoint/)\n", dir.path().string().c_str());
+    std::printf("run directory: %s (config.txt, metrics.csv, checkpoint/, %s)\n", dir.path().string().c_str(),
+                lans::run_policy_file_name);
   }
   return run::exit_code(run::exit_status_of(out.status));
 }

@@ -107,9 +107,9 @@ int export_policy(const options& o, const export_options& ex, Task task) {
   const auto rc = resolve<Spec>(o);
   const auto amdp = make_amdp(std::move(task), rc.run.renewal);
   const run::run_directory dir(o.out);
-  auto p = policy_of<Spec>(dir, "");
+  const auto p = run::export_run_policy<typename lans::sac::agent<Spec>::actor_type>(dir, amdp.action_low(),
+                                                                                     amdp.action_high());
   (void)lans::policy_for(p, amdp);  // refused here, not on the robot, if it does not read the run's task
-  p.set_action_box(amdp.action_low(), amdp.action_high());
   if (fs::path(ex.out).has_parent_path()) fs::create_directories(fs::path(ex.out).parent_path());
   const std::uint64_t bytes = lans::save_policy(ex.out, p);
   const auto& l = p.layout();

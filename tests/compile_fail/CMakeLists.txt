@@ -20,3 +20,5 @@ lans_add_compile_test(cf_trainer_spec_ko trainer_spec_ko.cpp KO REGEX "does not 
 lans_add_compile_test(cf_task_registry_names_ok task_registry_names_ok.cpp OK)
 lans_add_compile_test(cf_task_registry_names_ko task_registry_names_ko.cpp KO
   REGEX "every task needs a name of its own")
+lans_add_compile_test(cf_channel_of_name_ok channel_of_name_ok.cpp OK)
+lans_add_compile_test(cf_channel_of_name_ko channel_of_name_ko.cpp KO REGEX "unknown_channel")

@@ -205,7 +205,7 @@ TEST_CASE(
   saved.set_action_box(amdp.action_low(), amdp.action_high());
   lans::save_policy(run / "policy.lans", saved);
   auto from_file = pm_ctrl::load(run / "policy.lans", amdp);
-  auto from_ckpt = pm_ctrl::load(run, amdp);
+  auto from_ckpt = pm_ctrl::load(run / "checkpoint", amdp);
   amdp.reset(g);
   for (int k = 0; k < 25; ++k) {
     const auto u = from_file.act(amdp.observation());
@@ -219,6 +219,35 @@ TEST_CASE(
   CHECK_THROWS_WITH_AS((pm_ctrl::load(run / "wider.lans", amdp)),
                        doctest::Contains("action 0 is in [-1, 2] for the policy, in [-1, 1] for the AMDP"),
                        std::invalid_argument);
+  // Without an AMDP object: a policy file acts in its own box, a checkpoint in the box given; the run
+  // directory holding policy.lans (as a finished lans-train run does) reads that file.
+  CHECK(pm_ctrl::load(run).actor().params() == tr.learner().actor().params());
+  auto no_amdp = pm_ctrl::load(run / "policy.lans");
+  auto boxed = pm_ctrl::load(run / "checkpoint", amdp.action_low(), amdp.action_high());
+  auto wide = pm_ctrl::load(run / "wider.lans");
+  amdp.reset(g);
+  from_ckpt.reset();
+  for (int k = 0; k < 25; ++k) {
+    const auto u = from_ckpt.act(amdp.observation());
+    CHECK(u == no_amdp.act(amdp.observation()));
+    CHECK(u == boxed.act(amdp.observation()));
+    // The same policy mapped to [-1, 2]: the affine map of its own box.
+    const auto w = wide.act(amdp.observation());
+    CHECK(w[0] == doctest::Approx(-1.0 + (u[0] + 1.0) * 1.5));
+    if (amdp.step(u).truncated) break;
+  }
+  CHECK_THROWS_WITH_AS(
+      (void)pm_ctrl::load(run / "checkpoint"),
+      doctest::Contains("checkpoint/state.bin is a training checkpoint, which holds no action "
+                        "box; pass the box (load(path, low, high))"),
+      std::invalid_argument);
+  CHECK_THROWS_WITH_AS(
+      (void)pm_ctrl::load(run / "wider.lans", amdp.action_low(), amdp.action_high()),
+      doctest::Contains("action 0 is in [-1, 2] for the policy, in [-1, 1] for the given box"),
+      std::invalid_argument);
+  pm_amdp::action_type flipped = amdp.action_low();
+  CHECK_THROWS_WITH_AS((void)pm_ctrl::load(run / "checkpoint", amdp.action_high(), flipped),
+                       doctest::Contains("set_action_box"), std::invalid_argument);
 }
 
 TEST_CASE("controller: tick and act allocate nothing after construction") {

@@ -58,3 +58,32 @@ TEST_CASE("joined_names lists the channels for error messages") {
   CHECK(lans::joined_names(std::vector<std::string>{"only"}) == "only");
   CHECK(lans::joined_names(std::vector<std::string>{}).empty());
 }
+
+// The name of a channel is resolved at compile time where it is a constant.
+static_assert(lans::channel_of<named_point_mass<double>>("goal") == 1);
+static_assert(lans::channel_of<named_point_mass<double>>("0") == 0, "an index works as well as a name");
+static_assert(lans::channel_of<lans::point_mass<float>>("1") == 1, "an unnamed task's channels by index");
+
+TEST_CASE_TEMPLATE("channel_of: a task's channel by name or index, unknown names refused naming them", T,
+                   float, double) {
+  std::string body = "body";  // not a constant: the run-time path
+  CHECK(lans::channel_of<named_point_mass<T>>(body) == 0);
+  CHECK(lans::channel_of<named_point_mass<T>>(std::string("goal")) == 1);
+  CHECK(lans::channel_of<lans::point_mass<T>>(std::string("0")) == 0);
+  CHECK_THROWS_WITH_AS(
+      (void)lans::channel_of<named_point_mass<T>>(std::string("Body")),
+      "lans::channel_of: no channel \"Body\"; the channels are body, goal (or an index below 2)",
+      std::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)lans::channel_of<lans::point_mass<T>>(std::string("2")),
+                       "lans::channel_of: no channel \"2\"; the channels are 0, 1 (or an index below 2)",
+                       std::invalid_argument);
+  for (const char* bad : {"", "-1", "1x", "9999999999"})
+    CHECK_THROWS_AS((void)lans::channel_of<named_point_mass<T>>(std::string(bad)), std::invalid_argument);
+}
+
+TEST_CASE("channel_of: an AMDP's channels are its environment's") {
+  struct amdp_like {
+    using env_type = named_point_mass<double>;
+  };
+  CHECK(lans::channel_of<amdp_like>(std::string("goal")) == 1);
+}

@@ -123,6 +123,11 @@ TEST_CASE_TEMPLATE("policy file: a checkpoint's policy is the head of its AGNT r
     CHECK(q.source().empty());
   }
   CHECK(lans::policy_file_of(run) == run / "checkpoint" / "state.bin");
+  // A finished run's policy file, beside its checkpoint, is what the run directory reads.
+  put(run / lans::run_policy_file_name, "");
+  CHECK(lans::policy_file_of(run) == run / "policy.lans");
+  CHECK(lans::policy_file_of(run / "checkpoint") == run / "checkpoint" / "state.bin");
+  fs::remove(run / lans::run_policy_file_name);
   const lans::policy_info info = lans::read_policy_info(run);
   CHECK(info.from_checkpoint);
   CHECK(info.layout == layout());

@@ -4,7 +4,7 @@
 # lans-train evaluate takes in that episode; the read flags are the log's read steps computed here
 # independently (Python, integer nanoseconds); channel mappings, merged channels and epoch timestamps
 # give the same actions; the run's policy exported as a file of its own (export-policy) acts and
-# evaluates as its checkpoint does; outputs are never overwritten without --force; every bad input exits 2 naming
+# evaluates as its checkpoint does, and is the policy.lans the finished run left; outputs are never overwritten without --force; every bad input exits 2 naming
 # the value, with nothing written.
 set -uo pipefail
 bin=$1
@@ -55,6 +55,9 @@ if out=$("$bin" export-policy --run "$work/run" --out "$work/pm.policy" 2>&1); t
 else
   bad "export-policy: $out"
 fi
+# A finished run leaves the same file in its directory, which controller::load(run) reads with no AMDP.
+cmp -s "$work/run/policy.lans" "$work/pm.policy" && ok "the finished run's policy.lans is export-policy's file" ||
+  bad "run/policy.lans differs from export-policy's file (or is missing): $(ls "$work/run")"
 if "$bin" replay-log --run "$work/run" --policy "$work/pm.policy" --log "$work/sim.csv" --period 0.02 --steps 100 \
   --out "$work/from-file" > "$work/from-file.out" 2>&1; then
   cmp -s "$rd/evaluate_actions.csv" "$work/from-file/actions.csv" &&

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "lans/core/file_system.hpp"
+#include "lans/policy/policy_file.hpp"
+#include "lans/run/saved_run.hpp"
 #include "run_fixture.hpp"
 
 namespace {
@@ -105,9 +107,21 @@ TEST_CASE("a finished run extends to more rollouts exactly as if they had been a
   const run_directory d(scratch("lans_train_run", "extended"));
   recorder a, b;
   REQUIRE(run_in(d, tiny_run(4), a).status == run_status::finished);
+  // The finished run's policy file, which a robot loads from the run directory, ...
+  using actor_t = lans::sac::agent<quick>::actor_type;
+  const amdp_t shape = target();
+  CHECK(lans::run::write_run_policy<actor_t>(d, shape.action_low(), shape.action_high()) > 0);
+  CHECK(lans::policy_file_of(d.path()) == d.policy_path());
+  const auto saved = lans::load_policy<actor_t>(d.path());
+  CHECK(saved.has_action_box());
+  CHECK(saved.actor().params() == lans::run::load_run_policy<actor_t>(d).actor().params());
+  CHECK(saved.source() == lans::read_file(d.config_path()));
   CHECK(d.plan(tiny_run(6).text(), 6).kind == lans::run::start_kind::extend);
   REQUIRE(run_in(d, tiny_run(6), b).status == run_status::finished);
   CHECK(metrics_without_time(d) == metrics_without_time(ref));
+  // ... is gone once the run trains past it: the policy is the checkpoint's again.
+  CHECK_FALSE(std::filesystem::exists(d.policy_path()));
+  CHECK(lans::policy_file_of(d.path()) == d.checkpoint_path() / "state.bin");
 }
 
 TEST_CASE("a diverging run saves nothing after the divergence and says so") {

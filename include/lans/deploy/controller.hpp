@@ -7,8 +7,10 @@
 #include <concepts>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -83,6 +85,34 @@ class controller {
     return controller(load_policy<Actor>(path), amdp);
   }
 
+  /// @brief The policy at `path` acting in the box saved with it, with no AMDP object: a policy file
+  /// (`lans-train export-policy`) or a finished `lans-train` run directory (its `policy.lans`). The input
+  /// shape is checked against `A`'s type. Throws `std::invalid_argument` for a policy that does not know
+  /// its box (a training checkpoint, or a run that has not finished: pass the box to
+  /// `load(path, low, high)`) or reads another shape of input, and as `load(path, amdp)` does otherwise.
+  [[nodiscard]] static controller load(const std::filesystem::path& path) requires SavableActor<Actor> {
+    const auto p = load_policy<Actor>(path);
+    if (!p.has_action_box())
+      throw std::invalid_argument(
+          "lans::deploy::controller::load: " + policy_file_of(path).string() +
+          " is a training checkpoint, which holds no action box; pass the box (load(path, low, high)), or "
+          "load a policy file (lans-train export-policy --run DIR --out FILE) or a finished run's directory");
+    return controller(p.actor(), encoding_type::from_layout(p.layout(), "lans::deploy::controller::load"),
+                      box(p.action_low(), "low"), box(p.action_high(), "high"));
+  }
+
+  /// @brief The policy at `path` (as `load(path)` reads it) acting in [low, high], with no AMDP object.
+  /// Throws `std::invalid_argument` naming the first bad bound (not finite, low ≥ high) or, for a policy
+  /// that knows its box, the first action whose bounds differ from it.
+  [[nodiscard]] static controller load(const std::filesystem::path& path, const action_type& low,
+                                       const action_type& high) requires SavableActor<Actor> {
+    auto p = load_policy<Actor>(path);
+    p.require_action_box(low, high, "lans::deploy::controller::load", "the given box");
+    p.set_action_box(low, high);  // checks the bounds themselves
+    return controller(p.actor(), encoding_type::from_layout(p.layout(), "lans::deploy::controller::load"),
+                      low, high);
+  }
+
   /// @brief Zeroes the GRU state (start of an episode).
   void reset() { state_.reset(); }
 
@@ -127,6 +157,19 @@ class controller {
   static action_type checked_low(const saved_policy<Saved>& p, const A& amdp) {
     p.require_action_box(amdp.action_low(), amdp.action_high(), "lans::deploy::controller");
     return amdp.action_low();
+  }
+
+  // A saved box as A's action type (its size is the layout's |A|, checked when the policy was read).
+  static action_type box(const std::vector<double>& v, const char* which) {
+    if (static_cast<int>(v.size()) != A::action_dim)
+      throw std::invalid_argument("lans::deploy::controller::load: the policy's action " +
+                                  std::string(which) + " bounds have " + std::to_string(v.size()) +
+                                  " entries, the AMDP acts in " + std::to_string(A::action_dim) +
+                                  " dimensions");
+    action_type u;
+    for (int j = 0; j < A::action_dim; ++j)
+      u[j] = static_cast<typename A::scalar_type>(v[static_cast<std::size_t>(j)]);
+    return u;
   }
 
   Actor actor_;

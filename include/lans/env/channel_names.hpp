@@ -7,6 +7,7 @@
 #include <concepts>
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -62,6 +63,57 @@ channel_names_of() {
   std::string s;
   for (const auto& n : names) s.append(s.empty() ? "" : ", ").append(n);
   return s;
+}
+
+namespace detail {
+
+// The environment whose channel names `T` carries: `T::env_type` for an AMDP that wraps one, else `T`.
+template <class T>
+struct named_env {
+  using type = T;
+};
+template <class T>
+requires requires { typename T::env_type; }
+struct named_env<T> {
+  using type = typename T::env_type;
+};
+
+// Not constexpr: a constant evaluation of channel_of that gets here does not compile.
+template <Environment E>
+[[noreturn]] void unknown_channel(std::string_view name) {
+  const auto names = channel_names_of<E>();
+  throw std::invalid_argument("lans::channel_of: no channel \"" + std::string(name) +
+                              "\"; the channels are " + joined_names(names) + " (or an index below " +
+                              std::to_string(names.size()) + ")");
+}
+
+}  // namespace detail
+
+/// @brief The index of the channel called `name` of environment `T` (or of the AMDP `T`'s
+/// `T::env_type`): one of its `channel_names`, else a decimal index below its channel count, as
+/// `channel_index` finds it. Usable in constant expressions, where an unknown name does not compile;
+/// at run time it throws `std::invalid_argument` naming `name` and listing the channels. E.g.
+/// `obs.push(lans::channel_of<amdp>("bthigh"), t_ns, values)`.
+template <class T, class E = typename detail::named_env<T>::type>
+requires Environment<E>
+[[nodiscard]] constexpr int channel_of(std::string_view name) {
+  constexpr int n = E::space_type::n_channels;
+  if constexpr (NamedChannels<E>) {
+    for (int i = 0; i < n; ++i)
+      if (std::string_view(E::channel_names[static_cast<std::size_t>(i)]) == name) return i;
+  }
+  // std::from_chars is not constexpr in C++20: the digits by hand, at most 9 so that nothing overflows.
+  bool index = !name.empty() && name.size() <= 9;
+  int v = 0;
+  for (const char c : name) {
+    if (c < '0' || c > '9') {
+      index = false;
+      break;
+    }
+    v = v * 10 + (c - '0');
+  }
+  if (index && v < n) return v;
+  detail::unknown_channel<E>(name);
 }
 
 }  // namespace lans

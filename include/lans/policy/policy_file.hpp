@@ -66,20 +66,27 @@ struct checkpoint_policy_reader {
 
 }  // namespace detail
 
-/// @brief The file a policy is read from for `path`: `path` itself when it is a file, else the state
-/// file of the checkpoint directory (`path/state.bin`) or of the run directory
-/// (`path/checkpoint/state.bin`) it names. Throws `std::invalid_argument` naming `path` when it does
-/// not exist or is a directory that holds neither.
+/// @brief The policy file a finished `lans-train` run leaves in its run directory: the checkpoint's
+/// policy with the task's action box and the run's configuration, as `lans-train export-policy` writes it.
+inline constexpr const char* run_policy_file_name = "policy.lans";
+
+/// @brief The file a policy is read from for `path`: `path` itself when it is a file, else, for a run
+/// directory, its policy file (`path/policy.lans`, once the run has finished) or its checkpoint's state
+/// file (`path/checkpoint/state.bin`), else the state file of the checkpoint directory
+/// (`path/state.bin`) it names. Throws `std::invalid_argument` naming `path` when it does not exist or
+/// is a directory that holds none of these.
 [[nodiscard]] inline std::filesystem::path policy_file_of(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw std::invalid_argument("policy \"" + path.string() + "\" does not exist");
   if (!fs::is_directory(path)) return path;
+  // A finished run's policy file holds the same actor as its checkpoint, and the box besides.
+  if (fs::is_regular_file(path / run_policy_file_name)) return path / run_policy_file_name;
   if (fs::exists(checkpoint_state_path(path / "checkpoint")))
     return checkpoint_state_path(path / "checkpoint");
   if (fs::exists(checkpoint_state_path(path))) return checkpoint_state_path(path);
   throw std::invalid_argument(
       "policy \"" + path.string() +
-      "\" is a directory holding no policy: neither checkpoint/state.bin (a lans-train "
+      "\" is a directory holding no policy: neither policy.lans nor checkpoint/state.bin (a lans-train "
       "run directory) nor state.bin (a checkpoint directory)");
 }
 

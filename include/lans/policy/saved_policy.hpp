@@ -124,20 +124,21 @@ class saved_policy {
   void set_source(std::string text) { source_ = std::move(text); }
 
   /// @brief Throws `std::invalid_argument` (prefixed by `who`) naming the first action whose bounds
-  /// differ between this policy's box and [low, high] (an AMDP's), when this policy knows its box: a
-  /// policy acts only in the box it was trained in.
+  /// differ between this policy's box and [low, high] (`other`'s, by default an AMDP's), when this policy
+  /// knows its box: a policy acts only in the box it was trained in.
   template <class Vec>
-  void require_action_box(const Vec& low, const Vec& high, std::string_view who) const {
+  void require_action_box(const Vec& low, const Vec& high, std::string_view who,
+                          std::string_view other = "the AMDP") const {
     if (!has_action_box()) return;
     if (static_cast<std::size_t>(low.size()) != low_.size())
       throw std::invalid_argument(std::string(who) + ": the policy acts in " + std::to_string(low_.size()) +
-                                  " dimensions, the AMDP in " + std::to_string(low.size()));
+                                  " dimensions, " + std::string(other) + " in " + std::to_string(low.size()));
     for (std::size_t j = 0; j < low_.size(); ++j) {
       const double lo = static_cast<double>(low[j]), hi = static_cast<double>(high[j]);
       if (lo != low_[j] || hi != high_[j])
         throw std::invalid_argument(std::string(who) + ": action " + std::to_string(j) + " is in [" +
                                     number(low_[j]) + ", " + number(high_[j]) + "] for the policy, in [" +
-                                    number(lo) + ", " + number(hi) + "] for the AMDP");
+                                    number(lo) + ", " + number(hi) + "] for " + std::string(other));
     }
   }
 

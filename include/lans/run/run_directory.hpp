@@ -19,6 +19,7 @@
 #include "lans/core/config.hpp"
 #include "lans/core/file_system.hpp"
 #include "lans/core/record_io.hpp"
+#include "lans/policy/policy_file.hpp"
 #include "lans/sac/checkpoint.hpp"
 #include "lans/sac/trainer.hpp"
 
@@ -162,6 +163,8 @@ class run_directory {
   [[nodiscard]] std::filesystem::path metrics_path() const { return root_ / "metrics.csv"; }
   /// @brief The checkpoint directory (sac/checkpoint.hpp).
   [[nodiscard]] std::filesystem::path checkpoint_path() const { return root_ / "checkpoint"; }
+  /// @brief The policy file a finished run leaves (`lans::run_policy_file_name`; `write_run_policy`).
+  [[nodiscard]] std::filesystem::path policy_path() const { return root_ / run_policy_file_name; }
   /// @brief True when a complete checkpoint is there.
   [[nodiscard]] bool has_checkpoint() const { return sac::checkpoint_exists(checkpoint_path()); }
 

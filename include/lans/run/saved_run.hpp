@@ -141,6 +141,25 @@ template <SavableActor Actor = nn::actor<float>>
   return p;
 }
 
+/// @brief The run's policy as a file of its own: its checkpoint's (`load_run_policy`) acting in
+/// [low, high], its task's action box (any vector type with `size()` and `operator[]`). Throws as
+/// `load_run_policy` does, and `std::invalid_argument` naming a bad bound.
+template <SavableActor Actor = nn::actor<float>, class Vec>
+[[nodiscard]] saved_policy<Actor> export_run_policy(const run_directory& dir, const Vec& low,
+                                                    const Vec& high) {
+  saved_policy<Actor> p = load_run_policy<Actor>(dir);
+  p.set_action_box(low, high);
+  return p;
+}
+
+/// @brief Writes the finished run's policy file (`dir.policy_path()`, atomically; `export_run_policy`),
+/// from which a robot's program loads the policy with its box and no simulator (deploy/controller.hpp);
+/// returns the bytes written. Throws as `export_run_policy` and `save_policy` do.
+template <SavableActor Actor = nn::actor<float>, class Vec>
+std::uint64_t write_run_policy(const run_directory& dir, const Vec& low, const Vec& high) {
+  return save_policy(dir.policy_path(), export_run_policy<Actor>(dir, low, high));
+}
+
 /// @brief One row of a robustness table: a deterministic evaluation on one AMDP.
 struct robustness_row {
   std::string kind;  ///< "omega" (A[ω] of the target) or "sync" (every channel read every step)

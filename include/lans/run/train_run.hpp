@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <utility>
 
 #include "lans/core/file_system.hpp"
@@ -74,6 +76,15 @@ run_outcome train_in_directory(const run_directory& dir, const run_plan& plan, c
     throw std::invalid_argument("--checkpoint-every = " + std::to_string(o.checkpoint_every) +
                                 " must be at least 1");
   dir.open(plan, resolved, tr);
+  if (!tr.done() && std::filesystem::exists(dir.policy_path())) {
+    // The policy file is the finished run's; an extended run trains past it, and until it finishes
+    // again its policy is the checkpoint's.
+    std::error_code ec;
+    posix_file_system::remove(dir.policy_path(), ec);
+    if (ec)
+      throw storage_error(storage_op::remove, dir.policy_path(), ec,
+                          "the policy file of the rollouts this run is extended beyond");
+  }
   if constexpr (requires { ev.opened(plan, tr.rollouts(), tr.grad_steps()); })
     ev.opened(plan, tr.rollouts(), tr.grad_steps());
   stop_rule stop(o.time_limit_s, o.start);
