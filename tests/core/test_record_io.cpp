@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include "lans/core/archive.hpp"
+
 namespace fs = std::filesystem;
 
 TEST_CASE("records: written, read back, skipped; corruption and truncation are named") {
@@ -116,4 +118,15 @@ TEST_CASE("skip_record: returns the stored checksum, refuses a size that would w
   std::stringstream t("whatever");
   CHECK_THROWS_WITH_AS(lans::skip_record(t, huge, "test"), doctest::Contains("corrupt header"),
                        lans::record_error);
+}
+
+TEST_CASE("end_record: the END record is a record of no payload, read back by the archive") {
+  std::stringstream a, b;
+  lans::write_record(a, lans::make_tag("END "), 0, "");
+  lans::write_archive_record(b, lans::make_tag("END "), 0, lans::end_record{});
+  CHECK(a.str() == b.str());
+  CHECK(b.str().size() == lans::record_bytes(0));
+  lans::end_record end;
+  lans::read_archive_record(b, lans::make_tag("END "), 0, "test", end);
+  CHECK(b.peek() == std::istream::traits_type::eof());
 }

@@ -135,6 +135,14 @@ inline void write_record(std::ostream& os, const record_tag& tag, std::uint32_t 
   w.finish();
 }
 
+/// @brief The payload of the END record that closes a lans file: no fields, so that its archive is
+/// empty (core/archive.hpp).
+struct end_record {
+  /// @brief Its fields: none.
+  template <class Ar>
+  void serialize(Ar&) {}
+};
+
 /// @brief The header of a record, read by `read_record_header`.
 struct record_header {
   record_tag tag{};           ///< the record's tag

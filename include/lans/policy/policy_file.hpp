@@ -37,12 +37,6 @@ inline constexpr record_tag policy_record_tag = make_tag("PLCY");
 
 namespace detail {
 
-// The END record closing a policy file: no fields.
-struct policy_file_end {
-  template <Archive Ar>
-  void serialize(Ar&) {}
-};
-
 // The AGNT head of a checkpoint read into a policy: the layout checked and the actor (with a scratch
 // Adam state, read and dropped) sized from it before the actor's fields are read.
 template <SavableActor Actor>
@@ -92,7 +86,7 @@ std::uint64_t save_policy(const std::filesystem::path& file, const saved_policy<
     record_stream out(os);
     out.file_header(policy_file_magic, policy_file_version);
     out(policy_record_tag, policy_record_version, p);
-    out(make_tag("END "), 0, detail::policy_file_end{});
+    out(make_tag("END "), 0, end_record{});
   });
 }
 
@@ -127,7 +121,7 @@ auto read_policy_record(const std::filesystem::path& path, OnPolicyFile&& policy
     if (magic == policy_file_magic) {
       check_file_header(is, policy_file_magic, policy_file_version, "policy file");
       const std::string payload = read_record(is, policy_record_tag, policy_record_version, "");
-      policy_file_end end;
+      end_record end;
       read_archive_record(is, make_tag("END "), 0, "", end);
       if (is.peek() != std::istream::traits_type::eof())
         throw record_error("bytes follow the END record (not a policy file as lans writes one)");

@@ -109,12 +109,6 @@ namespace detail {
 inline constexpr file_magic checkpoint_magic = checkpoint_state_magic;
 inline constexpr file_magic segment_magic = {'L', 'A', 'N', 'S', 'S', 'E', 'G', 'M'};
 
-// The END record closing each file: no fields.
-struct end_record {
-  template <Archive Ar>
-  void serialize(Ar&) {}
-};
-
 // A file of the checkpoint that is not there is damage to the checkpoint (record_error), not a failure
 // of the device: refused before any open that would report it as one.
 inline void require_file(const std::filesystem::path& path) {
