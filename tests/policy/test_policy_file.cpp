@@ -65,14 +65,15 @@ struct agent_like {
   }
 };
 
-// A checkpoint state file holding `actor` (TRNR, AGNT, then a SEGS stand-in and END, as sac writes).
+// A checkpoint state file holding `actor` reading `l` (TRNR, AGNT, then a SEGS stand-in and END, as sac
+// writes).
 template <class Actor>
-std::string state_file(const Actor& actor) {
+std::string state_file(const Actor& actor, const lans::input_layout& l = layout()) {
   std::ostringstream os;
   lans::record_stream out(os);
   out.file_header(lans::checkpoint_state_magic, lans::checkpoint_state_version);
   out(lans::make_tag("TRNR"), 1, counters{});
-  agent_like<Actor> a{layout(), actor, lans::nn::adam<typename Actor::scalar>(actor)};
+  agent_like<Actor> a{l, actor, lans::nn::adam<typename Actor::scalar>(actor)};
   out(lans::agent_record_tag, lans::agent_record_version, a);
   out(lans::make_tag("SEGS"), 2, counters{});
   out(lans::make_tag("END "), 0, counters{});
@@ -186,4 +187,11 @@ TEST_CASE("policy file: a damaged, foreign or other-version file is refused nami
   put(d / "no_trnr.bin", no_trnr);
   CHECK_THROWS_WITH_AS((void)lans::load_policy<actor_t>(d / "no_trnr.bin"),
                        doctest::Contains("expected record TRNR, found XRNR"), lans::record_error);
+  // A checkpoint whose layout no policy reads is refused as a policy file's is, before the actor is sized.
+  lans::input_layout bad_scale = layout();
+  bad_scale.delta_scale = -2;
+  put(d / "bad_scale.bin", state_file(actor_t(layout().dim(), 1), bad_scale));
+  CHECK_THROWS_WITH_AS((void)lans::load_policy<actor_t>(d / "bad_scale.bin"),
+                       doctest::Contains("AGNT: layout: delta_scale = -2 (must be positive"),
+                       lans::record_error);
 }

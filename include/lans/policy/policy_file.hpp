@@ -49,8 +49,7 @@ struct checkpoint_policy_reader {
     nn::adam<typename Actor::scalar> opt(actor);
     agent_record_head(ar, layout, actor, opt, [&] {
       if constexpr (Ar::is_reading) {
-        if (const std::string why = layout_problem(layout); !why.empty()) ar.fail("layout: " + why);
-        actor = Actor(static_cast<nn::index>(layout.dim()), static_cast<nn::index>(layout.action_dim));
+        actor = actor_to_read<Actor>(ar, layout);
         opt = nn::adam<typename Actor::scalar>(actor);
       }
     });

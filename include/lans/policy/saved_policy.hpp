@@ -58,6 +58,21 @@ inline constexpr int max_saved_features = 1 << 20;
   return {};
 }
 
+// An actor of the sizes `l` declares, its parameters (from seed 0) to be overwritten by a load.
+template <SavableActor Actor>
+[[nodiscard]] Actor actor_for_layout(const input_layout& l) {
+  return Actor(static_cast<nn::index>(l.dim()), static_cast<nn::index>(l.action_dim));
+}
+
+// The actor a read fills after the layout `l` it just read (a PLCY record's, a checkpoint's AGNT head):
+// sized from `l`, or the read fails naming what is wrong when no policy reads `l`, so that a forged
+// layout never sizes an allocation.
+template <SavableActor Actor, Archive Ar>
+[[nodiscard]] Actor actor_to_read(Ar& ar, const input_layout& l) {
+  if (const std::string why = layout_problem(l); !why.empty()) ar.fail("layout: " + why);
+  return actor_for_layout<Actor>(l);
+}
+
 }  // namespace detail
 
 /// @brief A trained policy, whole: the actor, the `input_layout` it reads (channels, their sizes, k, the
@@ -78,7 +93,7 @@ class saved_policy {
   /// @brief An untrained policy reading `layout` (parameters from seed 0), e.g. to load one into.
   /// Throws `std::invalid_argument` naming what is wrong with a layout no policy can read.
   explicit saved_policy(input_layout layout)
-      : layout_(checked(std::move(layout))), actor_(make_actor(layout_)) {}
+      : layout_(checked(std::move(layout))), actor_(detail::actor_for_layout<Actor>(layout_)) {}
 
   /// @brief `actor`, reading inputs laid out as `layout`; throws `std::invalid_argument` when the
   /// actor's sizes are not the layout's.
@@ -147,10 +162,7 @@ class saved_policy {
   template <Archive Ar>
   void serialize(Ar& ar) {
     ar(field("layout", layout_));
-    if constexpr (Ar::is_reading) {
-      if (const std::string why = detail::layout_problem(layout_); !why.empty()) ar.fail("layout: " + why);
-      actor_ = make_actor(layout_);
-    }
+    if constexpr (Ar::is_reading) actor_ = detail::actor_to_read<Actor>(ar, layout_);
     ar(field("action low", low_), field("action high", high_), field("source", source_),
        field("actor", actor_));
     if constexpr (Ar::is_reading) {
@@ -164,9 +176,6 @@ class saved_policy {
     if (const std::string why = detail::layout_problem(l); !why.empty())
       throw std::invalid_argument("lans::saved_policy: no policy reads this layout: " + why);
     return l;
-  }
-  static Actor make_actor(const input_layout& l) {
-    return Actor(static_cast<nn::index>(l.dim()), static_cast<nn::index>(l.action_dim));
   }
   static std::string number(double v) {
     char b[32];
