@@ -98,12 +98,12 @@ inline std::string p_text(const lans::renewal::goodness_of_fit& g) {
   return b;
 }
 
-// The task's channel names (the point mass's are its indices), or nullopt when no task was named.
-// Throws std::invalid_argument for an unknown task.
+// The task's channel names (the point mass's are its indices), read from its type without building it,
+// or nullopt when no task was named. Throws std::invalid_argument for an unknown task.
 inline std::optional<std::vector<std::string>> task_channels(const std::string& env) {
   if (env.empty()) return std::nullopt;
-  return with_task(env, [](auto, auto task) {
-    const auto names = lans::channel_names_of<decltype(task)>();
+  return visit_task(env, [](auto entry) {
+    const auto names = lans::channel_names_of<typename decltype(entry)::type::task_type>();
     return std::optional<std::vector<std::string>>(std::in_place, names.begin(), names.end());
   });
 }
@@ -120,8 +120,8 @@ inline std::vector<double> parsed_rates(const std::string& env, const std::strin
     for (const auto& p : lans::renewal::per_channel_from_string(spec, names)) r.push_back(p.rate());
     return r;
   }
-  return with_task(env, [&](auto, auto task) {
-    using task_t = decltype(task);
+  return visit_task(env, [&](auto entry) {
+    using task_t = typename decltype(entry)::type::task_type;
     const auto own = lans::channel_names_of<task_t>();
     const auto processes = channel_processes<task_t>(spec);
     std::vector<double> r;

@@ -65,24 +65,28 @@ lans::async_env<Task, lans::renewal::any_process> make_amdp(Task task, const std
   return {std::move(task), channel_processes<Task>(spec)};
 }
 
-// Calls f(std::type_identity<Spec>, task) for the task called `env`, as its entry makes it, and returns
-// what f returns. Throws
-// std::invalid_argument naming an unknown task and the known ones before anything runs, so that errors
-// raised while training are never mistaken for a bad name.
+// Calls f(std::type_identity<Entry>) for the entry of the task called `env`, building nothing (what
+// needs only the task's type, such as its channel names, loads no MuJoCo model), and returns what f
+// returns. Throws std::invalid_argument naming an unknown task and the known ones before anything runs,
+// so that errors raised while training are never mistaken for a bad name.
 template <class F>
-decltype(auto) with_task(const std::string& env, F&& f) {
+decltype(auto) visit_task(const std::string& env, F&& f) {
 #ifndef LANS_TRAIN_WITH_MUJOCO
   if (!tasks::contains(env))
     throw std::invalid_argument("env = " + lans::quoted(env) + " is unknown; known: " +
                                 std::string(tasks::list()) + " (built without MuJoCo)");
 #endif
-  return tasks::visit(
-      env,
-      [&](auto entry) {
-        using E = typename decltype(entry)::type;
-        return f(std::type_identity<typename spec_of<E>::type>{}, E::make());
-      },
-      "env");
+  return tasks::visit(env, f, "env");
+}
+
+// Calls f(std::type_identity<Spec>, task) for the task called `env`, as its entry makes it, and returns
+// what f returns. Throws as visit_task does.
+template <class F>
+decltype(auto) with_task(const std::string& env, F&& f) {
+  return visit_task(env, [&](auto entry) {
+    using E = typename decltype(entry)::type;
+    return f(std::type_identity<typename spec_of<E>::type>{}, E::make());
+  });
 }
 
 }  // namespace lans_train

@@ -125,9 +125,11 @@ else
 fi
 
 # 3. A mapping onto a MuJoCo task's channels (when this build has them): the string is read back by
-# lans-train's own per-channel parser, and the merged channel's rate is the merged steps' rate.
-if "$bin" fit-renewal --log "$work/log.csv" --period 0.01 --channels 'imu=1,joint_*=bthigh' \
-    --env async-halfcheetah --law empirical --out "$work/r3.txt" > "$work/r3.out" 2>&1; then
+# lans-train's own per-channel parser, and the merged channel's rate is the merged steps' rate. No model
+# can be found: the channel names and the parser come from the task's type, no environment is built.
+if LANS_MUJOCO_MODEL_DIR="$work/no-models" "$bin" fit-renewal --log "$work/log.csv" --period 0.01 \
+    --channels 'imu=1,joint_*=bthigh' --env async-halfcheetah --law empirical --out "$work/r3.txt" \
+    > "$work/r3.out" 2>&1; then
   rates=$(spec_rates "$work/r3.txt")
   got=$("$py" -c "import json, sys; print(json.loads(sys.argv[1])['bthigh'])" "$rates")
   want=$("$py" -c "import json; print(json.load(open('$work/rates.json'))['joint'])")
