@@ -4,6 +4,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 add_executable(deploy main.cpp)
 target_link_libraries(deploy PRIVATE lans::lans lans_dev_flags CLI11::CLI11 Threads::Threads)
+# The MuJoCo suite's names in every build, so that a MuJoCo run is refused for what it is without MuJoCo.
+include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco_names.cmake)
+target_link_libraries(deploy PRIVATE lans_mujoco_names)
 # With MuJoCo, `deploy --run DIR` also runs a lans-train run on a MuJoCo task on that task's plant.
 if(LANS_BUILD_MUJOCO)
   include(${PROJECT_SOURCE_DIR}/examples/mujoco/lans_mujoco.cmake)

@@ -13,6 +13,7 @@
 #include <lans/sac/presets.hpp>
 #include <lans/space/signaled_space.hpp>
 
+#include <lans_mujoco/task_names.hpp>
 #ifdef LANS_DEPLOY_WITH_MUJOCO
 #include <lans_mujoco/tasks.hpp>
 #endif
@@ -104,20 +105,13 @@ inline point_mass_setup make_point_mass_setup() {
   return s;
 }
 
-// The MuJoCo tasks lans-train trains (its `env` choices), known here also in a build without MuJoCo,
-// so that such a run is refused for what it is.
-inline constexpr std::array<std::string_view, 6> mujoco_envs{"async-halfcheetah", "async-hopper",
-                                                             "async-walker2d",    "async-ant",
-                                                             "async-reacher",     "async-ant-nocontact"};
-#ifdef LANS_DEPLOY_WITH_MUJOCO
-static_assert(mujoco_envs == lans_mujoco::task_names, "the tasks with_task() knows");
-#endif
-
 // The spec lans-train trains the MuJoCo tasks with: a MuJoCo run's networks and learner settings.
 using mujoco_spec = lans::sac::default_spec;
 
+// Whether `env` is one of the MuJoCo tasks lans-train trains (its `env` choices), known here also in a
+// build without MuJoCo (lans_mujoco/task_names.hpp), so that such a run is refused for what it is.
 inline bool is_mujoco_env(std::string_view env) {
-  return std::find(mujoco_envs.begin(), mujoco_envs.end(), env) != mujoco_envs.end();
+  return std::ranges::find(lans_mujoco::task_names, env) != lans_mujoco::task_names.end();
 }
 
 #ifdef LANS_DEPLOY_WITH_MUJOCO

@@ -57,7 +57,7 @@ inline void refuse_unrunnable(const run_info& run) {
   const std::string& env = run.settings.env;
   if (!is_mujoco_env(env)) {
     std::string known = "point-mass";
-    for (const auto n : mujoco_envs) known.append(", ").append(n);
+    for (const auto n : lans_mujoco::task_names) known.append(", ").append(n);
     throw std::invalid_argument("--run " + run.origin + ": its configuration names env = \"" + env +
                                 "\", which deploy does not know; known: " + known);
   }

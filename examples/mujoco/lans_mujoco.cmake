@@ -18,9 +18,10 @@ foreach(_dir IN LISTS _lans_mj_inc)
 endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_lans_mj_kept}")
 
+# The headers in include/ are lans_mujoco_names's folder, the suite's names among them.
+include(${CMAKE_CURRENT_LIST_DIR}/lans_mujoco_names.cmake)
 add_library(lans_mujoco INTERFACE)
-target_include_directories(lans_mujoco INTERFACE ${CMAKE_CURRENT_LIST_DIR}/include)
-target_link_libraries(lans_mujoco INTERFACE lans::lans mujoco::mujoco)
+target_link_libraries(lans_mujoco INTERFACE lans_mujoco_names lans::lans mujoco::mujoco)
 # Default model folder; LANS_MUJOCO_MODEL_DIR in the environment overrides it at run time.
 target_compile_definitions(lans_mujoco INTERFACE LANS_MUJOCO_MODEL_DIR="${CMAKE_CURRENT_LIST_DIR}/models")
 set(LANS_MUJOCO_MODEL_DIR "${CMAKE_CURRENT_LIST_DIR}/models" CACHE INTERNAL "Folder of the lans MuJoCo task models")

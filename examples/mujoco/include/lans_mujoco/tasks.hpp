@@ -1,5 +1,6 @@
 /// @file tasks.hpp
-/// @brief The asynchronous MuJoCo suite by name (`async-halfcheetah`, …) and per-channel renewal setup.
+/// @brief The asynchronous MuJoCo suite by name (`async-halfcheetah`, …; the names themselves, without
+/// MuJoCo: task_names.hpp) and per-channel renewal setup.
 #pragma once
 
 #include <array>
@@ -19,41 +20,41 @@
 #include "lans_mujoco/half_cheetah.hpp"
 #include "lans_mujoco/hopper.hpp"
 #include "lans_mujoco/reacher.hpp"
+#include "lans_mujoco/task_names.hpp"
 #include "lans_mujoco/walker2d.hpp"
 
 namespace lans_mujoco {
 
 /// @brief `async-halfcheetah`: HalfCheetah-v4's dynamics, read asynchronously.
 struct halfcheetah_task : lans::task_entry<half_cheetah> {
-  static constexpr std::string_view name = "async-halfcheetah";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = halfcheetah_name;  ///< its name in `--env` and config.txt
 };
 /// @brief `async-hopper`.
 struct hopper_task : lans::task_entry<hopper> {
-  static constexpr std::string_view name = "async-hopper";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = hopper_name;  ///< its name in `--env` and config.txt
 };
 /// @brief `async-walker2d`.
 struct walker2d_task : lans::task_entry<walker2d> {
-  static constexpr std::string_view name = "async-walker2d";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = walker2d_name;  ///< its name in `--env` and config.txt
 };
 /// @brief `async-ant`, with the contact forces (105 dimensions).
 struct ant_task : lans::task_entry<ant> {
-  static constexpr std::string_view name = "async-ant";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = ant_name;  ///< its name in `--env` and config.txt
 };
 /// @brief `async-reacher`.
 struct reacher_task : lans::task_entry<reacher> {
-  static constexpr std::string_view name = "async-reacher";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = reacher_name;  ///< its name in `--env` and config.txt
 };
 /// @brief `async-ant-nocontact`: Ant's 27-dimensional option, without the contact forces.
 struct ant_nocontact_task : lans::task_entry<ant_no_contact> {
-  static constexpr std::string_view name = "async-ant-nocontact";  ///< its name in `--env` and config.txt
+  static constexpr std::string_view name = ant_nocontact_name;  ///< its name in `--env` and config.txt
 };
 
 /// @brief The suite by name, in the paper's order (`async-ant-nocontact` last, an option of Ant).
 using registry = lans::task_registry<halfcheetah_task, hopper_task, walker2d_task, ant_task, reacher_task,
                                      ant_nocontact_task>;
 
-/// @brief The suite's names, in the paper's order.
-inline constexpr auto task_names = registry::names;
+static_assert(registry::names == task_names, "lans_mujoco::registry: the order of task_names.hpp");
 
 /// @brief `task_names` joined by ", " (for error messages and `--help`).
 [[nodiscard]] inline std::string task_list() { return std::string(registry::list()); }
