@@ -8,6 +8,20 @@
 
 namespace lm = lans_mujoco;
 
+namespace {
+
+// Element by element: on a block of a fixed-size temporary GCC 12 warns (-Warray-bounds) about Eigen's
+// packet path of a reduction, which never reads past the block.
+template <class A, class B>
+bool same_values(const A& a, const B& b) {
+  if (a.size() != b.size()) return false;
+  for (Eigen::Index j = 0; j < a.size(); ++j)
+    if (a[j] != b[j]) return false;
+  return true;
+}
+
+}  // namespace
+
 TEST_CASE("with_task maps every name to its task type") {
   auto dims = [](std::string_view name) {
     return lm::with_task(name, []<class T>(std::type_identity<T>) {
@@ -73,9 +87,9 @@ TEST_CASE("async wrapper: received channels carry the raw state, nulls are held"
     for (int i = 0; i < lm::walker2d::space_type::n_channels; ++i) {
       if (r.observation.received[i]) {
         CHECK(r.observation.delta[i] == 0);
-        CHECK((space::channel(r.observation.values, i) - space::channel(r.observation.imputed, i)).norm() ==
-              0.0);
-        CHECK((space::channel(r.observation.values, i) - space::channel(w.env().state(), i)).norm() == 0.0);
+        CHECK(same_values(space::channel(r.observation.values, i), space::channel(r.observation.imputed, i)));
+        const auto state = w.env().state();
+        CHECK(same_values(space::channel(r.observation.values, i), space::channel(state, i)));
       } else {
         CHECK(r.observation.delta[i] >= 1);
         CHECK(r.observation.delta[i] <= 4);  // the paper's cap
