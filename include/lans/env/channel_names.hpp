@@ -105,12 +105,13 @@ requires Environment<E>
   // std::from_chars is not constexpr in C++20: the digits by hand, at most 9 so that nothing overflows.
   bool index = !name.empty() && name.size() <= 9;
   int v = 0;
-  for (const char c : name) {
+  for (std::size_t j = 0; index && j < name.size(); ++j) {
+    const char c = name[j];
     if (c < '0' || c > '9') {
       index = false;
-      break;
+    } else {
+      v = v * 10 + (c - '0');
     }
-    v = v * 10 + (c - '0');
   }
   if (index && v < n) return v;
   detail::unknown_channel<E>(name);
