@@ -711,11 +711,42 @@ class BudgetCells(unittest.TestCase):
             self.assertEqual(sorted(number(x) for x in each.replace(" and ", ", ").split(", ")),
                              sorted(round(x, 1) for x in last5))
             self.assertTrue(close(float(share), statistics.fmean(last5) / paper[method], 2))
-            self.assertTrue(close(float(least), min(last5) / paper[method], 2))
-            self.assertLessEqual(float(least), min(last5) / paper[method])
+            # "At least": the smallest share cut, not rounded, to the printed digits.
+            self.assertEqual(float(least), math.floor(min(last5) / paper[method] * 100) / 100)
             self.assertEqual({"one": 1, "two": 2}[dof], len(last5) - 1)
             t975 = {1: 12.7062, 2: 4.3027}[len(last5) - 1]
             self.assertTrue(close(float(half), t975 * statistics.stdev(last5) / math.sqrt(len(last5)) / 1000, 1))
+
+    def test_methods_compared(self):
+        # "**LANS against GRU+SAC, 2 and 2 seeds**: every LANS run ends above every GRU+SAC run (last-5
+        # means … against …), the difference of the means is …, the paper's sign, and its 95% Welch
+        # interval, [lo, hi] at df degree(s) of freedom (…), includes 0 / leaves out 0"
+        said = re.search(r"\*\*LANS against GRU\+SAC, (\d) and (\d) seeds\*\*: (every|not every) LANS run ends above "
+                         r"every GRU\+SAC run \(last-5 means ([^)]*) against ([^)]*)\), the difference of the means is "
+                         r"([−\d,.]+), (the paper's|not the paper's) sign, and its 95% Welch interval, \[([−\d,.]+), "
+                         r"([−\d,.]+)\] at ([\d.]+) degrees? of freedom .*?, (includes 0|leaves out 0)", self.text)
+        done = {m: [statistics.fmean([float(r["eval_return_mean"]) for r in metrics(p)[1:]][-5:])
+                    for p in sorted((self.RUNS / m).glob("seed-*")) if (p / "diagnostics.txt").exists()]
+                for m in ("lans", "gru_sac")}
+        if not (done["lans"] and done["gru_sac"]):
+            self.assertIsNone(said)
+            return
+        self.assertIsNotNone(said, "docs/results.md compares the finished LANS and GRU+SAC seeds")
+        row = next(r for r in synth.read_csv(self.RUNS.parent.parent / "comparison.csv") if r["measure"] == "last5")
+        self.assertEqual((int(said.group(1)), int(said.group(2))), (len(done["lans"]), len(done["gru_sac"])))
+        self.assertEqual(said.group(3) == "every", min(done["lans"]) > max(done["gru_sac"]))
+        for group, runs in ((4, done["lans"]), (5, done["gru_sac"])):
+            self.assertEqual(sorted(number(x) for x in said.group(group).replace(" and ", ", ").split(", ")),
+                             sorted(round(x, 1) for x in runs))
+        diff = statistics.fmean(done["lans"]) - statistics.fmean(done["gru_sac"])
+        self.assertTrue(close(number(said.group(6)), diff, 1))
+        self.assertTrue(close(diff, float(row["difference"]), 6))
+        self.assertEqual(said.group(7) == "the paper's", diff > 0)  # the paper: 4.9K against 3.0K
+        lo, hi = number(said.group(8)), number(said.group(9))
+        self.assertTrue(close(lo, float(row["welch_ci95_low"]), 1))
+        self.assertTrue(close(hi, float(row["welch_ci95_high"]), 1))
+        self.assertTrue(close(float(said.group(10)), float(row["welch_df"]), 1))
+        self.assertEqual(said.group(11) == "includes 0", lo <= 0 <= hi)
 
 
 class QuickStartSection(unittest.TestCase):
