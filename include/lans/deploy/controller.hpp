@@ -97,8 +97,11 @@ class controller {
           "lans::deploy::controller::load: " + policy_file_of(path).string() +
           " is a training checkpoint, which holds no action box; pass the box (load(path, low, high)), or "
           "load a policy file (lans-train export-policy --run DIR --out FILE) or a finished run's directory");
-    return controller(p.actor(), encoding_type::from_layout(p.layout(), "lans::deploy::controller::load"),
-                      box(p.action_low(), "low"), box(p.action_high(), "high"));
+    // In this order, not as unsequenced arguments: the input shape is the first thing a mismatched
+    // policy is told about.
+    auto encoding = encoding_type::from_layout(p.layout(), "lans::deploy::controller::load");
+    const action_type low = box(p.action_low(), "low"), high = box(p.action_high(), "high");
+    return controller(p.actor(), std::move(encoding), low, high);
   }
 
   /// @brief The policy at `path` (as `load(path)` reads it) acting in [low, high], with no AMDP object.

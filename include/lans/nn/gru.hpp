@@ -386,10 +386,11 @@ class gru {
   /// @brief One time step for acting: h (H x B) is replaced by the next state; x is in x B.
   void step(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> h,
             step_buffers& buf) const {
+    // The forward's products (bias first, then accumulated onto it), so that a step sums as it does.
     buf.gx.colwise() = b_ih(p);
-    buf.gx.noalias() += w_ih(p) * x;
+    detail::gemm<T>(buf.gx, w_ih(p), x, true);
     buf.gh.colwise() = b_hh(p);
-    buf.gh.noalias() += w_hh(p) * h;
+    detail::gemm<T>(buf.gh, w_hh(p), h, true);
     buf.ghn = buf.gh.bottomRows(h_);
     cell(buf.gx, buf.gh, h, buf.gates, buf.h_new);
     h = buf.h_new;

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <limits>
 
 using idx = lans::nn::index;
@@ -111,4 +112,57 @@ TEST_CASE("gemm is deterministic and independent of how the columns are split") 
     lans::nn::detail::gemm<float, true>(dst, a, b.middleCols(c0, nc), false);
   }
   CHECK(whole == parts);
+}
+
+namespace {
+
+// One row's sum as the tiles run it: a single chain over the contraction in order, starting from C,
+// each step one fused multiply-add where the target has FMA (else a product, then a sum).
+template <class T>
+T chain(T acc, const matrix<T>& a, const matrix<T>& b, idx i, idx j) {
+  for (idx kk = 0; kk < a.cols(); ++kk) {
+    if constexpr (lans::nn::detail::gemm_traits<T>::fma) {
+      acc = std::fma(a(i, kk), b(kk, j), acc);
+    } else {
+      const T p = a(i, kk) * b(kk, j);
+      acc = acc + p;
+    }
+  }
+  return acc;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("gemm sums each row that fills a packet in one chain, for a few columns as for many", T,
+                   float, double) {
+  // The acting step multiplies one column at a time, training whole batches: both must give a column
+  // the same bits. 600 rows are more packets than one matrix-vector pass holds in registers.
+  using traits = lans::nn::detail::gemm_traits<T>;
+  for (const idx m : {idx(16), idx(384), idx(600), idx(37)}) {
+    for (const idx n : {idx(1), idx(3), idx(traits::nr), idx(20)}) {
+      CAPTURE(m);
+      CAPTURE(n);
+      const idx k = 130;
+      const matrix<T> a = matrix<T>::Random(m, k), b = matrix<T>::Random(k, n);
+      const matrix<T> c0 = matrix<T>::Random(m, n);
+      matrix<T> c = c0;
+      lans::nn::detail::gemm<T, true>(c, a, b, true);
+      const idx m_main = m - m % traits::ps;
+      idx differ = 0;
+      for (idx j = 0; j < n; ++j) {
+        for (idx i = 0; i < m_main; ++i) differ += c(i, j) != chain<T>(c0(i, j), a, b, i, j) ? 1 : 0;
+      }
+      CHECK(differ == 0);
+      // Without accumulation the chain starts from zero.
+      lans::nn::detail::gemm<T, true>(c, a, b, false);
+      differ = 0;
+      for (idx j = 0; j < n; ++j) {
+        for (idx i = 0; i < m_main; ++i) differ += c(i, j) != chain<T>(T(0), a, b, i, j) ? 1 : 0;
+      }
+      CHECK(differ == 0);
+      // The rows below the last full packet still equal the product within rounding.
+      const T tol = bound<T>(a.cwiseAbs() * b.cwiseAbs(), k);
+      CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
+    }
+  }
 }

@@ -9,7 +9,10 @@
 /// vector registers (AVX-512: about 1.4x Eigen's throughput), 2 packets x 6 columns with 16 and FMA
 /// (AVX2: 1.3-2.1x Eigen's at the App. B shapes on Zen 2, benchmarks/nn/README.md). Rows that do not
 /// fill a packet go to Eigen's product, so any shape is correct on any target; without FMA (the
-/// default x86-64 build, SSE2) Eigen's product is as fast and is used throughout.
+/// default x86-64 build, SSE2) Eigen's product is as fast and is used throughout. Products with fewer
+/// columns than a tile (acting) run a matrix-vector pass with up to 24 row packets in registers, which
+/// streams the weights once: the acting step at 1.25x the time of reading its weights from L2 on Zen 5,
+/// Eigen's GEMV at 2.0x (docs/performance.md).
 #pragma once
 
 #include <algorithm>
@@ -67,19 +70,29 @@ inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ld
   using P = typename gemm_traits<T>::packet;
   constexpr index ps = gemm_traits<T>::ps;
   namespace ei = Eigen::internal;
+  // The accumulators live in registers only if every loop over them is unrolled: GCC peels at most 16
+  // iterations by itself, and the matrix-vector tile has up to 24 (kept on the stack, it ran at a third
+  // of the speed).
   P acc[MP][NR];
+#pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
+#pragma GCC unroll 32
     for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
   }
   for (index kk = 0; kk < depth; ++kk, a += lda) {
     P av[MP];
+#pragma GCC unroll 32
     for (int r = 0; r < MP; ++r) av[r] = ei::ploadu<P>(a + r * ps);
+#pragma GCC unroll 32
     for (int j = 0; j < NR; ++j) {
       const P bv = ei::pset1<P>(NT ? b[kk * ldb + j] : b[kk + j * ldb]);
+#pragma GCC unroll 32
       for (int r = 0; r < MP; ++r) acc[r][j] = ei::pmadd(av[r], bv, acc[r][j]);
     }
   }
+#pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
+#pragma GCC unroll 32
     for (int r = 0; r < MP; ++r) ei::pstoreu(c + r * ps + j * ldc, acc[r][j]);
   }
 }
@@ -108,6 +121,40 @@ inline void tile(int mp, int nr, index depth, const T* a, index lda, const T* b,
     tile_cols<T, NT, Acc, 2>(nr, depth, a, lda, b, ldb, c, ldc);
   } else {
     tile_cols<T, NT, Acc, 1>(nr, depth, a, lda, b, ldb, c, ldc);
+  }
+}
+
+// Packets of rows one matrix-vector pass keeps in registers: all but a few of the register file, so that
+// as many independent FMA chains as possible hide the FMA latency (24 of 32 on AVX-512, 12 of 16).
+template <class T>
+inline constexpr int gemv_packets = gemm_traits<T>::many_registers ? 24 : 12;
+
+// Picks the one-column tile of mp row packets (1 <= mp <= MP) at run time.
+template <class T, bool Acc, int MP = gemv_packets<T>>
+inline void gemv_tile(int mp, index depth, const T* a, index lda, const T* x, T* c) {
+  if constexpr (MP >= 1) {
+    if (mp == MP) {
+      tile_kernel<T, MP, 1, Acc, false>(depth, a, lda, x, depth, c, 0);
+      return;
+    }
+    gemv_tile<T, Acc, MP - 1>(mp, depth, a, lda, x, c);
+  }
+}
+
+// Rows [0, m_main) of c (+)= A x for one column x (acting on one observation), m_main a multiple of the
+// packet size. A block of up to gemv_packets row packets stays in registers while A streams past once in
+// memory order; each row's sum is one FMA chain over the columns in order, as in the tiles, so that a
+// column gets the same bits whether it is multiplied alone or inside a batch.
+template <class T, bool Acc>
+void gemv_main(index m_main, index k, const T* a, index lda, const T* x, T* c) {
+  constexpr index ps = gemm_traits<T>::ps;
+  const index packets = m_main / ps;
+  // Blocks of equal size (24 + 24 rather than 32 + 16): the last block's chains hide the latency too.
+  const index blocks = (packets + gemv_packets<T> - 1) / gemv_packets<T>;
+  for (index b = 0, p0 = 0; b < blocks; ++b) {
+    const index p1 = packets * (b + 1) / blocks;
+    gemv_tile<T, Acc>(static_cast<int>(p1 - p0), k, a + p0 * ps, lda, x, c + p0 * ps);
+    p0 = p1;
   }
 }
 
@@ -238,14 +285,28 @@ void gemm(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a, const E
     if (!accumulate) c.setZero();
     return;
   }
-  // Fewer columns than a tile (acting on one observation): a product with one accumulator chain per
-  // row block would be latency-bound, Eigen's matrix-vector kernel is not.
 #ifdef LANS_GEMM_BF16
   if constexpr (std::is_same_v<T, float>) {
     if (n >= gemm_traits<T>::nr && bf16_then_eigen<false>(c, a, b, accumulate, k)) return;
   }
 #endif
-  const index m_main = !Tiles || n < gemm_traits<T>::nr ? 0 : m - m % gemm_traits<T>::ps;
+  const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
+  // Fewer columns than a tile (acting on a few observations): a tile of so few columns would run one
+  // short FMA chain per row block and be latency-bound; the matrix-vector pass runs many, column by
+  // column, summing in the tiles' order.
+  if (m_main > 0 && n < gemm_traits<T>::nr) {
+    for (index j = 0; j < n; ++j) {
+      const T* x = b.data() + j * b.outerStride();
+      T* cj = c.data() + j * c.outerStride();
+      if (accumulate) {
+        gemv_main<T, true>(m_main, k, a.data(), a.outerStride(), x, cj);
+      } else {
+        gemv_main<T, false>(m_main, k, a.data(), a.outerStride(), x, cj);
+      }
+    }
+    eigen_rows_from<T, false>(c, a, b, accumulate, m_main);
+    return;
+  }
   tiles_then_eigen<T, false>(c, a, b, accumulate, m_main, k);
 }
 
