@@ -63,7 +63,10 @@ vector<T> analytic(const vector<T>& x) {
 }
 std::vector<Eigen::MatrixXd> analytic_hessian(const Eigen::Vector3d& x) {
   const double s0 = std::sin(x(0)), c0 = std::cos(x(0)), s1 = std::sin(x(1)), c1 = std::cos(x(1));
-  Eigen::MatrixXd h0 = kA * kA.transpose() * std::exp(kA.dot(x));
+  // As a dynamic matrix: GCC 12's AVX-512 code for the fixed-size outer product warns of a 64-byte load
+  // from the 24-byte kA on a path it does not take (-Warray-bounds).
+  const Eigen::MatrixXd a = kA;
+  Eigen::MatrixXd h0 = a * a.transpose() * std::exp(kA.dot(x));
   Eigen::MatrixXd h1(3, 3);
   h1 << -s0 * c1 * x(2), -c0 * s1 * x(2), c0 * c1,  //
       -c0 * s1 * x(2), -s0 * c1 * x(2), -s0 * s1,   //
