@@ -654,6 +654,12 @@ class BudgetCells(unittest.TestCase):
     RUNS = synth.SOURCE / "results" / "halfcheetah-budget" / "runs" / "async-halfcheetah"
     LABELS = {"LANS": "lans", "GRU+SAC": "gru_sac"}
 
+    @classmethod
+    def finished_last5(cls, method: str) -> list[float]:
+        """The last-5 mean of each finished seed of `method` (its folder name), in seed order."""
+        return [statistics.fmean([float(r["eval_return_mean"]) for r in metrics(p)[1:]][-5:])
+                for p in sorted((cls.RUNS / method).glob("seed-*")) if (p / "diagnostics.txt").exists()]
+
     def test_every_finished_cell_is_read(self):
         done = sorted(p for p in self.RUNS.glob("*/seed-*") if (p / "diagnostics.txt").exists()) \
             if self.RUNS.exists() else []
@@ -702,9 +708,7 @@ class BudgetCells(unittest.TestCase):
                 r"\*\*(LANS|GRU\+SAC) at the paper's budget, (\d) of 3 seeds\*\*: the last-5 means of its (\d) "
                 r"finished seeds average ([\d,.]+) \(([^)]*)\), ([\d.]+) of the paper's [\d.]+K, and each is at least "
                 r"([\d.]+) of it\. .*?t-interval of their mean, with (\w+) degrees? of freedom, is ±([\d.]+)K", self.text):
-            runs = sorted((self.RUNS / self.LABELS[method]).glob("seed-*"))
-            last5 = [statistics.fmean([float(r["eval_return_mean"]) for r in metrics(p)[1:]][-5:]) for p in runs
-                     if (p / "diagnostics.txt").exists()]
+            last5 = self.finished_last5(self.LABELS[method])
             self.assertEqual(int(k), len(last5))
             self.assertEqual(int(n), len(last5))
             self.assertTrue(close(number(avg), statistics.fmean(last5), 1))
@@ -725,9 +729,7 @@ class BudgetCells(unittest.TestCase):
                          r"every GRU\+SAC run \(last-5 means ([^)]*) against ([^)]*)\), the difference of the means is "
                          r"([−\d,.]+), (the paper's|not the paper's) sign, and its 95% Welch interval, \[([−\d,.]+), "
                          r"([−\d,.]+)\] at ([\d.]+) degrees? of freedom .*?, (includes 0|leaves out 0)", self.text)
-        done = {m: [statistics.fmean([float(r["eval_return_mean"]) for r in metrics(p)[1:]][-5:])
-                    for p in sorted((self.RUNS / m).glob("seed-*")) if (p / "diagnostics.txt").exists()]
-                for m in ("lans", "gru_sac")}
+        done = {m: self.finished_last5(m) for m in ("lans", "gru_sac")}
         if not (done["lans"] and done["gru_sac"]):
             self.assertIsNone(said)
             return

@@ -71,8 +71,8 @@ inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ld
   constexpr index ps = gemm_traits<T>::ps;
   namespace ei = Eigen::internal;
   // The accumulators live in registers only if every loop over them is unrolled: GCC peels at most 16
-  // iterations by itself, and the matrix-vector tile has up to 24 (kept on the stack, it ran at a third
-  // of the speed).
+  // iterations by itself, and the matrix-vector tile has up to 24 (kept on the stack, it took about three
+  // times as long per weight as the 16-packet tile).
   P acc[MP][NR];
 #pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
