@@ -148,7 +148,9 @@ bool same_relu_pattern(const small_actor<T>& pi, const an::policy_sample<T>& s,
     return true;
   };
   bool ok = same(st.net.e1) && same(st.net.c.bottomRows(small_spec::embed));
-  for (std::size_t l = 0; l + 1 < st.net.mlp_ws.act.size(); ++l) ok = ok && same(st.net.mlp_ws.act[l]);
+  // The ReLUs' outputs (odd layers): positive exactly where their inputs are (the dense layers before them
+  // write no output of their own, sequential::workspace).
+  for (std::size_t l = 1; l + 1 < st.net.mlp_ws.act.size(); l += 2) ok = ok && same(st.net.mlp_ws.act[l]);
   return ok;
 }
 

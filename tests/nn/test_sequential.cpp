@@ -84,3 +84,44 @@ TEST_CASE("the split forms (column ranges, input chain then parameters) equal th
   CHECK(dx2 == dx);
   CHECK((g2 - g).cwiseAbs().maxCoeff() < 1e-12);
 }
+
+TEST_CASE_TEMPLATE("dense + ReLU pairs run fused with the bits of the layers one by one", T, float, double) {
+  // Sizes that fill the tiles of every target (and a row remainder), so that the fused passes run.
+  auto m = make_mlp<T, 2>(40, 70, 20);
+  vector<T> p(m.param_count());
+  lans::rng gen(21);
+  m.init(p.data(), gen);
+  const Eigen::Index n = 96;
+  const matrix<T> x = matrix<T>::Random(40, n), dy = matrix<T>::Random(20, n);
+  typename decltype(m)::workspace ws;
+  const matrix<T> y = m.forward(p.data(), x, ws);
+  vector<T> g = vector<T>::Zero(p.size());
+  matrix<T> dx(40, n);
+  m.backward(p.data(), g.data(), x, dy, ws, dx);
+
+  const auto& l0 = m.template layer<0>();
+  const auto& l2 = m.template layer<2>();
+  const auto& l4 = m.template layer<4>();
+  const relu<T> r(70);
+  matrix<T> h0(70, n), r0(70, n), h2(70, n), r2(70, n), out(20, n);
+  l0.forward(p.data(), x, h0);
+  r.forward(nullptr, h0, r0);
+  l2.forward(p.data() + m.offset(2), r0, h2);
+  r.forward(nullptr, h2, r2);
+  l4.forward(p.data() + m.offset(4), r2, out);
+  CHECK((y.array() == out.array()).all());
+  CHECK((ws.act[1].array() == r0.array()).all());
+  CHECK((ws.act[3].array() == r2.array()).all());
+
+  vector<T> g_ref = vector<T>::Zero(p.size());
+  matrix<T> d3(70, n), d2(70, n), d1(70, n), d0(70, n), dx_ref(40, n);
+  l4.backward(p.data() + m.offset(4), g_ref.data() + m.offset(4), r2, out, dy, d3);
+  r.backward(nullptr, nullptr, h2, r2, d3, d2);
+  l2.backward(p.data() + m.offset(2), g_ref.data() + m.offset(2), r0, h2, d2, d1);
+  r.backward(nullptr, nullptr, h0, r0, d1, d0);
+  l0.backward(p.data(), g_ref.data(), x, h0, d0, dx_ref);
+  CHECK((dx.array() == dx_ref.array()).all());
+  CHECK((g.array() == g_ref.array()).all());
+  // The ReLUs cut a good share of the gradient, so the masks were exercised.
+  CHECK((d0.array() == T(0)).count() > d0.size() / 4);
+}

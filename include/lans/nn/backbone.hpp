@@ -297,12 +297,10 @@ class backbone {
   /// Performs no heap allocation when x is a plain matrix (or a contiguous block) of in x B.
   const matrix<T>& step(const Eigen::Ref<const matrix<T>>& x, step_state& s) const {
     const T* p = params_.data();
-    emb1_.forward(p, x, s.e1);
-    s.e1 = s.e1.cwiseMax(T(0));
+    emb1_.forward_relu(p, x, s.e1);
     gru_.step(p + off_gru_, s.e1, s.h, s.gbuf);
     s.c.topRows(hidden) = s.h;
-    emb2_.forward(p + off_emb2_, x, s.c.bottomRows(embed));
-    s.c.bottomRows(embed) = s.c.bottomRows(embed).cwiseMax(T(0));
+    emb2_.forward_relu(p + off_emb2_, x, s.c.bottomRows(embed));
     return mlp_.forward(p + off_mlp_, s.c, s.mlp_ws);
   }
 
@@ -331,12 +329,10 @@ class backbone {
     // two halves of the columns run on the two cores.
     parallel_cols(n, [&](index c0, index nc) {
       auto e1 = sh.e1.middleCols(c0, nc);
-      emb1_.forward(p, sh.x.middleCols(c0, nc), e1);
-      e1 = e1.cwiseMax(T(0));
+      emb1_.forward_relu(p, sh.x.middleCols(c0, nc), e1);
       gru_.project_input(p + off_gru_, sh.e1, sh.gru_tape, c0, nc);
       auto e2 = sh.c.bottomRows(embed).middleCols(c0, nc);
-      emb2_.forward(p + off_emb2_, sh.x.middleCols(c0, nc), e2);
-      e2 = e2.cwiseMax(T(0));
+      emb2_.forward_relu(p + off_emb2_, sh.x.middleCols(c0, nc), e2);
     });
     gru_.forward_recurrent(p + off_gru_, sh.gru_tape, sh.c.topRows(hidden));
     parallel_cols(n, [&](index c0, index nc) { mlp_.forward_cols(p + off_mlp_, sh.c, sh.ws, c0, nc); });
@@ -363,8 +359,7 @@ class backbone {
       gru_.backward_recurrent(pg, gru_out, sh.dc.topRows(hidden), sh.gru_tape);
     }
     auto rest = [&] {
-      gru_.backward_input(pg, sh.gru_tape, sh.de1);
-      sh.de1 = (sh.e1.array() > T(0)).select(sh.de1, T(0));
+      gru_.backward_input_relu(pg, sh.gru_tape, sh.e1, sh.de1);
       if (g != nullptr) {
         gru_.backward_params_ih(g + off_gru_, sh.e1, sh.gru_tape);
         emb1_.backward_params(g, sh.x, sh.de1);
@@ -410,8 +405,7 @@ class backbone {
     gru_.forward_begin(ms.e1, batch, mask, h0, ms.tape, hidden, n);
     parallel_cols(n, [&](index c0, index nc) {
       auto e1 = ms.e1.middleCols(c0, nc);
-      emb1_.forward(p, ms.x.middleCols(c0, nc), e1);
-      e1 = e1.cwiseMax(T(0));
+      emb1_.forward_relu(p, ms.x.middleCols(c0, nc), e1);
       gru_.project_input(p + off_gru_, ms.e1, ms.tape, c0, nc);
     });
     gru_.forward_recurrent(p + off_gru_, ms.tape, ms.h);
@@ -428,12 +422,10 @@ class backbone {
     // Every column is independent here: the cell step reads stored states and never writes them.
     parallel_cols(n, [&](index c0, index nc) {
       auto e1 = ms.e1b.middleCols(c0, nc);
-      emb1_.forward(p, ms.xb.middleCols(c0, nc), e1);
-      e1 = e1.cwiseMax(T(0));
+      emb1_.forward_relu(p, ms.xb.middleCols(c0, nc), e1);
       gru_.branch_project(pg, ms.e1b, ms.bt, c0, nc);
       auto e2 = ms.c.bottomRows(embed).middleCols(c0, nc);
-      emb2_.forward(p + off_emb2_, ms.xb.middleCols(c0, nc), e2);
-      e2 = e2.cwiseMax(T(0));
+      emb2_.forward_relu(p + off_emb2_, ms.xb.middleCols(c0, nc), e2);
       gru_.branch_cell(ms.tape, ms.h, ms.bt, ms.c.topRows(hidden), c0, nc);
       mlp_.forward_cols(p + off_mlp_, ms.c, ms.ws, c0, nc);
     });
@@ -455,9 +447,8 @@ class backbone {
       de2 = (ms.c.bottomRows(embed).middleCols(c0, nc).array() > T(0))
                 .select(ms.dc.bottomRows(embed).middleCols(c0, nc), T(0));
       gru_.branch_backward_gates(ms.tape, ms.h, ms.dc.topRows(hidden), ms.bt, params, c0, nc);
-      gru_.branch_backward_input(pg, ms.bt, ms.de1, c0, nc);
+      gru_.branch_backward_input_relu(pg, ms.bt, ms.e1b, ms.de1, c0, nc);
       auto de1 = ms.de1.middleCols(c0, nc);
-      de1 = (ms.e1b.middleCols(c0, nc).array() > T(0)).select(de1, T(0));
       if (input) {
         emb1_.backward_input(p, de1, ms.dx.middleCols(c0, nc));
         emb2_.backward_input_add(p + off_emb2_, de2, ms.dx.middleCols(c0, nc));
@@ -478,8 +469,7 @@ class backbone {
     gru_.backward_params_ih(g + off_gru_, ms.e1, ms.tape);
     gru_.backward_params_hh(g + off_gru_, ms.h, ms.tape);
     ms.de1m.resize(embed, n);
-    gru_.backward_input(pg, ms.tape, ms.de1m);
-    ms.de1m = (ms.e1.array() > T(0)).select(ms.de1m, T(0));
+    gru_.backward_input_relu(pg, ms.tape, ms.e1, ms.de1m);
     emb1_.backward_params(g, ms.x, ms.de1m);
   }
 

@@ -46,9 +46,13 @@ class dense {
 
   /// @brief y = W x + b for every column of x.
   void forward(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> y) const {
-    // Bias first, then accumulate onto it: adding the bias after the product would be one more pass.
-    y.colwise() = bias(p);
-    detail::gemm<T>(y, weight(p), x, true);
+    // The products start from the bias: adding it after the product would be one more pass.
+    detail::gemm_bias<T>(y, weight(p), x, bias(p), false);
+  }
+
+  /// @brief y = max(W x + b, 0): this layer and a ReLU after it in one pass (the same bits as the two).
+  void forward_relu(const T* p, const Eigen::Ref<const matrix<T>>& x, Eigen::Ref<matrix<T>> y) const {
+    detail::gemm_bias<T>(y, weight(p), x, bias(p), true);
   }
 
   /// @brief dx = W^T dy; when g is not null also g += (dW, db) = (dy x^T, row sums of dy).
@@ -71,6 +75,13 @@ class dense {
   /// @brief Writes only the input gradient dx = W^T dy.
   void backward_input(const T* p, const Eigen::Ref<const matrix<T>>& dy, Eigen::Ref<matrix<T>> dx) const {
     detail::gemm_at<T>(dx, weight(p), dy, false);
+  }
+
+  /// @brief The input gradient through a ReLU below this layer: dx = W^T dy where `relu_out` (this layer's
+  /// input, the ReLU's output) is positive, else 0; the same bits as backward_input() and relu::backward().
+  void backward_input_relu(const T* p, const Eigen::Ref<const matrix<T>>& dy,
+                           const Eigen::Ref<const matrix<T>>& relu_out, Eigen::Ref<matrix<T>> dx) const {
+    detail::gemm_at_masked<T>(dx, weight(p), dy, relu_out);
   }
 
   /// @brief Adds the input gradient: dx += W^T dy.

@@ -31,14 +31,14 @@ class gru {
 
   /// @brief What the forward pass keeps for the backward pass (owned by the caller, reused across calls).
   struct tape {
-    matrix<T> gx;       ///< W_ih x + b_ih, 3H x N
-    matrix<T> gates;    ///< r, z, n after their nonlinearities, 3H x N
-    matrix<T> ghn;      ///< W_hn h + b_hn, H x N (needed for dL/dr)
-    matrix<T> h0;       ///< initial state, H x B
-    matrix<T> gh;       ///< W_hh h_{t-1} + b_hh: per-step scratch 3H x B, or 3H x N with keep_recurrent
-    matrix<T> dgx;      ///< dL/d(W_ih x + b_ih), 3H x N
-    matrix<T> dgh;      ///< dL/d(W_hh h + b_hh), 3H x N
-    matrix<T> dh;       ///< running dL/dh, H x B; after backward it holds dL/dh0
+    matrix<T> gx;     ///< W_ih x + b_ih, 3H x N
+    matrix<T> gates;  ///< r, z, n after their nonlinearities, 3H x N
+    matrix<T> ghn;    ///< W_hn h + b_hn, H x N (needed for dL/dr); empty with keep_recurrent, whose gh has it
+    matrix<T> h0;     ///< initial state, H x B
+    matrix<T> gh;     ///< W_hh h_{t-1} + b_hh: per-step scratch 3H x B, or 3H x N with keep_recurrent
+    matrix<T> dgx;    ///< dL/d(W_ih x + b_ih), 3H x N
+    matrix<T> dgh;    ///< dL/d(W_hh h + b_hh), 3H x N
+    matrix<T> dh;     ///< running dL/dh, H x B; after backward it holds dL/dh0
     matrix<T> dh_next;  ///< scratch, H x B
     matrix<T> whh_t;    ///< W_hh^T, H x 3H, for the per-step products of BPTT
     row_mask<T> mask;   ///< copy of the mask (empty: all valid)
@@ -136,7 +136,7 @@ class gru {
     tp.batch = batch;
     tp.gx.resize(3 * h_, n);
     tp.gates.resize(3 * h_, n);
-    tp.ghn.resize(h_, n);
+    tp.ghn.resize(h_, tp.keep_recurrent ? 0 : n);
     tp.gh.resize(3 * h_, tp.keep_recurrent ? n : batch);
     tp.h0.resize(h_, batch);
     if (h0 != nullptr) {
@@ -160,9 +160,7 @@ class gru {
   /// @param nc number of columns
   void project_input(const T* p, const Eigen::Ref<const matrix<T>>& x, tape& tp, index c0, index nc) const {
     // The input projection of all L*B columns is one large GEMM; only W_hh h stays inside the loop.
-    auto gx = tp.gx.middleCols(c0, nc);
-    gx.colwise() = b_ih(p);
-    detail::gemm<T>(gx, w_ih(p), x.middleCols(c0, nc), true);
+    detail::gemm_bias<T>(tp.gx.middleCols(c0, nc), w_ih(p), x.middleCols(c0, nc), b_ih(p), false);
   }
 
   /// @brief Third phase: the recurrence over all steps, writing h_t into out (H x L*B).
@@ -174,9 +172,8 @@ class gru {
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - batch, batch));
       auto gh = tp.keep_recurrent ? tp.gh.middleCols(c0, batch) : tp.gh.leftCols(batch);
-      gh.colwise() = b_hh(p);
-      detail::gemm<T>(gh, w_hh(p), hprev, true);
-      tp.ghn.middleCols(c0, batch) = gh.bottomRows(h_);
+      detail::gemm_bias<T>(gh, w_hh(p), hprev, b_hh(p), false);
+      if (!tp.keep_recurrent) tp.ghn.middleCols(c0, batch) = gh.bottomRows(h_);
       cell(tp.gx.middleCols(c0, batch), gh, hprev, tp.gates.middleCols(c0, batch), out.middleCols(c0, batch));
       if (tp.mask.size() != 0) carry_masked(tp.mask.segment(c0, batch), hprev, out.middleCols(c0, batch));
     }
@@ -214,6 +211,8 @@ class gru {
     // W_hh^T once for all steps: the per-step products then read it in place.
     tp.whh_t = w_hh(p).transpose();
     const bool masked = tp.mask.size() != 0;
+    // A forward that kept every step's W_hh h + b_hh (keep_recurrent) has W_hn h + b_hn in it.
+    const bool ghn_in_gh = tp.ghn.cols() != n;
     for (index t = steps - 1; t >= 0; --t) {
       const index c0 = t * b;
       auto hprev = t == 0 ? Eigen::Ref<const matrix<T>>(tp.h0)
@@ -240,7 +239,9 @@ class gru {
         // da_n: gradient at the pre-activation of n; W_in x sees it directly, W_hn h through r.
         gx.tail(h_).array() = d * (T(1) - z) * (T(1) - nn * nn);
         gh.tail(h_).array() = gx.tail(h_).array() * r;
-        gh.head(h_).array() = gx.tail(h_).array() * tp.ghn.col(c0 + j).array() * r * (T(1) - r);
+        const Eigen::Map<const vector<T>> ghn(
+            ghn_in_gh ? tp.gh.col(c0 + j).data() + 2 * h_ : tp.ghn.col(c0 + j).data(), h_);
+        gh.head(h_).array() = gx.tail(h_).array() * ghn.array() * r * (T(1) - r);
         gh.segment(h_, h_).array() = d * (hprev.col(j).array() - nn) * z * (T(1) - z);
         gx.head(2 * h_) = gh.head(2 * h_);
         tp.dh_next.col(j).array() = d * z;
@@ -276,6 +277,16 @@ class gru {
     detail::gemm_at<T>(dx, w_ih(p), tp.dgx, false);
   }
 
+  /// @brief backward_input() through a ReLU below: dx = W_ih^T dgx where `relu_out` > 0, else 0.
+  /// @param p flat parameters
+  /// @param tp the tape after backward_recurrent()
+  /// @param relu_out the ReLU's output, the GRU's input x (in x L*B)
+  /// @param dx receives dL/d(the ReLU's input)
+  void backward_input_relu(const T* p, const tape& tp, const Eigen::Ref<const matrix<T>>& relu_out,
+                           Eigen::Ref<matrix<T>> dx) const {
+    detail::gemm_at_masked<T>(dx, w_ih(p), tp.dgx, relu_out);
+  }
+
   /// @brief Sizes a branch tape for the columns of a forward() whose tape kept the recurrent products.
   ///
   /// A branch evaluates, for every column c = t*B + b of that forward, one GRU step from the stored
@@ -293,9 +304,7 @@ class gru {
   /// @brief The branch's input projection W_ih x' + b_ih of columns [c0, c0 + nc) (x' is in x N).
   void branch_project(const T* p, const Eigen::Ref<const matrix<T>>& x, branch_tape& bt, index c0,
                       index nc) const {
-    auto gx = bt.gx.middleCols(c0, nc);
-    gx.colwise() = b_ih(p);
-    detail::gemm<T>(gx, w_ih(p), x.middleCols(c0, nc), true);
+    detail::gemm_bias<T>(bt.gx.middleCols(c0, nc), w_ih(p), x.middleCols(c0, nc), b_ih(p), false);
   }
 
   /// @brief The branch's gates and new states of columns [c0, c0 + nc), after branch_project().
@@ -361,6 +370,15 @@ class gru {
   void branch_backward_input(const T* p, const branch_tape& bt, Eigen::Ref<matrix<T>> dx, index c0,
                              index nc) const {
     detail::gemm_at<T>(dx.middleCols(c0, nc), w_ih(p), bt.dgx.middleCols(c0, nc), false);
+  }
+
+  /// @brief branch_backward_input() through a ReLU below: dx = W_ih^T dgx where `relu_out` (the branch's
+  /// GRU input, in x N) is positive, else 0.
+  void branch_backward_input_relu(const T* p, const branch_tape& bt,
+                                  const Eigen::Ref<const matrix<T>>& relu_out, Eigen::Ref<matrix<T>> dx,
+                                  index c0, index nc) const {
+    detail::gemm_at_masked<T>(dx.middleCols(c0, nc), w_ih(p), bt.dgx.middleCols(c0, nc),
+                              relu_out.middleCols(c0, nc));
   }
 
   /// @brief Adds the path through W_hh h_{t-1} to bt.dh_prev: dh_prev += W_hh^T dgh.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <string>
 #include <tuple>
@@ -31,8 +32,12 @@ class sequential {
 
   /// @brief Per-layer outputs (forward) and output gradients (backward).
   struct workspace {
-    std::array<matrix<T>, size> act;   ///< act[i]: output of layer i
-    std::array<matrix<T>, size> grad;  ///< grad[i]: dL/d act[i] (last one unused)
+    /// act[i]: output of layer i; not written for a dense layer followed by a ReLU, which run as one pass
+    /// (act[i + 1] holds max(W x + b, 0))
+    std::array<matrix<T>, size> act;
+    /// grad[i]: dL/d act[i] (last one unused); not written for a ReLU followed by a dense layer, whose
+    /// input gradient goes straight to grad[i - 1]
+    std::array<matrix<T>, size> grad;
   };
 
   /// @brief An empty composition (placeholder).
@@ -138,22 +143,60 @@ class sequential {
     ((ws.act[I].resize(std::get<I>(layers_).out_dim(), cols)), ...);
     ((I + 1 < size ? ws.grad[I].resize(std::get<I>(layers_).out_dim(), cols) : void()), ...);
   }
+  // Layer I is a dense layer and layer I + 1 a ReLU: their forward is one pass (dense::forward_relu), with
+  // the bits of the two.
+  template <std::size_t I>
+  static constexpr bool dense_then_relu = [] {
+    if constexpr (I + 1 < size) {
+      return std::same_as<std::tuple_element_t<I, std::tuple<Layers...>>, dense<T>> &&
+             std::same_as<std::tuple_element_t<I + 1, std::tuple<Layers...>>, relu<T>>;
+    } else {
+      return false;
+    }
+  }();
+  // Layer I is a dense layer with a ReLU below it (layer I - 1): its input gradient through the ReLU is
+  // one pass (dense::backward_input_relu).
+  template <std::size_t I>
+  static constexpr bool relu_then_dense = [] {
+    if constexpr (I >= 1 && I < size) {
+      return std::same_as<std::tuple_element_t<I - 1, std::tuple<Layers...>>, relu<T>> &&
+             std::same_as<std::tuple_element_t<I, std::tuple<Layers...>>, dense<T>>;
+    } else {
+      return false;
+    }
+  }();
+
+  // The input of layer I: x for the first, else the previous layer's output.
+  template <std::size_t I>
+  Eigen::Ref<const matrix<T>> input_of(const Eigen::Ref<const matrix<T>>& x, workspace& ws) const {
+    if constexpr (I == 0) {
+      return x;
+    } else {
+      return ws.act[I - 1];
+    }
+  }
+
   template <std::size_t I>
   void forward_impl(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws) const {
-    if constexpr (I == 0) {
-      std::get<0>(layers_).forward(p + offsets_[0], x, ws.act[0]);
-    } else {
-      std::get<I>(layers_).forward(p + offsets_[I], ws.act[I - 1], ws.act[I]);
-    }
-    if constexpr (I + 1 < size) forward_impl<I + 1>(p, x, ws);
+    forward_cols_impl<I>(p, x, ws, 0, x.cols());
   }
+
   template <std::size_t I>
   void backward_impl(const T* p, T* g, const Eigen::Ref<const matrix<T>>& x,
                      const Eigen::Ref<const matrix<T>>& dy, workspace& ws, Eigen::Ref<matrix<T>> dx) const {
     const auto& l = std::get<I>(layers_);
     T* gi = g == nullptr ? nullptr : g + offsets_[I];
     const Eigen::Ref<const matrix<T>> dyi = I + 1 == size ? dy : Eigen::Ref<const matrix<T>>(ws.grad[I]);
-    if constexpr (I == 0) {
+    if constexpr (relu_then_dense<I>) {
+      // This layer's input is the ReLU's output; the ReLU's input gradient is written at once.
+      if (gi != nullptr) l.backward_params(gi, ws.act[I - 1], dyi);
+      if constexpr (I == 1) {
+        l.backward_input_relu(p + offsets_[I], dyi, ws.act[0], dx);
+      } else {
+        l.backward_input_relu(p + offsets_[I], dyi, ws.act[I - 1], ws.grad[I - 2]);
+        backward_impl<I - 2>(p, g, x, dy, ws, dx);
+      }
+    } else if constexpr (I == 0) {
       l.backward(p + offsets_[0], gi, x, ws.act[0], dyi, dx);
     } else {
       l.backward(p + offsets_[I], gi, ws.act[I - 1], ws.act[I], dyi, ws.grad[I - 1]);
@@ -164,13 +207,16 @@ class sequential {
   template <std::size_t I>
   void forward_cols_impl(const T* p, const Eigen::Ref<const matrix<T>>& x, workspace& ws, index c0,
                          index nc) const {
-    if constexpr (I == 0) {
-      std::get<0>(layers_).forward(p + offsets_[0], x.middleCols(c0, nc), ws.act[0].middleCols(c0, nc));
+    const Eigen::Ref<const matrix<T>> whole = input_of<I>(x, ws);
+    const auto in = whole.middleCols(c0, nc);
+    if constexpr (dense_then_relu<I>) {
+      // act[I] (the pre-activation) is not written: nothing reads it, the ReLU's backward reads act[I + 1].
+      std::get<I>(layers_).forward_relu(p + offsets_[I], in, ws.act[I + 1].middleCols(c0, nc));
+      if constexpr (I + 2 < size) forward_cols_impl<I + 2>(p, x, ws, c0, nc);
     } else {
-      std::get<I>(layers_).forward(p + offsets_[I], ws.act[I - 1].middleCols(c0, nc),
-                                   ws.act[I].middleCols(c0, nc));
+      std::get<I>(layers_).forward(p + offsets_[I], in, ws.act[I].middleCols(c0, nc));
+      if constexpr (I + 1 < size) forward_cols_impl<I + 1>(p, x, ws, c0, nc);
     }
-    if constexpr (I + 1 < size) forward_cols_impl<I + 1>(p, x, ws, c0, nc);
   }
   template <std::size_t I>
   void backward_cols_impl(const T* p, const Eigen::Ref<const matrix<T>>& x,
@@ -179,7 +225,15 @@ class sequential {
     const auto& l = std::get<I>(layers_);
     const Eigen::Ref<const matrix<T>> dyi =
         I + 1 == size ? dy.middleCols(c0, nc) : Eigen::Ref<const matrix<T>>(ws.grad[I].middleCols(c0, nc));
-    if constexpr (I == 0) {
+    if constexpr (relu_then_dense<I>) {
+      if constexpr (I == 1) {
+        l.backward_input_relu(p + offsets_[I], dyi, ws.act[0].middleCols(c0, nc), dx.middleCols(c0, nc));
+      } else {
+        l.backward_input_relu(p + offsets_[I], dyi, ws.act[I - 1].middleCols(c0, nc),
+                              ws.grad[I - 2].middleCols(c0, nc));
+        backward_cols_impl<I - 2>(p, x, dy, ws, dx, c0, nc);
+      }
+    } else if constexpr (I == 0) {
       l.backward(p + offsets_[0], nullptr, x.middleCols(c0, nc), ws.act[0].middleCols(c0, nc), dyi,
                  dx.middleCols(c0, nc));
     } else {

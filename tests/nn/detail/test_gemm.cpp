@@ -166,3 +166,48 @@ TEST_CASE_TEMPLATE("gemm sums each row that fills a packet in one chain, for a f
     }
   }
 }
+
+namespace {
+
+// The fused forms against the passes they replace, bit for bit: every shape, with and without tiles.
+template <class T, bool Tiles>
+void check_fused() {
+  namespace d = lans::nn::detail;
+  for (const shape s : shapes) {
+    CAPTURE(s.m);
+    CAPTURE(s.n);
+    CAPTURE(s.k);
+    const matrix<T> a = matrix<T>::Random(s.m, s.k), b = matrix<T>::Random(s.k, s.n);
+    const lans::nn::vector<T> bias = lans::nn::vector<T>::Random(s.m);
+    for (const bool relu : {false, true}) {
+      CAPTURE(relu);
+      matrix<T> ref(s.m, s.n);
+      ref.colwise() = bias;
+      d::gemm<T, Tiles>(ref, a, b, true);
+      if (relu) ref = ref.cwiseMax(T(0));
+      matrix<T> c = matrix<T>::Constant(s.m, s.n, T(7));
+      d::gemm_bias<T, Tiles>(c, a, b, bias, relu);
+      CHECK((c.array() == ref.array()).all());
+      // About half the entries of a ReLU's output are 0, so the check sees both sides of the kink.
+      if (relu && s.m * s.n >= 100) CHECK((c.array() == T(0)).count() > s.m * s.n / 4);
+    }
+    // A^T B through a ReLU whose output is the mask: random signs, so about half the entries are cut.
+    const matrix<T> at = a.transpose();
+    const matrix<T> mask = matrix<T>::Random(s.m, s.n);
+    matrix<T> ref(s.m, s.n);
+    d::gemm_at<T, Tiles>(ref, at, b, false);
+    ref = (mask.array() > T(0)).select(ref, T(0));
+    matrix<T> c = matrix<T>::Constant(s.m, s.n, T(7));
+    d::gemm_at_masked<T, Tiles>(c, at, b, mask);
+    CHECK((c.array() == ref.array()).all());
+    CHECK(((mask.array() <= T(0)) && (c.array() != T(0))).count() == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("gemm_bias and gemm_at_masked give the bits of the separate bias, ReLU and mask passes", T,
+                   float, double) {
+  SUBCASE("register tiles") { check_fused<T, true>(); }
+  SUBCASE("Eigen's product") { check_fused<T, false>(); }
+}

@@ -12,11 +12,14 @@
 /// default x86-64 build, SSE2) Eigen's product is as fast and is used throughout. Products with fewer
 /// columns than a tile (acting) run a matrix-vector pass with up to 24 row packets in registers, which
 /// streams the weights once: the acting step at 1.25x the time of reading its weights from L2 on Zen 5,
-/// Eigen's GEMV at 2.0x (docs/performance.md).
+/// Eigen's GEMV at 2.0x (docs/performance.md). A dense layer's bias, a ReLU after it and the ReLU's mask
+/// on an input gradient go into the tiles (gemm_bias, gemm_at_masked), which saves the passes over C they
+/// took on their own and gives the same bits.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,8 +27,6 @@
 #include "lans/nn/types.hpp"
 
 #ifdef LANS_GEMM_BF16
-#include <type_traits>
-
 #include "lans/nn/detail/gemm_bf16.hpp"
 #endif
 
@@ -63,10 +64,29 @@ struct gemm_traits {
   static constexpr index depth_block = 512;
 };
 
+// What a tile starts its sums from and what it does to them on the way out. A fused start or end gives
+// the bits of the separate pass it replaces: a bias written into C first and then loaded is the same
+// start, and max(., 0) or the select on a mask is the same operation on the finished sums.
+enum class tile_init { zero, load_c, bias };
+enum class tile_end { store, relu, mask };
+
+// The operands of a fused start or end, at the tile's own row (and column): bias rows, and the mask m
+// (column-major, leading dimension ldm) whose positive entries keep C's entries.
+template <class T>
+struct tile_extra {
+  const T* bias = nullptr;
+  const T* mask = nullptr;
+  index ldm = 0;
+  [[nodiscard]] tile_extra at(index i, index j) const {
+    return {bias == nullptr ? nullptr : bias + i, mask == nullptr ? nullptr : mask + i + j * ldm, ldm};
+  }
+};
+
 // C[0:MP*ps, 0:NR] (+)= A[0:MP*ps, 0:depth] * B[0:depth, 0:NR], or with NT A * B[0:NR, 0:depth]^T;
 // all column-major with leading dimensions. Only where B's entry of step kk and column j lives differs.
-template <class T, int MP, int NR, bool Acc, bool NT>
-inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+template <class T, int MP, int NR, tile_init Init, tile_end End, bool NT>
+inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc,
+                        const tile_extra<T>& ex) {
   using P = typename gemm_traits<T>::packet;
   constexpr index ps = gemm_traits<T>::ps;
   namespace ei = Eigen::internal;
@@ -77,7 +97,15 @@ inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ld
 #pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
 #pragma GCC unroll 32
-    for (int r = 0; r < MP; ++r) acc[r][j] = Acc ? ei::ploadu<P>(c + r * ps + j * ldc) : ei::pset1<P>(T(0));
+    for (int r = 0; r < MP; ++r) {
+      if constexpr (Init == tile_init::load_c) {
+        acc[r][j] = ei::ploadu<P>(c + r * ps + j * ldc);
+      } else if constexpr (Init == tile_init::bias) {
+        acc[r][j] = ei::ploadu<P>(ex.bias + r * ps);
+      } else {
+        acc[r][j] = ei::pset1<P>(T(0));
+      }
+    }
   }
   for (index kk = 0; kk < depth; ++kk, a += lda) {
     P av[MP];
@@ -93,34 +121,46 @@ inline void tile_kernel(index depth, const T* a, index lda, const T* b, index ld
 #pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
 #pragma GCC unroll 32
-    for (int r = 0; r < MP; ++r) ei::pstoreu(c + r * ps + j * ldc, acc[r][j]);
+    for (int r = 0; r < MP; ++r) {
+      P v = acc[r][j];
+      if constexpr (End == tile_end::relu) {
+        // Eigen's cwiseMax(0) computes pmax(x, 0) with x first; the same call gives the same bits.
+        v = ei::pmax(v, ei::pset1<P>(T(0)));
+      } else if constexpr (End == tile_end::mask) {
+        const P m = ei::ploadu<P>(ex.mask + r * ps + j * ex.ldm);
+        v = ei::pselect(ei::pcmp_lt(ei::pset1<P>(T(0)), m), v, ei::pset1<P>(T(0)));
+      }
+      ei::pstoreu(c + r * ps + j * ldc, v);
+    }
   }
 }
 
 // Picks the tile for mp row packets and nr columns (both at most the maxima) at run time.
-template <class T, bool NT, bool Acc, int MP, int NR = gemm_traits<T>::nr>
-inline void tile_cols(int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+template <class T, bool NT, tile_init Init, tile_end End, int MP, int NR = gemm_traits<T>::nr>
+inline void tile_cols(int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc,
+                      const tile_extra<T>& ex) {
   if constexpr (NR >= 1) {
     if (nr == NR) {
-      tile_kernel<T, MP, NR, Acc, NT>(depth, a, lda, b, ldb, c, ldc);
+      tile_kernel<T, MP, NR, Init, End, NT>(depth, a, lda, b, ldb, c, ldc, ex);
       return;
     }
-    tile_cols<T, NT, Acc, MP, NR - 1>(nr, depth, a, lda, b, ldb, c, ldc);
+    tile_cols<T, NT, Init, End, MP, NR - 1>(nr, depth, a, lda, b, ldb, c, ldc, ex);
   }
 }
-template <class T, bool NT, bool Acc>
-inline void tile(int mp, int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc) {
+template <class T, bool NT, tile_init Init, tile_end End>
+inline void tile(int mp, int nr, index depth, const T* a, index lda, const T* b, index ldb, T* c, index ldc,
+                 const tile_extra<T>& ex) {
   // Only the row blocks the target's tile can hold are instantiated (3 packets would spill on 16).
   if constexpr (gemm_traits<T>::mr >= 3) {
     if (mp == 3) {
-      tile_cols<T, NT, Acc, 3>(nr, depth, a, lda, b, ldb, c, ldc);
+      tile_cols<T, NT, Init, End, 3>(nr, depth, a, lda, b, ldb, c, ldc, ex);
       return;
     }
   }
   if (mp == 2) {
-    tile_cols<T, NT, Acc, 2>(nr, depth, a, lda, b, ldb, c, ldc);
+    tile_cols<T, NT, Init, End, 2>(nr, depth, a, lda, b, ldb, c, ldc, ex);
   } else {
-    tile_cols<T, NT, Acc, 1>(nr, depth, a, lda, b, ldb, c, ldc);
+    tile_cols<T, NT, Init, End, 1>(nr, depth, a, lda, b, ldb, c, ldc, ex);
   }
 }
 
@@ -134,7 +174,8 @@ template <class T, bool Acc, int MP = gemv_packets<T>>
 inline void gemv_tile(int mp, index depth, const T* a, index lda, const T* x, T* c) {
   if constexpr (MP >= 1) {
     if (mp == MP) {
-      tile_kernel<T, MP, 1, Acc, false>(depth, a, lda, x, depth, c, 0);
+      tile_kernel<T, MP, 1, Acc ? tile_init::load_c : tile_init::zero, tile_end::store, false>(
+          depth, a, lda, x, depth, c, 0, {});
       return;
     }
     gemv_tile<T, Acc, MP - 1>(mp, depth, a, lda, x, c);
@@ -158,10 +199,11 @@ void gemv_main(index m_main, index k, const T* a, index lda, const T* x, T* c) {
   }
 }
 
-// Rows [0, m_main) of C (+)= A B by tiles, m_main a multiple of the packet size.
-template <class T, bool Acc>
+// Rows [0, m_main) of C (+)= A B by tiles, m_main a multiple of the packet size; Init and End as the
+// tiles' (ex holds the bias and mask of the whole product).
+template <class T, tile_init Init, tile_end End>
 void gemm_nn_main(index m_main, index n, index k, const T* a, index lda, const T* b, index ldb, T* c,
-                  index ldc) {
+                  index ldc, const tile_extra<T>& ex) {
   constexpr index ps = gemm_traits<T>::ps;
   constexpr index nr = gemm_traits<T>::nr;
   for (index j0 = 0; j0 < n; j0 += gemm_traits<T>::column_block) {
@@ -170,7 +212,8 @@ void gemm_nn_main(index m_main, index n, index k, const T* a, index lda, const T
       const int mp = static_cast<int>(std::min<index>(gemm_traits<T>::mr, (m_main - i) / ps));
       for (index j = j0; j < j1; j += nr) {
         const int cols = static_cast<int>(std::min(nr, j1 - j));
-        tile<T, false, Acc>(mp, cols, k, a + i, lda, b + j * ldb, ldb, c + i + j * ldc, ldc);
+        tile<T, false, Init, End>(mp, cols, k, a + i, lda, b + j * ldb, ldb, c + i + j * ldc, ldc,
+                                  ex.at(i, j));
       }
     }
   }
@@ -193,9 +236,9 @@ void gemm_nt_main(index m_main, index kr, index n, const T* a, index lda, const 
         const T* bj = b + j + t0 * ldb;
         T* cij = c + i + j * ldc;
         if (acc) {
-          tile<T, true, true>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc);
+          tile<T, true, tile_init::load_c, tile_end::store>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc, {});
         } else {
-          tile<T, true, false>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc);
+          tile<T, true, tile_init::zero, tile_end::store>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc, {});
         }
       }
     }
@@ -243,8 +286,9 @@ void tiles_then_eigen(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>
       gemm_nt_main<T, Acc>(m_main, c.cols(), depth, a.data(), a.outerStride(), b.data(), b.outerStride(),
                            c.data(), c.outerStride());
     } else {
-      gemm_nn_main<T, Acc>(m_main, c.cols(), depth, a.data(), a.outerStride(), b.data(), b.outerStride(),
-                           c.data(), c.outerStride());
+      gemm_nn_main<T, Acc ? tile_init::load_c : tile_init::zero, tile_end::store>(
+          m_main, c.cols(), depth, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+          c.outerStride(), {});
     }
   };
   if (m_main > 0) {
@@ -330,8 +374,68 @@ void gemm_bt(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
   tiles_then_eigen<T, true>(c, a, b, accumulate, m_main, n);
 }
 
+/// @brief C = A B + bias (every column), then max(C, 0) with `relu`: a dense layer's forward in one pass.
+///
+/// The same bits as writing the bias into C, gemm(c, a, b, true) and then cwiseMax(0): the tiles start
+/// their sums from the bias and apply the ReLU to the finished sums instead of passing over C twice more.
+template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
+void gemm_bias(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+               const Eigen::Ref<const matrix<T>>& b, const Eigen::Ref<const vector<T>>& bias, bool relu) {
+  eigen_assert(a.rows() == c.rows() && b.cols() == c.cols() && a.cols() == b.rows() &&
+               bias.size() == c.rows());
+  const index m = c.rows(), n = c.cols(), k = a.cols();
+  if (m == 0 || n == 0) return;
+  const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
+  bool fused = m_main > 0 && n >= gemm_traits<T>::nr && k > 0;
+#ifdef LANS_GEMM_BF16
+  // The bf16 switch replaces whole products; it sees the separate passes.
+  fused = fused && !std::is_same_v<T, float>;
+#endif
+  if (!fused) {
+    c.colwise() = bias;
+    gemm<T, Tiles>(c, a, b, true);
+    if (relu) c = c.cwiseMax(T(0));
+    return;
+  }
+  const tile_extra<T> ex{bias.data(), nullptr, 0};
+  if (relu) {
+    gemm_nn_main<T, tile_init::bias, tile_end::relu>(m_main, n, k, a.data(), a.outerStride(), b.data(),
+                                                     b.outerStride(), c.data(), c.outerStride(), ex);
+  } else {
+    gemm_nn_main<T, tile_init::bias, tile_end::store>(m_main, n, k, a.data(), a.outerStride(), b.data(),
+                                                      b.outerStride(), c.data(), c.outerStride(), ex);
+  }
+  const index rest = m - m_main;
+  if (rest == 0) return;
+  auto c_rest = c.bottomRows(rest);
+  c_rest.colwise() = bias.tail(rest);
+  eigen_rows_from<T, false>(c, a, b, true, m_main);
+  if (relu) c_rest = c_rest.cwiseMax(T(0));
+}
+
 // Fewest columns of B for which gemm_at transposes A into the tiles' layout.
 inline constexpr index transpose_min_cols = 64;
+
+// A^T (A is rows x cols with leading dimension lda) into a per-thread buffer, cols x rows.
+template <class T>
+Eigen::Map<const matrix<T>> transposed(const Eigen::Ref<const matrix<T>>& a) {
+  const index rows = a.rows(), cols = a.cols(), lda = a.outerStride();
+  T* at = transpose_scratch<T>(a.size());
+  // In 16 x 16 blocks, so that both the reads and the strided writes stay within a few cache lines
+  // (twice as fast as Eigen's element-order transpose at these sizes).
+  constexpr index bs = 16;
+  const T* src = a.data();
+  for (index j0 = 0; j0 < cols; j0 += bs) {
+    const index j1 = std::min(cols, j0 + bs);
+    for (index i0 = 0; i0 < rows; i0 += bs) {
+      const index i1 = std::min(rows, i0 + bs);
+      for (index j = j0; j < j1; ++j) {
+        for (index i = i0; i < i1; ++i) at[j + i * cols] = src[i + j * lda];
+      }
+    }
+  }
+  return {at, cols, rows};
+}
 
 /// @brief C = A^T B or C += A^T B; A is k x m (e.g. a weight matrix), B k x n, C m x n.
 ///
@@ -351,22 +455,39 @@ void gemm_at(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
     }
     return;
   }
-  const index rows = a.rows(), cols = a.cols(), lda = a.outerStride();
-  T* at = transpose_scratch<T>(a.size());
-  // In 16 x 16 blocks, so that both the reads and the strided writes stay within a few cache lines
-  // (twice as fast as Eigen's element-order transpose at these sizes).
-  constexpr index bs = 16;
-  const T* src = a.data();
-  for (index j0 = 0; j0 < cols; j0 += bs) {
-    const index j1 = std::min(cols, j0 + bs);
-    for (index i0 = 0; i0 < rows; i0 += bs) {
-      const index i1 = std::min(rows, i0 + bs);
-      for (index j = j0; j < j1; ++j) {
-        for (index i = i0; i < i1; ++i) at[j + i * cols] = src[i + j * lda];
-      }
-    }
+  gemm<T, true>(c, transposed<T>(a), b, accumulate);
+}
+
+/// @brief C = A^T B where mask > 0, else 0 (mask m x n): an input gradient through a ReLU whose output
+/// is `mask`, in one pass.
+///
+/// The same bits as gemm_at(c, a, b, false) followed by select(mask > 0, c, 0).
+template <class T, bool Tiles = gemm_traits<T>::prefer_tiles>
+void gemm_at_masked(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
+                    const Eigen::Ref<const matrix<T>>& b, const Eigen::Ref<const matrix<T>>& mask) {
+  eigen_assert(a.cols() == c.rows() && b.cols() == c.cols() && a.rows() == b.rows() &&
+               mask.rows() == c.rows() && mask.cols() == c.cols());
+  const index m = c.rows(), n = c.cols(), k = a.rows();
+  if (m == 0 || n == 0) return;
+  const index m_main = Tiles ? m - m % gemm_traits<T>::ps : 0;
+  bool fused = m_main > 0 && n >= transpose_min_cols && k > 0;
+#ifdef LANS_GEMM_BF16
+  fused = fused && !std::is_same_v<T, float>;
+#endif
+  if (!fused) {
+    gemm_at<T, Tiles>(c, a, b, false);
+    c = (mask.array() > T(0)).select(c, T(0));
+    return;
   }
-  gemm<T, true>(c, Eigen::Map<const matrix<T>>(at, cols, rows), b, accumulate);
+  const auto at = transposed<T>(a);
+  gemm_nn_main<T, tile_init::zero, tile_end::mask>(m_main, n, k, at.data(), at.outerStride(), b.data(),
+                                                   b.outerStride(), c.data(), c.outerStride(),
+                                                   {nullptr, mask.data(), mask.outerStride()});
+  const index rest = m - m_main;
+  if (rest == 0) return;
+  eigen_rows_from<T, false>(c, at, b, false, m_main);
+  auto c_rest = c.bottomRows(rest);
+  c_rest = (mask.bottomRows(rest).array() > T(0)).select(c_rest, T(0));
 }
 
 }  // namespace lans::nn::detail
