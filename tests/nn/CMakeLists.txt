@@ -22,6 +22,7 @@ lans_add_test(test_nn_product_blocking SOURCES test_product_blocking.cpp)
 lans_add_test(test_nn_detail_gemm SOURCES detail/test_gemm.cpp)
 lans_add_test(test_nn_detail_gemm_bf16 SOURCES detail/test_gemm_bf16.cpp)
 lans_add_test(test_nn_detail_batch_halves SOURCES detail/test_batch_halves.cpp)
+lans_add_test(test_nn_detail_gru_gates SOURCES detail/test_gru_gates.cpp)
 
 # A spec with a non-positive size must fail with the backbone's own message.
 lans_add_compile_test(test_nn_spec_ko compile_fail_bad_spec.cpp KO REGEX "Spec::gru_hidden must be positive")
@@ -31,7 +32,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's SIMD packet code.
   foreach(t IN ITEMS dense relu concat sequential gru backbone actor critic adam grad_clip polyak parallel
                  serialize layer_concepts network_concepts grad_mode types umbrella malloc_tuning product_blocking
-                 detail_gemm detail_gemm_bf16 detail_batch_halves)
+                 detail_gemm detail_gemm_bf16 detail_batch_halves detail_gru_gates)
     target_compile_options(test_nn_${t} PRIVATE -Wno-maybe-uninitialized)
   endforeach()
   # test_actor replaces the global operator new/delete (allocation counting), which GCC 12 flags as

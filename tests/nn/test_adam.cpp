@@ -31,6 +31,31 @@ TEST_CASE_TEMPLATE("adam matches the bias-corrected update written out", T, floa
   CHECK(opt.steps() == 5);
 }
 
+// Long enough for two halves on two cores (with OpenMP): each entry's update is its own, so the halves
+// give the bits of one pass of the same expressions over the whole vector.
+TEST_CASE_TEMPLATE("adam over two halves gives the bits of one pass", T, float, double) {
+  const Eigen::Index n = 1000;
+  adam_config cfg;
+  cfg.lr = 1e-2;
+  adam<T> opt(n, cfg);
+  vector<T> p = vector<T>::Random(n), rp = p, m = vector<T>::Zero(n), v = vector<T>::Zero(n);
+  const vector<T> p0 = p;
+  for (int t = 1; t <= 3; ++t) {
+    vector<T> g = vector<T>::Random(n);
+    const T b1 = T(0.9), b2 = T(0.999);
+    const T step_size = static_cast<T>(1e-2 / (1.0 - std::pow(0.9, t)));
+    const T inv_sqrt_bc2 = static_cast<T>(1.0 / std::sqrt(1.0 - std::pow(0.999, t)));
+    m.array() = b1 * m.array() + (T(1) - b1) * g.array();
+    v.array() = b2 * v.array() + (T(1) - b2) * g.array().square();
+    rp.array() -= step_size * m.array() / (v.array().sqrt() * inv_sqrt_bc2 + T(1e-8));
+    opt.step(p, g);
+    CHECK((opt.m().array() == m.array()).all());
+    CHECK((opt.v().array() == v.array()).all());
+    CHECK((p.array() == rp.array()).all());
+  }
+  CHECK((p.array() != p0.array()).all());  // every entry moved, in both halves
+}
+
 TEST_CASE("adam minimises a quadratic and steps a network") {
   adam_config cfg;
   cfg.lr = 0.05;

@@ -8,6 +8,7 @@
 #include "lans/core/error.hpp"
 #include "lans/nn/grad_clip.hpp"
 #include "lans/nn/network_concepts.hpp"
+#include "lans/nn/parallel.hpp"
 
 namespace lans::nn {
 
@@ -64,9 +65,16 @@ class adam {
     const T step_size = static_cast<T>(cfg_.lr / bc1);
     const T inv_sqrt_bc2 = static_cast<T>(1.0 / std::sqrt(bc2));
     const T eps = static_cast<T>(cfg_.eps);
-    m_.array() = b1 * m_.array() + (T(1) - b1) * grads.array();
-    v_.array() = b2 * v_.array() + (T(1) - b2) * grads.array().square();
-    params.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_bc2 + eps);
+    // Entry by entry, so two halves on two cores give the same bits as one pass (the split keeps packets
+    // whole); inside a parallel region (the twin critics' steps) the halves run in turn.
+    parallel_cols(m_.size(), [&](index i, index n) {
+      auto m = m_.segment(i, n).array();
+      auto v = v_.segment(i, n).array();
+      const auto g = grads.segment(i, n).array();
+      m = b1 * m + (T(1) - b1) * g;
+      v = b2 * v + (T(1) - b2) * g.square();
+      params.segment(i, n).array() -= step_size * m / (v.sqrt() * inv_sqrt_bc2 + eps);
+    });
   }
 
   /// @brief One update of a network from its own gradients.

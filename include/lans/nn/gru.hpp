@@ -8,6 +8,7 @@
 #include "lans/core/error.hpp"
 #include "lans/core/random.hpp"
 #include "lans/nn/detail/gemm.hpp"
+#include "lans/nn/detail/gru_gates.hpp"
 #include "lans/nn/detail/sequence_checks.hpp"
 #include "lans/nn/layer_concepts.hpp"
 
@@ -219,32 +220,22 @@ class gru {
                           : Eigen::Ref<const matrix<T>>(out.middleCols(c0 - b, b));
       auto dgx = tp.dgx.middleCols(c0, b);
       auto dgh = tp.dgh.middleCols(c0, b);
-      // Column by column, so that one column's gates and gradients stay in L1 across all the terms.
+      // Column by column: a column's gate gradients are one pass over it, while its dL/dh is in L1.
       for (index j = 0; j < b; ++j) {
         auto dh = tp.dh.col(j);
-        dh += dout.col(c0 + j);
         auto gx = dgx.col(j);
         auto gh = dgh.col(j);
         if (masked && tp.mask(c0 + j) == T(0)) {
           gx.setZero();
           gh.setZero();
-          tp.dh_next.col(j) = dh;
+          tp.dh_next.col(j) = dh + dout.col(c0 + j);
           continue;
         }
-        const auto g = tp.gates.col(c0 + j);
-        const auto r = g.head(h_).array();
-        const auto z = g.segment(h_, h_).array();
-        const auto nn = g.tail(h_).array();
-        const auto d = dh.array();
-        // da_n: gradient at the pre-activation of n; W_in x sees it directly, W_hn h through r.
-        gx.tail(h_).array() = d * (T(1) - z) * (T(1) - nn * nn);
-        gh.tail(h_).array() = gx.tail(h_).array() * r;
-        const Eigen::Map<const vector<T>> ghn(
-            ghn_in_gh ? tp.gh.col(c0 + j).data() + 2 * h_ : tp.ghn.col(c0 + j).data(), h_);
-        gh.head(h_).array() = gx.tail(h_).array() * ghn.array() * r * (T(1) - r);
-        gh.segment(h_, h_).array() = d * (hprev.col(j).array() - nn) * z * (T(1) - z);
-        gx.head(2 * h_) = gh.head(2 * h_);
-        tp.dh_next.col(j).array() = d * z;
+        // dL/dh_t, the running dL/dh + dout, is summed in the kernel and never stored.
+        const T* ghn = ghn_in_gh ? tp.gh.col(c0 + j).data() + 2 * h_ : tp.ghn.col(c0 + j).data();
+        detail::gru_gate_grads_column<T>(h_, dh.data(), dout.col(c0 + j).data(), tp.gates.col(c0 + j).data(),
+                                         hprev.col(j).data(), ghn, gx.data(), gh.data(),
+                                         tp.dh_next.col(j).data());
       }
       // Padded columns have dgh = 0, so their dh_next stays dh.
       detail::gemm<T>(tp.dh_next, tp.whh_t, dgh, true);
@@ -337,24 +328,16 @@ class gru {
         const index c = a + j;
         auto gx = bt.dgx.col(c);
         auto gh = bt.dgh.col(c);
-        const auto d = dout.col(c).array();
         if (masked && tp.mask(c) == T(0)) {
           gx.setZero();
           gh.setZero();
           if (with_dh_prev) bt.dh_prev.col(c) = dout.col(c);
           continue;
         }
-        const auto g = bt.gates.col(c);
-        const auto r = g.head(h_).array();
-        const auto z = g.segment(h_, h_).array();
-        const auto nn = g.tail(h_).array();
         // The same terms as one step of backward_recurrent(), with no running dL/dh.
-        gx.tail(h_).array() = d * (T(1) - z) * (T(1) - nn * nn);
-        gh.tail(h_).array() = gx.tail(h_).array() * r;
-        gh.head(h_).array() = gx.tail(h_).array() * tp.gh.col(c).tail(h_).array() * r * (T(1) - r);
-        gh.segment(h_, h_).array() = d * (hprev.col(j).array() - nn) * z * (T(1) - z);
-        gx.head(2 * h_) = gh.head(2 * h_);
-        if (with_dh_prev) bt.dh_prev.col(c).array() = d * z;
+        detail::gru_gate_grads_column<T>(h_, dout.col(c).data(), nullptr, bt.gates.col(c).data(),
+                                         hprev.col(j).data(), tp.gh.col(c).data() + 2 * h_, gx.data(),
+                                         gh.data(), with_dh_prev ? bt.dh_prev.col(c).data() : nullptr);
       }
     });
   }
@@ -415,14 +398,13 @@ class gru {
   }
 
  private:
-  // One expression per gate so that step(), forward() and branch_cell() round identically.
+  // One kernel for step(), forward() and branch_cell(), so that they round identically.
   template <class Gx, class Gh, class Hp, class Gates, class Out>
   void cell(const Gx& gx, const Gh& gh, const Hp& hprev, Gates&& gates, Out&& out) const {
-    gates.topRows(2 * h_).array() = (gx.topRows(2 * h_) + gh.topRows(2 * h_)).array().logistic();
-    gates.bottomRows(h_).array() =
-        (gx.bottomRows(h_).array() + gates.topRows(h_).array() * gh.bottomRows(h_).array()).tanh();
-    out.array() = gates.bottomRows(h_).array() +
-                  gates.middleRows(h_, h_).array() * (hprev.array() - gates.bottomRows(h_).array());
+    for (index j = 0; j < out.cols(); ++j) {
+      detail::gru_cell_column<T>(h_, gx.col(j).data(), gh.col(j).data(), hprev.col(j).data(),
+                                 gates.col(j).data(), out.col(j).data());
+    }
   }
 
   // Splits columns [c0, c0 + nc) at the end of the first step: there h_{t-1} is h0, later the

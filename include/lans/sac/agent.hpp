@@ -153,8 +153,8 @@ class agent {
     alpha_opt_.step(log_alpha_, d_log_alpha_);
 
     // 6. Targets.
-    nn::polyak_update(q1_target_, q1_, static_cast<float>(cfg_.tau));
-    nn::polyak_update(q2_target_, q2_, static_cast<float>(cfg_.tau));
+    nn::parallel_invoke([&] { nn::polyak_update(q1_target_, q1_, static_cast<float>(cfg_.tau)); },
+                        [&] { nn::polyak_update(q2_target_, q2_, static_cast<float>(cfg_.tau)); });
 
     return {0.5 * (l1 + l2), actor_loss / valid, alpha, -logp_sum / valid};
   }

@@ -118,7 +118,8 @@ class batch_halves {
     if (params) second.setZero(grads.size());
     parallel_invoke([&] { f(0, params ? grads.data() : nullptr); },
                     [&] { f(1, params ? second.data() : nullptr); });
-    if (params) grads += second;
+    if (params)
+      parallel_cols(grads.size(), [&](index i, index n) { grads.segment(i, n) += second.segment(i, n); });
   }
 
  private:
