@@ -6,9 +6,12 @@
 /// gradient of a packet computed while its inputs are in registers. Eigen's expressions took a pass over
 /// the column per gate (six passes per column in BPTT, with a peel for alignment in each); at the App. B
 /// width of 128 units a column is 8 AVX-512 packets, so the passes' overhead was a large part of the work.
-/// The operations and their order are those of the expressions they replace, so the results are the
-/// same bits. A column's last H mod (packet size) entries run as one packet through a zero-padded
-/// buffer, so every entry takes the packet path whatever the width and the column's alignment.
+/// The operations and their order are those of the expressions they replace, and each product that GCC
+/// fused with a sum into an FMA there when optimising (-ffp-contract=fast, its default) is an explicit
+/// pmadd here (a multiply and an add on targets without FMA, as the expressions were): an optimised
+/// build gives the same bits as the expressions did, at any optimisation level. A column's last
+/// H mod (packet size) entries run as one packet through a zero-padded buffer, so every entry takes the
+/// packet path whatever the width and the column's alignment.
 #pragma once
 
 #include <algorithm>
