@@ -26,6 +26,11 @@ struct column_inputs {
         gates((matrix<T>::Random(3 * h, cols).array() * T(0.5) + T(0.5)).matrix()),
         ghn(T(3) * matrix<T>::Random(h, cols)) {
     gates.bottomRows(h) = T(2) * gates.bottomRows(h).array() - T(1);  // n lies in (-1, 1)
+    // One saturated r (σ(12)) and one entry below Eigen's -9 cut-off, whatever the width.
+    gx(0, 0) = T(10);
+    gh(0, 0) = T(2);
+    gx(1, 0) = T(-10);
+    gh(1, 0) = T(-1);
   }
 };
 
@@ -128,7 +133,7 @@ TEST_CASE_TEMPLATE("the gate kernels compute the GRU's formulas as Eigen's expre
     kernel_cell(h, in, g, o);
     CHECK((g - g_ref).cwiseAbs().maxCoeff() <= tol);
     CHECK((o - o_ref).cwiseAbs().maxCoeff() <= tol);
-    // The test would pass on an all-saturated input too: the gates must span the range.
+    // The inputs reach both ends of the logistic: the comparison covers its exp branch too.
     CHECK(g_ref.topRows(2 * h).minCoeff() < T(1e-3));
     CHECK(g_ref.topRows(2 * h).maxCoeff() > T(0.999));
 
