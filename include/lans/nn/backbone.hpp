@@ -339,6 +339,9 @@ class backbone {
   }
 
   void backward_shard(shard& sh, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    // The parameters stay as they are until the pass ends, so each weight is transposed once on this
+    // thread, not once for each column half that reads it.
+    const detail::transpose_reuse<T> reuse;
     const T* p = params_.data();
     const index n = sh.x.cols();
     sh.dc.resize(concat_dim, n);
@@ -432,6 +435,8 @@ class backbone {
   }
 
   void branch_backward_shard(mem_shard& ms, const Eigen::Ref<const matrix<T>>& dy, grad_mode mode, T* g) {
+    // As in backward_shard; W_ih is read again by the memory pass's input gradient below.
+    const detail::transpose_reuse<T> reuse;
     const index n = ms.xb.cols(), b = ms.tape.batch;
     const T* p = params_.data();
     const T* pg = p + off_gru_;

@@ -59,13 +59,12 @@ class gru {
 
   /// @brief Buffers of the single-step form; a preallocated instance makes step() allocation-free.
   struct step_buffers {
-    matrix<T> gx, gh, gates, ghn, h_new;
+    matrix<T> gx, gh, gates, h_new;
     /// @brief Sizes the buffers for a batch of `batch` columns.
     void resize(index hidden, index batch) {
       gx.resize(3 * hidden, batch);
       gh.resize(3 * hidden, batch);
       gates.resize(3 * hidden, batch);
-      ghn.resize(hidden, batch);
       h_new.resize(hidden, batch);
     }
   };
@@ -210,7 +209,9 @@ class gru {
     tp.dh.setZero(h_, b);
     tp.dh_next.resize(h_, b);
     // W_hh^T once for all steps: the per-step products then read it in place.
-    tp.whh_t = w_hh(p).transpose();
+    const auto whh = w_hh(p);
+    tp.whh_t.resize(h_, 3 * h_);
+    detail::transpose_into<T>(whh.data(), 3 * h_, h_, whh.outerStride(), tp.whh_t.data());
     const bool masked = tp.mask.size() != 0;
     // A forward that kept every step's W_hh h + b_hh (keep_recurrent) has W_hn h + b_hn in it.
     const bool ghn_in_gh = tp.ghn.cols() != n;
@@ -392,7 +393,6 @@ class gru {
     detail::gemm<T>(buf.gx, w_ih(p), x, true);
     buf.gh.colwise() = b_hh(p);
     detail::gemm<T>(buf.gh, w_hh(p), h, true);
-    buf.ghn = buf.gh.bottomRows(h_);
     cell(buf.gx, buf.gh, h, buf.gates, buf.h_new);
     h = buf.h_new;
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 using idx = lans::nn::index;
 using lans::nn::matrix;
@@ -210,4 +211,81 @@ TEST_CASE_TEMPLATE("gemm_bias and gemm_at_masked give the bits of the separate b
                    float, double) {
   SUBCASE("register tiles") { check_fused<T, true>(); }
   SUBCASE("Eigen's product") { check_fused<T, false>(); }
+}
+
+TEST_CASE_TEMPLATE("transpose_into copies A^T exactly, for blocks with and without a full packet", T, float,
+                   double) {
+  namespace d = lans::nn::detail;
+  constexpr idx ps = d::gemm_traits<T>::ps;
+  // Shapes that fill whole packet squares, leave rows or columns over, or are smaller than a packet,
+  // and the weights of the default networks (256 x 256 has the power-of-two stride).
+  const idx dims[][2] = {{1, 1},          {ps, ps},    {ps + 1, ps}, {ps, 2 * ps + 3},
+                         {3, 2 * ps - 1}, {2 * ps, 1}, {256, 256},   {256, 160},
+                         {384, 32},       {12, 256},   {255, 161},   {ps - 1, 7}};
+  for (const auto& dm : dims) {
+    const idx rows = dm[0], cols = dm[1];
+    CAPTURE(rows);
+    CAPTURE(cols);
+    // A block of a taller matrix, so the source's leading dimension is not its row count.
+    const matrix<T> whole = matrix<T>::Random(rows + 5, cols);
+    const auto a = whole.topRows(rows);
+    const T guard = T(-7.25);
+    std::vector<T> out(static_cast<std::size_t>(rows * cols + 3), guard);
+    d::transpose_into<T>(a.data(), rows, cols, whole.rows(), out.data());
+    const Eigen::Map<const matrix<T>> at(out.data(), cols, rows);
+    CHECK((at.array() == a.transpose().array()).all());
+    for (std::size_t i = static_cast<std::size_t>(rows * cols); i < out.size(); ++i) CHECK(out[i] == guard);
+  }
+}
+
+TEST_CASE_TEMPLATE("transpose_reuse hands out one transpose a matrix within its scope and none after", T,
+                   float, double) {
+  namespace d = lans::nn::detail;
+  matrix<T> w = matrix<T>::Random(40, 24);
+  const matrix<T> v = matrix<T>::Random(24, 40);
+  SUBCASE("outside a scope every call transposes anew") {
+    const T* first = d::transposed<T>(w).data();
+    w(3, 5) = T(11);
+    const auto again = d::transposed<T>(w);
+    CHECK(again.data() == first);  // the one scratch buffer
+    CHECK(again(5, 3) == T(11));
+  }
+  SUBCASE("inside, the same matrix gives the same buffer; another matrix its own") {
+    const d::transpose_reuse<T> reuse;
+    const auto a1 = d::transposed<T>(w);
+    const auto b1 = d::transposed<T>(v);
+    const auto a2 = d::transposed<T>(w);
+    CHECK(a2.data() == a1.data());
+    CHECK(b1.data() != a1.data());
+    CHECK((a2.array() == w.transpose().array()).all());
+    CHECK((b1.array() == v.transpose().array()).all());
+    // A block of w with the same data pointer but other rows is another matrix.
+    const auto top = d::transposed<T>(w.topRows(10));
+    CHECK(top.data() != a1.data());
+    CHECK((top.array() == w.topRows(10).transpose().array()).all());
+  }
+  SUBCASE("a nested scope keeps the outer one's transposes; the outer end forgets them") {
+    {
+      const d::transpose_reuse<T> outer;
+      const T* kept = d::transposed<T>(w).data();
+      {
+        const d::transpose_reuse<T> inner;
+        CHECK(d::transposed<T>(w).data() == kept);
+      }
+      CHECK(d::transposed<T>(w).data() == kept);
+    }
+    w(0, 1) = T(-3);
+    const d::transpose_reuse<T> next;
+    const auto fresh = d::transposed<T>(w);
+    CHECK(fresh(1, 0) == T(-3));
+    CHECK((fresh.array() == w.transpose().array()).all());
+  }
+  SUBCASE("more matrices than the memo holds are still transposed correctly") {
+    const d::transpose_reuse<T> reuse;
+    std::vector<matrix<T>> many;
+    for (int i = 0; i < 2 * d::transpose_memo<T>::capacity; ++i) many.push_back(matrix<T>::Random(9 + i, 5));
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const auto& m : many) CHECK((d::transposed<T>(m).array() == m.transpose().array()).all());
+    }
+  }
 }

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -416,24 +417,107 @@ void gemm_bias(Eigen::Ref<matrix<T>> c, const Eigen::Ref<const matrix<T>>& a,
 // Fewest columns of B for which gemm_at transposes A into the tiles' layout.
 inline constexpr index transpose_min_cols = 64;
 
-// A^T (A is rows x cols with leading dimension lda) into a per-thread buffer, cols x rows.
+// The GCC warning is about the vector type's alignment attribute, which a PacketBlock member keeps.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+/// @brief dst (cols x rows, leading dimension cols) = src^T (src rows x cols, leading dimension lda).
+///
+/// In blocks of one packet square, transposed in registers (Eigen's ptranspose); the rows and columns
+/// that do not fill a packet are copied one by one. A copy, so the bits do not depend on the blocks.
+template <class T>
+void transpose_into(const T* src, index rows, index cols, index lda, T* dst) {
+  namespace ei = Eigen::internal;
+  using P = typename gemm_traits<T>::packet;
+  constexpr index ps = gemm_traits<T>::ps;
+  const index rm = rows - rows % ps, cm = cols - cols % ps;
+  // A band of ps source rows at a time, across all columns: the stores then fill ps rows of dst in
+  // order. Going down the source's columns instead stores ps lines a power of two apart when cols is
+  // one (the MLP's 256 x 256 weight), which took three times as long with AVX2 on Zen 5.
+  for (index i0 = 0; i0 < rm; i0 += ps) {
+    for (index j0 = 0; j0 < cm; j0 += ps) {
+      ei::PacketBlock<P, static_cast<int>(ps)> blk;
+#pragma GCC unroll 16
+      for (index j = 0; j < ps; ++j) blk.packet[j] = ei::ploadu<P>(src + i0 + (j0 + j) * lda);
+      ei::ptranspose(blk);
+#pragma GCC unroll 16
+      for (index r = 0; r < ps; ++r) ei::pstoreu(dst + j0 + (i0 + r) * cols, blk.packet[r]);
+    }
+  }
+  for (index j = 0; j < cm; ++j) {
+    for (index i = rm; i < rows; ++i) dst[j + i * cols] = src[i + j * lda];
+  }
+  for (index j = cm; j < cols; ++j) {
+    for (index i = 0; i < rows; ++i) dst[j + i * cols] = src[i + j * lda];
+  }
+}
+#pragma GCC diagnostic pop
+
+// The transposes kept on one thread while a transpose_reuse is alive.
+template <class T>
+struct transpose_memo {
+  static constexpr int capacity = 8;
+  struct entry {
+    const T* src = nullptr;
+    index rows = 0, cols = 0, lda = 0;
+    std::vector<T> at;
+  };
+  std::array<entry, capacity> entries;
+  int used = 0;
+  int depth = 0;
+};
+
+template <class T>
+transpose_memo<T>& thread_transpose_memo() {
+  thread_local transpose_memo<T> memo;
+  return memo;
+}
+
+/// @brief While one is alive on a thread, transposed() there transposes each matrix once and hands out
+/// that transpose again for the same matrix (same data, shape and stride).
+///
+/// For a backward pass that reads the same weights in two column ranges and again further down; the
+/// matrices transposed in its lifetime must not change in it. Scopes nest; the outermost one's end
+/// forgets the transposes and keeps their buffers.
+template <class T>
+class transpose_reuse {
+ public:
+  transpose_reuse() noexcept { ++thread_transpose_memo<T>().depth; }
+  ~transpose_reuse() {
+    auto& memo = thread_transpose_memo<T>();
+    if (--memo.depth > 0) return;
+    for (int e = 0; e < memo.used; ++e) memo.entries[static_cast<std::size_t>(e)].src = nullptr;
+    memo.used = 0;
+  }
+  transpose_reuse(const transpose_reuse&) = delete;
+  transpose_reuse& operator=(const transpose_reuse&) = delete;
+};
+
+/// @brief A^T (A is rows x cols) in a per-thread buffer, cols x rows: valid until this thread's next
+/// transposed() outside a transpose_reuse, or the end of the transpose_reuse it was made in.
 template <class T>
 Eigen::Map<const matrix<T>> transposed(const Eigen::Ref<const matrix<T>>& a) {
   const index rows = a.rows(), cols = a.cols(), lda = a.outerStride();
-  T* at = transpose_scratch<T>(a.size());
-  // In 16 x 16 blocks, so that both the reads and the strided writes stay within a few cache lines
-  // (twice as fast as Eigen's element-order transpose at these sizes).
-  constexpr index bs = 16;
-  const T* src = a.data();
-  for (index j0 = 0; j0 < cols; j0 += bs) {
-    const index j1 = std::min(cols, j0 + bs);
-    for (index i0 = 0; i0 < rows; i0 += bs) {
-      const index i1 = std::min(rows, i0 + bs);
-      for (index j = j0; j < j1; ++j) {
-        for (index i = i0; i < i1; ++i) at[j + i * cols] = src[i + j * lda];
-      }
+  auto& memo = thread_transpose_memo<T>();
+  if (memo.depth > 0) {
+    for (int e = 0; e < memo.used; ++e) {
+      const auto& en = memo.entries[static_cast<std::size_t>(e)];
+      if (en.src == a.data() && en.rows == rows && en.cols == cols && en.lda == lda)
+        return {en.at.data(), cols, rows};
+    }
+    if (memo.used < transpose_memo<T>::capacity) {
+      auto& en = memo.entries[static_cast<std::size_t>(memo.used++)];
+      if (en.at.size() < static_cast<std::size_t>(rows * cols))
+        en.at.resize(static_cast<std::size_t>(rows * cols));
+      transpose_into<T>(a.data(), rows, cols, lda, en.at.data());
+      en.src = a.data();
+      en.rows = rows;
+      en.cols = cols;
+      en.lda = lda;
+      return {en.at.data(), cols, rows};
     }
   }
+  T* at = transpose_scratch<T>(rows * cols);
+  transpose_into<T>(a.data(), rows, cols, lda, at);
   return {at, cols, rows};
 }
 
