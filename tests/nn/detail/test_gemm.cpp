@@ -139,7 +139,8 @@ TEST_CASE_TEMPLATE("gemm sums each row that fills a packet in one chain, for a f
   // The acting step multiplies one column at a time, training whole batches: both must give a column
   // the same bits. 600 rows are more packets than one matrix-vector pass holds in registers.
   using traits = lans::nn::detail::gemm_traits<T>;
-  for (const idx m : {idx(16), idx(384), idx(600), idx(37)}) {
+  // 256 and 160 rows end with a single AVX-512 float packet after the 3-packet tiles (split as 2 + 2).
+  for (const idx m : {idx(16), idx(160), idx(256), idx(384), idx(600), idx(37)}) {
     for (const idx n : {idx(1), idx(3), idx(traits::nr), idx(20)}) {
       CAPTURE(m);
       CAPTURE(n);
@@ -166,6 +167,49 @@ TEST_CASE_TEMPLATE("gemm sums each row that fills a packet in one chain, for a f
       CHECK((c - a * b).cwiseAbs().maxCoeff() <= tol);
     }
   }
+}
+
+TEST_CASE_TEMPLATE("the row tiles cover every packet once, with no one-packet tile where a wider one fits", T,
+                   float, double) {
+  namespace d = lans::nn::detail;
+  constexpr int mr = d::gemm_traits<T>::mr;
+  for (idx packets = 1; packets <= 40; ++packets) {
+    CAPTURE(packets);
+    idx done = 0;
+    int tiles = 0, singles = 0;
+    while (done < packets) {
+      const int mp = d::row_tile_packets<T>(done, packets);
+      REQUIRE(mp >= 1);
+      REQUIRE(mp <= mr);
+      singles += mp == 1 ? 1 : 0;
+      done += mp;
+      ++tiles;
+    }
+    CHECK(done == packets);
+    // As few tiles as mr-packet tiles allow, plus at most the one that splits 4 packets as 2 + 2.
+    CHECK(tiles <= (packets + mr - 1) / mr + 1);
+    if (mr == 3) CHECK(singles == (packets == 1 ? 1 : 0));
+    if (mr == 2) CHECK(singles == packets % 2);
+  }
+}
+
+TEST_CASE_TEMPLATE("gemm_bt's rows are the same bits whichever row tile holds them", T, float, double) {
+  // 256 rows run as 5 x 3 + 1 packets before the 2 + 2 split (AVX-512 floats); each block of 16 rows
+  // alone is a tile of its own, which must give its rows the bits they get inside the whole product.
+  namespace d = lans::nn::detail;
+  constexpr idx ps = d::gemm_traits<T>::ps;
+  const idx m = 256, k = 40, n = 600;
+  const matrix<T> a = matrix<T>::Random(m, n), b = matrix<T>::Random(k, n), c0 = matrix<T>::Random(m, k);
+  matrix<T> whole = c0;
+  d::gemm_bt<T, true>(whole, a, b, true);
+  matrix<T> parts = c0;
+  for (idx i = 0; i < m; i += ps) {
+    auto rows = parts.middleRows(i, ps);
+    d::gemm_bt<T, true>(rows, a.middleRows(i, ps), b, true);
+  }
+  CHECK((whole.array() == parts.array()).all());
+  const T tol = bound<T>(c0.cwiseAbs() + a.cwiseAbs() * b.cwiseAbs().transpose(), n);
+  CHECK((whole - (c0 + a * b.transpose())).cwiseAbs().maxCoeff() <= tol);
 }
 
 namespace {

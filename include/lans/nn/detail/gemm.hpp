@@ -200,6 +200,19 @@ void gemv_main(index m_main, index k, const T* a, index lda, const T* x, T* c) {
   }
 }
 
+// Row packets of the tile that starts `done` packets into a product of `packets`: mr at a time, except
+// that a single packet left after the 3-packet tiles (256 rows of AVX-512 floats are 5 x 3 + 1) goes
+// with the tile before it as 2 + 2. A one-packet tile has 8 FMA chains, as many as the FMA latency
+// needs, and issues one load per FMA; the MLP's forward spent 2% of the step in it. Each row's sums run
+// as in any tile, so the split changes no bits.
+template <class T>
+constexpr int row_tile_packets(index done, index packets) {
+  constexpr index mr = gemm_traits<T>::mr;
+  const index left = packets - done;
+  if (mr == 3 && left == 4) return 2;
+  return static_cast<int>(std::min(mr, left));
+}
+
 // Rows [0, m_main) of C (+)= A B by tiles, m_main a multiple of the packet size; Init and End as the
 // tiles' (ex holds the bias and mask of the whole product).
 template <class T, tile_init Init, tile_end End>
@@ -209,12 +222,12 @@ void gemm_nn_main(index m_main, index n, index k, const T* a, index lda, const T
   constexpr index nr = gemm_traits<T>::nr;
   for (index j0 = 0; j0 < n; j0 += gemm_traits<T>::column_block) {
     const index j1 = std::min(n, j0 + gemm_traits<T>::column_block);
-    for (index i = 0; i < m_main; i += gemm_traits<T>::mr * ps) {
-      const int mp = static_cast<int>(std::min<index>(gemm_traits<T>::mr, (m_main - i) / ps));
+    for (index i = 0, mp = 0; i < m_main; i += mp * ps) {
+      mp = row_tile_packets<T>(i / ps, m_main / ps);
       for (index j = j0; j < j1; j += nr) {
         const int cols = static_cast<int>(std::min(nr, j1 - j));
-        tile<T, false, Init, End>(mp, cols, k, a + i, lda, b + j * ldb, ldb, c + i + j * ldc, ldc,
-                                  ex.at(i, j));
+        tile<T, false, Init, End>(static_cast<int>(mp), cols, k, a + i, lda, b + j * ldb, ldb,
+                                  c + i + j * ldc, ldc, ex.at(i, j));
       }
     }
   }
@@ -229,17 +242,19 @@ void gemm_nt_main(index m_main, index kr, index n, const T* a, index lda, const 
   for (index t0 = 0; t0 < n; t0 += gemm_traits<T>::depth_block) {
     const index nt = std::min(gemm_traits<T>::depth_block, n - t0);
     const bool acc = Acc || t0 > 0;
-    for (index i = 0; i < m_main; i += gemm_traits<T>::mr * ps) {
-      const int mp = static_cast<int>(std::min<index>(gemm_traits<T>::mr, (m_main - i) / ps));
+    for (index i = 0, mp = 0; i < m_main; i += mp * ps) {
+      mp = row_tile_packets<T>(i / ps, m_main / ps);
       for (index j = 0; j < kr; j += nr) {
         const int cols = static_cast<int>(std::min(nr, kr - j));
         const T* ai = a + i + t0 * lda;
         const T* bj = b + j + t0 * ldb;
         T* cij = c + i + j * ldc;
         if (acc) {
-          tile<T, true, tile_init::load_c, tile_end::store>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc, {});
+          tile<T, true, tile_init::load_c, tile_end::store>(static_cast<int>(mp), cols, nt, ai, lda, bj, ldb,
+                                                            cij, ldc, {});
         } else {
-          tile<T, true, tile_init::zero, tile_end::store>(mp, cols, nt, ai, lda, bj, ldb, cij, ldc, {});
+          tile<T, true, tile_init::zero, tile_end::store>(static_cast<int>(mp), cols, nt, ai, lda, bj, ldb,
+                                                          cij, ldc, {});
         }
       }
     }
