@@ -317,37 +317,41 @@ class gru {
 
   /// @brief Gate gradients of the branch for columns [c0, c0 + nc) from dL/dh' (dout, H x N).
   ///
-  /// Fills bt.dgx and bt.dgh; with `with_dh_prev` also bt.dh_prev = z * dL/dh' (the direct path to
-  /// h_{t-1}; branch_dh_prev() adds the path through W_hh). bt.dgx, bt.dgh (and bt.dh_prev) must be
-  /// sized 3H x N (H x N) beforehand, e.g. by branch_backward_begin().
+  /// Fills bt.dgx; with `with_params` also bt.dgh and bt.dh_prev = z * dL/dh' (the direct path to h_{t-1};
+  /// branch_dh_prev() adds the path through W_hh), which the parameter gradients and the memory pass
+  /// need and an input gradient alone does not. bt.dgx (and bt.dgh, bt.dh_prev) must be sized 3H x N
+  /// (3H x N, H x N) beforehand, e.g. by branch_backward_begin().
   void branch_backward_gates(const tape& tp, const Eigen::Ref<const matrix<T>>& states,
-                             const Eigen::Ref<const matrix<T>>& dout, branch_tape& bt, bool with_dh_prev,
+                             const Eigen::Ref<const matrix<T>>& dout, branch_tape& bt, bool with_params,
                              index c0, index nc) const {
     const bool masked = tp.mask.size() != 0;
     for_prev_ranges(tp, states, c0, nc, [&](index a, index m, const auto& hprev) {
       for (index j = 0; j < m; ++j) {
         const index c = a + j;
         auto gx = bt.dgx.col(c);
-        auto gh = bt.dgh.col(c);
         if (masked && tp.mask(c) == T(0)) {
           gx.setZero();
-          gh.setZero();
-          if (with_dh_prev) bt.dh_prev.col(c) = dout.col(c);
+          if (with_params) {
+            bt.dgh.col(c).setZero();
+            bt.dh_prev.col(c) = dout.col(c);
+          }
           continue;
         }
         // The same terms as one step of backward_recurrent(), with no running dL/dh.
         detail::gru_gate_grads_column<T>(h_, dout.col(c).data(), nullptr, bt.gates.col(c).data(),
                                          hprev.col(j).data(), tp.gh.col(c).data() + 2 * h_, gx.data(),
-                                         gh.data(), with_dh_prev ? bt.dh_prev.col(c).data() : nullptr);
+                                         with_params ? bt.dgh.col(c).data() : nullptr,
+                                         with_params ? bt.dh_prev.col(c).data() : nullptr);
       }
     });
   }
 
-  /// @brief Sizes the gradient buffers of a branch tape (dh_prev only with `with_dh_prev`).
-  void branch_backward_begin(branch_tape& bt, bool with_dh_prev) const {
+  /// @brief Sizes the gradient buffers of a branch tape (dgh and dh_prev only with `with_params`).
+  void branch_backward_begin(branch_tape& bt, bool with_params) const {
     bt.dgx.resize(3 * h_, bt.gx.cols());
+    if (!with_params) return;
     bt.dgh.resize(3 * h_, bt.gx.cols());
-    if (with_dh_prev) bt.dh_prev.resize(h_, bt.gx.cols());
+    bt.dh_prev.resize(h_, bt.gx.cols());
   }
 
   /// @brief The branch's input gradient of columns [c0, c0 + nc): dx = W_ih^T dgx.

@@ -148,6 +148,15 @@ TEST_CASE_TEMPLATE("the gate kernels compute the GRU's formulas as Eigen's expre
     kernel_grads<T>(h, in, dgx2, dgh2, nullptr);
     CHECK(same_bits(dgx2, dgx));
     CHECK(same_bits(dgh2, dgh));
+    // Without dgh (an input gradient alone) dgx and d z keep their bits.
+    matrix<T> dgx4(3 * h, in.d.cols()), dz4(h, in.d.cols());
+    for (idx j = 0; j < in.d.cols(); ++j) {
+      lans::nn::detail::gru_gate_grads_column<T>(h, in.d.col(j).data(), nullptr, in.gates.col(j).data(),
+                                                 in.hp.col(j).data(), in.ghn.col(j).data(),
+                                                 dgx4.col(j).data(), nullptr, dz4.col(j).data());
+    }
+    CHECK(same_bits(dgx4, dgx));
+    CHECK(same_bits(dz4, dz));
 
     // With d_add the kernel's d is d + d_add, summed as Eigen sums it (BPTT's dh += dout).
     const matrix<T> d_add = matrix<T>::Random(h, in.d.cols());

@@ -96,7 +96,7 @@ inline void gru_cell_column(index h, const T* gx, const T* gh, const T* hp, T* g
 
 /// @brief One column of the GRU's gate gradients from d = dL/dh' (H; plus d_add, H, unless null: BPTT's
 /// running gradient and the layers' above), the gates (3H), the previous state hp (H) and
-/// ghn = W_hn h + b_hn (H): dgx and dgh (3H each), and d z into dh_direct (H) unless null.
+/// ghn = W_hn h + b_hn (H): dgx and, unless null, dgh (3H each), and d z into dh_direct (H) unless null.
 ///
 /// With a_n the pre-activation of n: dgx_n = d (1 − z)(1 − n²), dgh_n = dgx_n r,
 /// dgh_r = dgx_n ghn r (1 − r), dgh_z = d (hp − n) z (1 − z), dgx_r = dgh_r, dgx_z = dgh_z.
@@ -115,9 +115,11 @@ inline void gru_gate_grads_column(index h, const T* d, const T* d_add, const T* 
     const auto ghr = ei::pmul(ei::pmul(ei::pmul(gxn, at.load(ghn)), r), ei::psub(one, r));
     const auto ghz = ei::pmul(ei::pmul(ei::pmul(dv, ei::psub(at.load(hp), n)), z), ei::psub(one, z));
     at.store(dgx + 2 * h, gxn);
-    at.store(dgh + 2 * h, ei::pmul(gxn, r));
-    at.store(dgh, ghr);
-    at.store(dgh + h, ghz);
+    if (dgh != nullptr) {
+      at.store(dgh + 2 * h, ei::pmul(gxn, r));
+      at.store(dgh, ghr);
+      at.store(dgh + h, ghz);
+    }
     at.store(dgx, ghr);
     at.store(dgx + h, ghz);
     if (dh_direct != nullptr) at.store(dh_direct, ei::pmul(dv, z));
