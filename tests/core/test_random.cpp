@@ -53,6 +53,22 @@ TEST_CASE("uniform01 and normal: moments within 5 standard errors") {
   CHECK(std::abs(z4 / n - 3.0) < 5 * std::sqrt(96.0 / n));
 }
 
+TEST_CASE_TEMPLATE("normal is normal_from_uniforms of the two uniforms it draws, in that order", T, float,
+                   double) {
+  lans::rng g(11), h(11);
+  for (int i = 0; i < 1000; ++i) {
+    const T z = lans::random::normal<T>(g);
+    const double u1 = lans::random::uniform01_open_left(h);
+    const double u2 = lans::random::uniform01(h);
+    REQUIRE(z == lans::random::normal_from_uniforms<T>(u1, u2));
+  }
+  CHECK(g() == h());
+  // The order matters: swapped, the same two uniforms give another number.
+  lans::rng a(3), b(3);
+  const double u1 = lans::random::uniform01_open_left(b), u2 = lans::random::uniform01(b);
+  CHECK(lans::random::normal<T>(a) != lans::random::normal_from_uniforms<T>(u2, u1));
+}
+
 TEST_CASE("uniform_index: in range and uniform") {
   lans::rng g(3);
   const int n = 7, draws = 70000;

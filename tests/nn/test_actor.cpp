@@ -69,6 +69,21 @@ TEST_CASE("actor log-prob is log N(u; mu, sigma) minus the tanh Jacobian") {
   }
 }
 
+TEST_CASE_TEMPLATE("actor forward draws its noise as normal<T> draws column by column, on any thread count",
+                   T, float, double) {
+  // 300 columns: enough for the transform to run as two column halves under OpenMP.
+  actor<T> pi(5, 3, 2);
+  const matrix<T> obs = matrix<T>::Random(5, 300);
+  lans::rng g(21), h(21);
+  pi.forward(obs, 4, g);
+  matrix<T> eps(3, 300);
+  for (Eigen::Index j = 0; j < eps.cols(); ++j) {
+    for (Eigen::Index i = 0; i < eps.rows(); ++i) eps(i, j) = lans::random::normal<T>(h);
+  }
+  CHECK((pi.noise().array() == eps.array()).all());
+  CHECK(g() == h());  // and it leaves the generator where the serial draws do
+}
+
 TEST_CASE("actor log-std is clamped to its bounds") {
   actor<double, tiny_actor_spec> pi(3, 2, 1);
   CHECK(pi.log_std_min() == -0.4);

@@ -111,12 +111,19 @@ template <std::uniform_random_bit_generator G>
   return static_cast<std::uint64_t>(m >> 64);
 }
 
+/// @brief Box-Muller's standard normal from its two uniforms: u1 in (0, 1] (uniform01_open_left), u2 in
+/// [0, 1) (uniform01), drawn in that order.
+template <class T = double>
+[[nodiscard]] T normal_from_uniforms(double u1, double u2) {
+  return static_cast<T>(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+}
+
 /// @brief Standard normal draw by Box-Muller; uses two uniforms, keeps no cached state.
 template <class T = double, std::uniform_random_bit_generator G>
 [[nodiscard]] T normal(G& g) {
   const double u1 = uniform01_open_left(g);
   const double u2 = uniform01(g);
-  return static_cast<T>(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+  return normal_from_uniforms<T>(u1, u2);
 }
 
 }  // namespace random

@@ -10,6 +10,7 @@
 #include "lans/core/random.hpp"
 #include "lans/nn/backbone.hpp"
 #include "lans/nn/detail/backbone_owner.hpp"
+#include "lans/nn/parallel.hpp"
 
 namespace lans::nn {
 
@@ -99,10 +100,23 @@ class actor : public detail::backbone_owner<T, Spec> {
   /// @param h0 null or hidden x B initial state
   void forward(const Eigen::Ref<const matrix<T>>& obs, index batch, lans::rng& g,
                const row_mask<T>* mask = nullptr, const matrix<T>* h0 = nullptr) {
-    eps_.resize(act_, obs.cols());
-    for (index j = 0; j < eps_.cols(); ++j) {
-      for (index i = 0; i < act_; ++i) eps_(i, j) = lans::random::normal<T>(g);
+    const index n = obs.cols();
+    eps_.resize(act_, n);
+    // The generator's draws in its order on one core, then the logarithms and cosines, which take most
+    // of a normal's time (22 ns on Zen 5, 0.27 ms a batch), on both: the numbers of normal<T>(g).
+    uniforms_.resize(2 * act_, n);
+    for (index j = 0; j < n; ++j) {
+      for (index i = 0; i < act_; ++i) {
+        uniforms_(2 * i, j) = lans::random::uniform01_open_left(g);
+        uniforms_(2 * i + 1, j) = lans::random::uniform01(g);
+      }
     }
+    parallel_cols(n, [&](index c0, index nc) {
+      for (index j = c0; j < c0 + nc; ++j) {
+        for (index i = 0; i < act_; ++i)
+          eps_(i, j) = lans::random::normal_from_uniforms<T>(uniforms_(2 * i, j), uniforms_(2 * i + 1, j));
+      }
+    });
     run(obs, batch, mask, h0);
   }
 
@@ -232,6 +246,7 @@ class actor : public detail::backbone_owner<T, Spec> {
   index act_;
   T lo_, hi_;
   matrix<T> eps_, ls_, std_, u_, a_, mean_a_, dy_;
+  matrix<double> uniforms_;  // forward()'s draws, two a noise entry
   row_vector<T> logp_;
 };
 
