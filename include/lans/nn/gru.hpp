@@ -53,8 +53,8 @@ class gru {
     matrix<T> gx;       ///< W_ih x + b_ih of the branch inputs, 3H x N
     matrix<T> gates;    ///< r, z, n after their nonlinearities, 3H x N
     matrix<T> dgx;      ///< dL/d(W_ih x + b_ih), 3H x N
-    matrix<T> dgh;      ///< dL/d(W_hh h_{t-1} + b_hh), 3H x N
-    matrix<T> dh_prev;  ///< dL/dh_{t-1} of every column, H x N (only when asked for)
+    matrix<T> dgh;      ///< dL/d(W_hh h_{t-1} + b_hh), 3H x N (only with parameter gradients)
+    matrix<T> dh_prev;  ///< dL/dh_{t-1} of every column, H x N (only with parameter gradients)
   };
 
   /// @brief Buffers of the single-step form; a preallocated instance makes step() allocation-free.
